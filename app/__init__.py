@@ -1,0 +1,1 @@
+"""The agr command line, scenario runner, tree runtime, decision node, benchmarks, dashboard."""

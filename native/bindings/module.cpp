@@ -1,0 +1,319 @@
+// Python bindings of the native core: agr._native.
+//
+// Long native calls (planning, whole episodes, policy evaluation) release the GIL.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "agr/agr_model.hpp"
+#include "agr/episodes.hpp"
+#include "agr/pomcp.hpp"
+#include "agr/rocksample.hpp"
+
+namespace py = pybind11;
+using namespace agr;
+
+namespace {
+
+const char* activity_name(Activity a) {
+  switch (a) {
+    case Activity::None: return "none";
+    case Activity::Wait: return "wait";
+    case Activity::Assemble: return "assemble";
+    case Activity::Remove: return "remove";
+  }
+  return "none";
+}
+
+const char* result_name(WorkerResult r) {
+  switch (r) {
+    case WorkerResult::Ok: return "ok";
+    case WorkerResult::Fail: return "fail";
+    case WorkerResult::Done: return "done";
+  }
+  return "ok";
+}
+
+py::dict diagnostics_dict(const Diagnostics& d) {
+  py::list actions;
+  for (const auto& a : d.actions) {
+    py::dict row;
+    row["action"] = a.action;
+    row["visits"] = a.visits;
+    row["value"] = a.value;
+    actions.append(row);
+  }
+  py::dict out;
+  out["action"] = d.action;
+  out["random_fallback"] = d.random_fallback;
+  out["actions"] = actions;
+  out["simulations"] = d.simulations;
+  out["seconds"] = d.seconds;
+  out["tree_nodes"] = d.tree_nodes;
+  out["max_tree_depth"] = d.max_tree_depth;
+  out["particles"] = d.particles;
+  out["relevance"] = d.relevance;
+  out["active_parts"] = d.active_parts;
+  return out;
+}
+
+py::dict episode_dict(const EpisodeResult& e) {
+  py::dict out;
+  out["discounted_return"] = e.discounted_return;
+  out["undiscounted_return"] = e.undiscounted_return;
+  out["steps"] = e.steps;
+  out["terminated"] = e.terminated;
+  out["ran_out_of_particles"] = e.ran_out_of_particles;
+  out["seconds"] = e.seconds;
+  out["simulations"] = e.simulations;
+  return out;
+}
+
+// The belief over the true world, from the particles: fractions, which sum to 1 over types.
+py::dict agr_belief(const AgrModel& model, const std::vector<AgrState>& particles) {
+  const int n = model.num_parts(), k = model.num_types();
+  std::vector<double> type(static_cast<size_t>(k)), assembled(static_cast<size_t>(n)),
+      empty(static_cast<size_t>(n)), needed(static_cast<size_t>(n));
+  for (const auto& s : particles) {
+    type[s.type] += 1;
+    for (int p = 0; p < n; ++p) {
+      assembled[static_cast<size_t>(p)] += (s.assembled >> p) & 1u;
+      empty[static_cast<size_t>(p)] += !((s.available >> p) & 1u);
+      needed[static_cast<size_t>(p)] += (s.needed >> p) & 1u;
+    }
+  }
+  const double count = particles.empty() ? 1.0 : static_cast<double>(particles.size());
+  for (auto* v : {&type, &assembled, &empty, &needed})
+    for (auto& x : *v) x /= count;
+  py::dict out;
+  out["particles"] = particles.size();
+  out["p_type"] = type;
+  out["p_assembled"] = assembled;
+  out["p_empty"] = empty;
+  out["p_needed"] = needed;
+  if (!particles.empty()) {
+    const auto est = model.estimates(particles.front());
+    py::dict e;
+    e["p_type"] = est.p_type;
+    e["p_assembled"] = est.p_assembled;
+    e["p_empty"] = est.p_empty;
+    e["type_assumed"] = est.type_assumed;
+    out["estimates"] = e;
+  }
+  return out;
+}
+
+template <class D>
+void bind_planner(py::module_& m, const char* name, const char* doc) {
+  using P = Pomcp<D>;
+  py::class_<P>(m, name, doc)
+      .def(py::init<const D&, SearchParams, uint64_t>(), py::arg("model"), py::arg("params"),
+           py::arg("seed"), py::keep_alive<1, 2>())
+      .def("reset", &P::reset, py::arg("particles"),
+           "Draw a fresh initial belief of this many particles.")
+      .def(
+          "plan",
+          [](P& self, long simulations, double time_limit) {
+            Diagnostics d;
+            {
+              py::gil_scoped_release release;
+              self.plan(simulations, time_limit, &d);
+            }
+            return diagnostics_dict(d);
+          },
+          py::arg("simulations") = 0, py::arg("time_limit") = 0.0,
+          "Search and return the decision's diagnostics (the chosen action under 'action').")
+      .def(
+          "update",
+          [](P& self, int action, uint64_t observation) {
+            py::gil_scoped_release release;
+            return self.update(action, observation);
+          },
+          py::arg("action"), py::arg("observation"),
+          "Move the belief to h·a·o; False when no particle is left.")
+      .def_property_readonly("out_of_particles", &P::out_of_particles)
+      .def_property_readonly("particle_count", [](const P& self) { return self.particles().size(); });
+}
+
+template <class D>
+std::vector<py::dict> run_episodes(const D& domain, const SearchParams& params, long simulations,
+                                   double time_limit, const std::vector<uint64_t>& seeds,
+                                   int max_steps) {
+  std::vector<EpisodeResult> results(seeds.size());
+  {
+    py::gil_scoped_release release;
+    for (size_t i = 0; i < seeds.size(); ++i)
+      results[i] = run_planner_episode(domain, params, simulations, time_limit, seeds[i], max_steps);
+  }
+  std::vector<py::dict> out;
+  for (const auto& r : results) out.push_back(episode_dict(r));
+  return out;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_native, m) {
+  m.doc() = "agr-assist native core: the AGR-POMDP, POMCP / RAGE and RockSample.";
+  m.attr("MAX_PARTS") = kMaxParts;
+  m.attr("MAX_TYPES") = kMaxTypes;
+  m.attr("PERCEIVE") = static_cast<int>(kPerceive);
+  m.attr("INSPECT_TYPE") = static_cast<int>(kInspectType);
+  m.attr("INSPECT_INVENTORY") = static_cast<int>(kInspectInventory);
+  m.attr("FIRST_BRING") = static_cast<int>(kFirstBring);
+
+  py::class_<Rng>(m, "Rng", "A seeded xoshiro256** random number generator.")
+      .def(py::init<uint64_t>(), py::arg("seed"))
+      .def("uniform", &Rng::uniform)
+      .def("below", &Rng::below, py::arg("n"))
+      .def("fork", &Rng::fork);
+
+  py::class_<Rewards>(m, "Rewards")
+      .def(py::init<>())
+      .def_readwrite("perceive", &Rewards::perceive)
+      .def_readwrite("inspect_type", &Rewards::inspect_type)
+      .def_readwrite("inspect_type_ambiguous", &Rewards::inspect_type_ambiguous)
+      .def_readwrite("inspect_inventory", &Rewards::inspect_inventory)
+      .def_readwrite("bring_failed", &Rewards::bring_failed)
+      .def_readwrite("bring_uninformed", &Rewards::bring_uninformed)
+      .def_readwrite("bring_needed", &Rewards::bring_needed)
+      .def_readwrite("bring_anticipated", &Rewards::bring_anticipated)
+      .def_readwrite("assemble_ok", &Rewards::assemble_ok)
+      .def_readwrite("assemble_failed", &Rewards::assemble_failed)
+      .def_readwrite("complete", &Rewards::complete);
+
+  py::class_<Shaping>(m, "Shaping")
+      .def(py::init<>())
+      .def_readwrite("weight", &Shaping::weight)
+      .def_readwrite("goal", &Shaping::goal)
+      .def_readwrite("not_goal", &Shaping::not_goal)
+      .def_readwrite("uncertain", &Shaping::uncertain)
+      .def_readwrite("done_bonus", &Shaping::done_bonus)
+      .def_readwrite("needed_bonus", &Shaping::needed_bonus);
+
+  py::class_<HotelDescription>(m, "HotelDescription", "Everything that defines one hotel instance.")
+      .def(py::init<>())
+      .def_readwrite("part_names", &HotelDescription::part_names)
+      .def_readwrite("type_names", &HotelDescription::type_names)
+      .def_readwrite("types", &HotelDescription::types)
+      .def_readwrite("accuracy", &HotelDescription::accuracy)
+      .def_readwrite("expertise", &HotelDescription::expertise)
+      .def_readwrite("pause", &HotelDescription::pause)
+      .def_readwrite("bring_success", &HotelDescription::bring_success)
+      .def_readwrite("discount", &HotelDescription::discount)
+      .def_readwrite("horizon", &HotelDescription::horizon)
+      .def_readwrite("entropy_threshold", &HotelDescription::entropy_threshold)
+      .def_readwrite("assembled_floor", &HotelDescription::assembled_floor)
+      .def_readwrite("rewards", &HotelDescription::rewards)
+      .def_readwrite("shaping", &HotelDescription::shaping);
+
+  py::class_<AgrState>(m, "AgrState", "One particle: the true world and the running estimates.")
+      .def(py::init<>())
+      .def("copy", [](const AgrState& s) { return AgrState(s); })
+      .def_readonly("assembled", &AgrState::assembled)
+      .def_readonly("available", &AgrState::available)
+      .def_readonly("needed", &AgrState::needed)
+      .def_readonly("type", &AgrState::type)
+      .def_readonly("complete", &AgrState::complete)
+      .def_readonly("type_assumed", &AgrState::type_assumed)
+      .def_property_readonly("activity", [](const AgrState& s) { return activity_name(s.activity); })
+      .def_property_readonly("result", [](const AgrState& s) { return result_name(s.result); })
+      .def_property_readonly("object", [](const AgrState& s) { return s.object == kNoPart ? -1 : s.object; });
+
+  py::class_<AgrModel>(m, "AgrModel", "The AGR-POMDP generative model (profile ecmr2025).")
+      .def(py::init<HotelDescription>(), py::arg("description"))
+      .def_property_readonly("num_parts", &AgrModel::num_parts)
+      .def_property_readonly("num_types", &AgrModel::num_types)
+      .def_property_readonly("num_actions", &AgrModel::num_actions)
+      .def_property_readonly("discount", &AgrModel::discount)
+      .def_property_readonly("specific_mask", &AgrModel::specific_mask)
+      .def("type_mask", &AgrModel::type_mask, py::arg("type"))
+      .def("sample_initial",
+           [](const AgrModel& self, Rng& rng) {
+             AgrState s;
+             self.sample_initial(s, rng);
+             return s;
+           },
+           py::arg("rng"))
+      .def("step",
+           [](const AgrModel& self, AgrState& s, int action, Rng& rng) {
+             if (action < 0 || action >= self.num_actions())
+               throw py::value_error("action: " + std::to_string(action) + " is out of range [0, " +
+                                     std::to_string(self.num_actions()) + ")");
+             const StepResult r = self.step(s, action, rng);
+             return py::make_tuple(r.observation, r.reward, r.terminal);
+           },
+           py::arg("state"), py::arg("action"), py::arg("rng"),
+           "Step the state in place; returns (observation, reward, terminal).")
+      .def("local_move", &AgrModel::local_move, py::arg("state"), py::arg("last_action"),
+           py::arg("last_observation"), py::arg("rng"))
+      .def("encode", &AgrModel::encode, py::arg("mask"))
+      .def("decode", &AgrModel::decode, py::arg("observation"))
+      .def("bring_reward", &AgrModel::bring_reward, py::arg("state"), py::arg("part"))
+      .def("potential", &AgrModel::potential, py::arg("state"))
+      .def("entropy_reliable", &AgrModel::entropy_reliable, py::arg("p"))
+      .def("estimates",
+           [](const AgrModel& self, const AgrState& s) {
+             const auto e = self.estimates(s);
+             py::dict out;
+             out["p_type"] = e.p_type;
+             out["p_assembled"] = e.p_assembled;
+             out["p_empty"] = e.p_empty;
+             out["type_assumed"] = e.type_assumed;
+             return out;
+           },
+           py::arg("state"));
+
+  py::class_<SearchParams>(m, "SearchParams", "Configuration of POMCP / RAGE.")
+      .def(py::init<>())
+      .def_readwrite("exploration", &SearchParams::exploration)
+      .def_readwrite("max_depth", &SearchParams::max_depth)
+      .def_readwrite("expand_count", &SearchParams::expand_count)
+      .def_readwrite("shaping", &SearchParams::shaping)
+      .def_readwrite("pgs_rollouts", &SearchParams::pgs_rollouts)
+      .def_readwrite("ire", &SearchParams::ire)
+      .def_readwrite("transforms", &SearchParams::transforms)
+      .def_readwrite("transform_attempts", &SearchParams::transform_attempts);
+
+  bind_planner<AgrModel>(m, "AgrPlanner", "POMCP / RAGE over the AGR-POMDP.");
+  m.def(
+      "agr_belief",
+      [](const Pomcp<AgrModel>& planner) { return agr_belief(planner.domain(), planner.particles()); },
+      py::arg("planner"), "Belief summary of a planner's particles.");
+
+  py::class_<RockSample>(m, "RockSample", "RockSample(n, k), the classic POMCP benchmark.")
+      .def(py::init<int, int, double, uint64_t>(), py::arg("size") = 7, py::arg("rocks") = 8,
+           py::arg("half_efficiency_distance") = 20.0, py::arg("layout_seed") = 0)
+      .def_property_readonly("num_actions", &RockSample::num_actions)
+      .def_property_readonly("num_rocks", &RockSample::num_rocks)
+      .def_property_readonly("discount", &RockSample::discount);
+  bind_planner<RockSample>(m, "RockSamplePlanner", "POMCP over RockSample.");
+
+  m.def("run_agr_episodes", &run_episodes<AgrModel>, py::arg("model"), py::arg("params"),
+        py::arg("simulations"), py::arg("time_limit"), py::arg("seeds"), py::arg("max_steps"),
+        "Run one planner episode per seed natively; returns one dict per episode.");
+  m.def("run_rocksample_episodes", &run_episodes<RockSample>, py::arg("model"), py::arg("params"),
+        py::arg("simulations"), py::arg("time_limit"), py::arg("seeds"), py::arg("max_steps"));
+  m.def(
+      "evaluate_fixed_policy",
+      [](const AgrModel& model, const std::string& policy, long episodes, uint64_t seed,
+         int max_steps, bool shaped) {
+        const FixedPolicy which = parse_policy(policy);
+        PolicyStats s;
+        {
+          py::gil_scoped_release release;
+          s = evaluate_fixed_policy(model, which, episodes, seed, max_steps, shaped);
+        }
+        py::dict out;
+        out["episodes"] = s.episodes;
+        out["mean"] = s.mean;
+        out["standard_error"] = s.standard_error;
+        out["mean_length"] = s.mean_length;
+        out["terminated_fraction"] = s.terminated_fraction;
+        return out;
+      },
+      py::arg("model"), py::arg("policy"), py::arg("episodes"), py::arg("seed"),
+      py::arg("max_steps") = 100, py::arg("shaped") = false,
+      "Mean discounted return of a fixed policy (spec §10).");
+}

@@ -1,0 +1,195 @@
+// The AGR-POMDP of the insect-hotel assistant (shared/spec/agr-pomdp.md), profile ecmr2025.
+//
+// A state holds the true world (worker, hotel type, parts) and the robot's running
+// information estimates. The estimates are kept as exact evidence counts instead of
+// floating-point likelihood products: every update multiplies a likelihood by α or
+// 1 − α, so a likelihood is α^i (1 − α)^j and only the counts need storing. This keeps
+// a particle at ~250 bytes (a memcpy to copy) and makes each "reliable?" test an
+// integer or a couple of multiply-adds. Reliability is cached in bit masks whenever
+// evidence changes, so rewards and shaping read bits only.
+//
+// The quirks of the published model are kept as named rules (see kRule... below and
+// the spec's "quirk" notes); nothing depends on NaN arithmetic.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "agr/domain.hpp"
+#include "agr/rng.hpp"
+
+namespace agr {
+
+constexpr int kMaxParts = 32;
+constexpr int kMaxTypes = 8;
+constexpr uint8_t kNoPart = 0xFF;
+
+enum Action : int { kPerceive = 0, kInspectType = 1, kInspectInventory = 2, kFirstBring = 3 };
+enum class Activity : uint8_t { None, Wait, Assemble, Remove };
+enum class WorkerResult : uint8_t { Ok, Fail, Done };
+
+struct Rewards {
+  double perceive = -0.5;
+  double inspect_type = -0.5;
+  double inspect_type_ambiguous = -1.0;
+  double inspect_inventory = -0.5;
+  double bring_failed = -2.0;
+  double bring_uninformed = -10.0;
+  double bring_needed = 2.0;
+  double bring_anticipated = -2.0;
+  double assemble_ok = 2.0;
+  double assemble_failed = -2.0;
+  double complete = 5.0;
+};
+
+struct Shaping {
+  double weight = 10.0;  // α_PGS
+  double goal = 1.0;
+  double not_goal = -1.0;
+  double uncertain = -0.5;
+  double done_bonus = 1.5;
+  double needed_bonus = 1.0;
+};
+
+// Everything that defines one hotel instance; built from a world file's hotel section.
+struct HotelDescription {
+  std::vector<std::string> part_names;
+  std::vector<std::string> type_names;
+  std::vector<std::vector<int>> types;  // part indices per type (order kept: the worker samples it)
+  double accuracy = 0.85;
+  double expertise = 0.9;
+  double pause = 0.25;
+  double bring_success = 1.0;
+  double discount = 0.99;
+  int horizon = 100;
+  double entropy_threshold = 0.5;
+  double assembled_floor = 0.001;
+  Rewards rewards;
+  Shaping shaping;
+};
+
+// One particle. Plain data, trivially copyable.
+struct AgrState {
+  uint32_t assembled = 0;   // part p is on the hotel
+  uint32_t available = 0;   // part p is in the inventory
+  uint32_t needed = 0;      // the worker found p missing (cleared by delivering p)
+  uint32_t inv_reliable = 0;  // cached: reliable(P(container p empty))
+  uint32_t asm_reliable = 0;  // cached: reliable(P(part p assembled))
+  uint32_t inv_delivered = 0; // P(empty p) was set to exactly 0 by a delivery (spec §5)
+  uint32_t inv_flipped = 0;   // P(empty p) was mirrored by a reinvigoration move (display only)
+  std::array<int16_t, kMaxParts> inv_evidence{};  // #"present" − #"absent" since the last reset
+  std::array<uint16_t, kMaxParts> asm_present{};  // PERCEIVE said "assembled"
+  std::array<uint16_t, kMaxParts> asm_absent{};   // PERCEIVE said "not assembled"
+  std::array<uint16_t, kMaxTypes> type_hits{};    // INSPECT_TYPE answered this type
+  uint16_t type_answers = 0;                      // informative INSPECT_TYPE answers
+  uint8_t type = 0;
+  Activity activity = Activity::None;
+  uint8_t object = kNoPart;
+  WorkerResult result = WorkerResult::Ok;
+  bool complete = false;
+  bool type_assumed = false;  // sticky: set once the type estimate passes the entropy test
+  bool type_reliable = false; // cached: the type estimate passes the entropy test now
+  uint8_t believed_type = 0;  // cached: the most probable type (ties to the later type)
+};
+
+// The quantities of a state that RAGE's Δ reads before a step (spec §8), so that
+// shaping needs no copy of the state.
+struct ShapingProbe {
+  uint32_t needed = 0;
+  bool type_reliable = false;
+  int inv_unreliable = 0;
+};
+
+// Per-part and per-type probabilities of one state's running estimates.
+struct EstimateSummary {
+  std::vector<double> p_type;
+  std::vector<double> p_assembled;
+  std::vector<double> p_empty;
+  bool type_assumed = false;
+};
+
+class AgrModel {
+ public:
+  using State = AgrState;
+  using Probe = ShapingProbe;
+  static constexpr bool kHasShaping = true;
+
+  explicit AgrModel(HotelDescription description);
+
+  const HotelDescription& description() const { return d_; }
+  int num_parts() const { return n_; }
+  int num_types() const { return k_; }
+  int num_actions() const { return n_ + 3; }
+  double discount() const { return d_.discount; }
+  uint32_t part_mask() const { return all_; }
+  uint32_t type_mask(int t) const { return type_mask_[static_cast<size_t>(t)]; }
+  uint32_t specific_mask() const { return specific_; }
+  static int bring_part(int action) { return action >= kFirstBring ? action - kFirstBring : -1; }
+
+  void sample_initial(State& s, Rng& rng) const;
+  StepResult step(State& s, int action, Rng& rng) const;
+  bool local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
+  int rollout_actions(const State&, int* out) const {
+    for (int a = 0; a < num_actions(); ++a) out[a] = a;
+    return num_actions();
+  }
+
+  // --- Observations (from the state before the worker moves) ---
+  uint64_t observe_workspace(const State& s, Rng& rng) const;
+  uint64_t observe_inventory(const State& s, Rng& rng) const;
+  uint64_t observe_type(const State& s, Rng& rng) const;
+  // MSB-first encoding of a part mask (spec §4) and back.
+  uint64_t encode(uint32_t mask) const;
+  uint32_t decode(uint64_t obs) const;
+
+  // --- Estimate updates (spec §4) ---
+  void update_assembled(State& s, uint64_t obs) const;
+  void update_inventory(State& s, uint64_t obs) const;
+  void update_type(State& s, uint64_t obs) const;
+
+  // --- Rewards and shaping (spec §6, §8) ---
+  double bring_reward(const State& s, int part) const;
+  double potential(const State& s) const;
+  Probe probe(const State& s) const {
+    return {s.needed, s.type_reliable, unreliable_containers(s)};
+  }
+  double shaping_delta(const Probe& before, const State& after, int action) const;
+  double shaping_weight() const { return d_.shaping.weight; }
+  // RAGE rollout's legal set: PERCEIVE, INSPECT_TYPE while the type is not assumed,
+  // INSPECT_INVENTORY, and BRING p for every active part.
+  int pgs_actions(const State& s, uint32_t active_parts, int* out) const;
+
+  // --- Reading the estimates ---
+  double p_type(const State& s, int t) const;
+  double p_assembled(const State& s, int p) const;
+  double p_empty(const State& s, int p) const;
+  EstimateSummary estimates(const State& s) const;
+  bool entropy_reliable(double p) const;  // the published binary entropy test
+  int unreliable_containers(const State& s) const {
+    return __builtin_popcount(~s.inv_reliable & all_);
+  }
+
+ private:
+  void worker_step(State& s, Rng& rng, double& reward, bool& done) const;
+  void deliver(State& s, int part) const;
+  bool assembled_reliable(const State& s, int p) const;
+  void refresh_type(State& s) const;
+  uint64_t noisy_bits(uint32_t mask, Rng& rng) const;
+
+  HotelDescription d_;
+  int n_ = 0;
+  int k_ = 0;
+  uint32_t all_ = 0;
+  uint32_t specific_ = 0;  // parts not in every type
+  std::array<uint32_t, kMaxTypes> type_mask_{};
+  std::array<uint32_t, kMaxTypes> unique_evidence_{};  // assembled parts that point to type t
+  std::array<std::array<uint8_t, kMaxParts>, kMaxTypes> type_parts_{};
+  std::array<uint8_t, kMaxTypes> type_size_{};
+  // Reliability thresholds derived once from α and ε.
+  int inv_threshold_ = 0;   // reliable iff |evidence| >= this (0: never reliable)
+  double log_alpha_ = 0, log_miss_ = 0, log_floor_ = 0, logit_threshold_ = 0;
+};
+
+}  // namespace agr

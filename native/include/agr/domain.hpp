@@ -1,0 +1,30 @@
+// What the planners need from a domain (a POMDP generative model).
+//
+// A domain is a class with:
+//   using State = ...;                       // trivially copyable: a particle is a memcpy
+//   int num_actions() const;
+//   double discount() const;
+//   void sample_initial(State&, Rng&) const;
+//   StepResult step(State&, int action, Rng&) const;
+//   // Reinvigoration: perturb a particle that has just been stepped with the real
+//   // action; return false to reject it (spec §7 "local moves").
+//   bool local_move(State&, int last_action, uint64_t last_obs, Rng&) const;
+//   // Actions a uniformly random rollout draws from in this state.
+//   int rollout_actions(const State&, int* out) const;
+//   static constexpr bool kHasShaping;      // RAGE's potential-based shaping (spec §8)
+// and, when kHasShaping, the shaping interface of AgrModel (probe / shaping_delta /
+// pgs_actions / bring_part). The planners are templates over the domain, so the
+// hot loop has no virtual calls.
+#pragma once
+
+#include <cstdint>
+
+namespace agr {
+
+struct StepResult {
+  uint64_t observation = 0;
+  double reward = 0.0;
+  bool terminal = false;
+};
+
+}  // namespace agr

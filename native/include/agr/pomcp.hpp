@@ -1,0 +1,450 @@
+// POMCP (Silver & Veness 2010) and RAGE (POMCP + potential-based goal shaping and
+// goal-driven rollouts), as the spec describes them (§7, §8), over any domain
+// (see domain.hpp). One class, configured by SearchParams: POMCP is
+// {shaping = false, pgs_rollouts = false}; RAGE is {true, true}.
+//
+// Memory: the search tree lives in three flat arrays (value nodes, action nodes,
+// observation edges) addressed by index, reused between decisions, so a search
+// allocates nothing per simulation once the arrays have grown. Particles are kept
+// only at the root and at depth 1 (the next root's belief).
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "agr/domain.hpp"
+#include "agr/rng.hpp"
+
+namespace agr {
+
+struct SearchParams {
+  double exploration = 30.0;   // UCB1 constant c (the reward range)
+  int max_depth = 458;         // tree plus rollout (log 0.01 / log γ for γ = 0.99)
+  int expand_count = 1;        // an observation child is created on this visit + 1
+  bool shaping = false;        // RAGE: r' = r + w·Δ in tree and rollouts
+  bool pgs_rollouts = false;   // RAGE: greedy potential-guided rollouts
+  bool ire = false;            // RAGE option: relevance estimation of parts
+  int transforms = -1;         // reinvigoration per update; -1: max(1, S/16)
+  int transform_attempts = 1000;  // attempts per transform
+};
+
+struct ActionStats {
+  int action = 0;
+  uint32_t visits = 0;
+  double value = 0.0;
+};
+
+struct Diagnostics {
+  int action = -1;
+  bool random_fallback = false;  // out of particles: acted uniformly at random
+  std::vector<ActionStats> actions;
+  long simulations = 0;
+  double seconds = 0.0;
+  size_t tree_nodes = 0;
+  int max_tree_depth = 0;
+  size_t particles = 0;
+  std::vector<double> relevance;  // IRE part values (empty when IRE is off)
+  uint32_t active_parts = 0;      // IRE: parts a delivery may target
+};
+
+template <class D>
+class Pomcp {
+ public:
+  using State = typename D::State;
+  static constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+
+  Pomcp(const D& domain, SearchParams params, uint64_t seed)
+      : d_(domain), p_(params), rng_(seed), num_actions_(domain.num_actions()) {
+    if (p_.max_depth < 1) throw std::invalid_argument("max_depth: must be at least 1");
+    if (p_.exploration < 0) throw std::invalid_argument("exploration: must be >= 0");
+    if constexpr (!D::kHasShaping) {
+      if (p_.shaping || p_.pgs_rollouts || p_.ire)
+        throw std::invalid_argument("shaping: this domain has no goal potential (use POMCP)");
+    }
+    buffer_.resize(static_cast<size_t>(num_actions_));
+  }
+
+  // Draw a fresh initial belief of `num_particles` samples and clear the tree.
+  void reset(long num_particles) {
+    if (num_particles < 1) throw std::invalid_argument("particles: must be at least 1");
+    particles_.assign(static_cast<size_t>(num_particles), State{});
+    for (auto& s : particles_) d_.sample_initial(s, rng_);
+    out_of_particles_ = false;
+    last_simulations_ = num_particles;
+    init_relevance();
+    clear_tree();
+  }
+
+  // Search from the current belief and return the chosen action. Stops after
+  // `simulations` simulations (<= 0: no limit) or `time_limit` seconds (<= 0: none).
+  int plan(long simulations, double time_limit, Diagnostics* diag) {
+    if (simulations <= 0 && time_limit <= 0)
+      throw std::invalid_argument("budget: give a simulation count or a time limit > 0");
+    const auto start = std::chrono::steady_clock::now();
+    Diagnostics local;
+    Diagnostics& out = diag ? *diag : local;
+    out = Diagnostics{};
+    out.particles = particles_.size();
+    if (particles_.empty()) {
+      out.random_fallback = true;
+      out.action = static_cast<int>(rng_.below(static_cast<uint32_t>(num_actions_)));
+      return out.action;
+    }
+    clear_tree();
+    long done = 0;
+    max_tree_depth_ = 0;
+    for (;;) {
+      if (simulations > 0 && done >= simulations) break;
+      if (time_limit > 0 && (done & 15) == 0 &&
+          seconds_since(start) >= time_limit && done > 0)
+        break;
+      State s = particles_[rng_.below(static_cast<uint32_t>(particles_.size()))];
+      double feature = 0.0;
+      simulate_v(s, 0, 0, feature);
+      ++done;
+    }
+    last_simulations_ = done;
+    out.action = greedy(0);
+    out.simulations = done;
+    out.seconds = seconds_since(start);
+    out.tree_nodes = vnodes_.size();
+    out.max_tree_depth = max_tree_depth_;
+    const VNode& root = vnodes_[0];
+    for (int a = 0; a < num_actions_; ++a) {
+      const QNode& q = qnodes_[root.first_q + static_cast<uint32_t>(a)];
+      out.actions.push_back({a, q.visits, q.value});
+    }
+    out.relevance = relevance_;
+    out.active_parts = active_parts_;
+    return out.action;
+  }
+
+  // Move the belief to the child h·a·o, reinvigorate it, and clear the tree.
+  // Returns false when no particle is left (the planner then acts at random).
+  bool update(int action, uint64_t observation) {
+    if (action < 0 || action >= num_actions_)
+      throw std::invalid_argument("action: out of range");
+    std::vector<State> next;
+    if (!vnodes_.empty()) {
+      const uint32_t child = find_child(vnodes_[0].first_q + static_cast<uint32_t>(action), observation);
+      if (child != kNone && vnodes_[child].particles != kNone)
+        next = std::move(depth1_[vnodes_[child].particles]);
+    }
+    if (!particles_.empty()) {
+      const long wanted = p_.transforms >= 0 ? p_.transforms : std::max(1L, last_simulations_ / 16);
+      for (long i = 0; i < wanted; ++i) {
+        for (int attempt = 0; attempt < p_.transform_attempts; ++attempt) {
+          State s = particles_[rng_.below(static_cast<uint32_t>(particles_.size()))];
+          d_.step(s, action, rng_);
+          if (d_.local_move(s, action, observation, rng_)) {
+            next.push_back(s);
+            break;
+          }
+        }
+      }
+    }
+    if constexpr (D::kHasShaping) {
+      if (p_.ire) update_relevance();
+    }
+    particles_ = std::move(next);
+    if (particles_.empty()) out_of_particles_ = true;
+    clear_tree();
+    return !particles_.empty();
+  }
+
+  const std::vector<State>& particles() const { return particles_; }
+  bool out_of_particles() const { return out_of_particles_; }
+  const SearchParams& params() const { return p_; }
+  const D& domain() const { return d_; }
+
+ private:
+  struct VNode {
+    uint32_t visits = 0;
+    uint32_t first_q = 0;
+    uint32_t particles = kNone;  // index into depth1_ (depth-1 nodes only)
+  };
+  struct QNode {
+    uint32_t visits = 0;
+    uint32_t children = kNone;  // head of this action's observation edge list
+    double value = 0.0;
+  };
+  struct Edge {
+    uint64_t observation;
+    uint32_t node;
+    uint32_t next;
+  };
+
+  static double seconds_since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  }
+
+  void clear_tree() {
+    vnodes_.clear();
+    qnodes_.clear();
+    edges_.clear();
+    for (auto& set : depth1_) set.clear();
+    depth1_used_ = 0;
+    new_vnode();
+  }
+
+  uint32_t new_vnode() {
+    VNode v;
+    v.first_q = static_cast<uint32_t>(qnodes_.size());
+    qnodes_.resize(qnodes_.size() + static_cast<size_t>(num_actions_));
+    vnodes_.push_back(v);
+    return static_cast<uint32_t>(vnodes_.size() - 1);
+  }
+
+  uint32_t find_child(uint32_t q, uint64_t observation) const {
+    for (uint32_t e = qnodes_[q].children; e != kNone; e = edges_[e].next)
+      if (edges_[e].observation == observation) return edges_[e].node;
+    return kNone;
+  }
+
+  uint32_t expand(uint32_t q, uint64_t observation) {
+    const uint32_t node = new_vnode();
+    edges_.push_back({observation, node, qnodes_[q].children});
+    qnodes_[q].children = static_cast<uint32_t>(edges_.size() - 1);
+    return node;
+  }
+
+  void add_sample(uint32_t v, const State& s) {
+    if (vnodes_[v].particles == kNone) {
+      if (depth1_used_ == depth1_.size()) depth1_.emplace_back();
+      vnodes_[v].particles = static_cast<uint32_t>(depth1_used_++);
+    }
+    depth1_[vnodes_[v].particles].push_back(s);
+  }
+
+  bool allowed(int action, bool at_root) const {
+    if constexpr (D::kHasShaping) {
+      if (p_.ire && at_root) {
+        const int part = D::bring_part(action);
+        return part < 0 || ((active_parts_ >> part) & 1u);
+      }
+    }
+    (void)action;
+    (void)at_root;
+    return true;
+  }
+
+  // UCB1; an untried action scores +∞; ties break uniformly at random.
+  int select_ucb(uint32_t v, bool at_root) {
+    const VNode& node = vnodes_[v];
+    const double log_n = node.visits > 0 ? std::log(static_cast<double>(node.visits)) : 0.0;
+    double best = -std::numeric_limits<double>::infinity();
+    int choice = -1;
+    uint32_t ties = 0;
+    for (int a = 0; a < num_actions_; ++a) {
+      if (!allowed(a, at_root)) continue;
+      const QNode& q = qnodes_[node.first_q + static_cast<uint32_t>(a)];
+      const double score = q.visits == 0 ? std::numeric_limits<double>::infinity()
+                                         : q.value + p_.exploration * std::sqrt(log_n / q.visits);
+      if (score > best) {
+        best = score;
+        choice = a;
+        ties = 1;
+      } else if (score == best && rng_.below(++ties) == 0) {
+        choice = a;
+      }
+    }
+    return choice;
+  }
+
+  // The final choice: the best mean value (untried actions count as 0, the tree's
+  // prior); ties break uniformly at random.
+  int greedy(uint32_t v) {
+    const VNode& node = vnodes_[v];
+    double best = -std::numeric_limits<double>::infinity();
+    int choice = 0;
+    uint32_t ties = 0;
+    for (int a = 0; a < num_actions_; ++a) {
+      if (!allowed(a, true)) continue;
+      const double value = qnodes_[node.first_q + static_cast<uint32_t>(a)].value;
+      if (value > best) {
+        best = value;
+        choice = a;
+        ties = 1;
+      } else if (value == best && rng_.below(++ties) == 0) {
+        choice = a;
+      }
+    }
+    return choice;
+  }
+
+  // One transition, with RAGE's shaping term added when enabled.
+  StepResult shaped_step(State& s, int action) {
+    if constexpr (D::kHasShaping) {
+      if (p_.shaping) {
+        const auto before = d_.probe(s);
+        StepResult r = d_.step(s, action, rng_);
+        r.reward += d_.shaping_weight() * d_.shaping_delta(before, s, action);
+        return r;
+      }
+    }
+    return d_.step(s, action, rng_);
+  }
+
+  double simulate_v(State& s, uint32_t v, int depth, double& feature) {
+    if (depth >= p_.max_depth) return 0.0;
+    max_tree_depth_ = std::max(max_tree_depth_, depth);
+    if (depth == 1) add_sample(v, s);
+    const int action = select_ucb(v, depth == 0);
+    const double total = simulate_q(s, v, action, depth, feature);
+    ++vnodes_[v].visits;
+    return total;
+  }
+
+  double simulate_q(State& s, uint32_t v, int action, int depth, double& feature) {
+    const StepResult r = shaped_step(s, action);
+    const uint32_t q = vnodes_[v].first_q + static_cast<uint32_t>(action);
+    uint32_t child = find_child(q, r.observation);
+    if (child == kNone && !r.terminal && qnodes_[q].visits >= static_cast<uint32_t>(p_.expand_count))
+      child = expand(q, r.observation);
+    double delayed = 0.0, child_feature = 0.0;
+    if (!r.terminal)
+      delayed = child != kNone ? simulate_v(s, child, depth + 1, child_feature) : rollout(s, depth + 1);
+    const double total = r.reward + d_.discount() * delayed;
+    QNode& node = qnodes_[q];
+    ++node.visits;
+    node.value += (total - node.value) / node.visits;
+    feature = r.reward + 0.5 * child_feature;
+    if constexpr (D::kHasShaping) {
+      if (p_.ire) record_feature(action, feature);
+    }
+    return total;
+  }
+
+  int rollout_action(const State& s) {
+    if constexpr (D::kHasShaping) {
+      if (p_.pgs_rollouts) return pgs_action(s);
+    }
+    int* out = buffer_.data();
+    int count = d_.rollout_actions(s, out);
+    if constexpr (D::kHasShaping) {
+      if (p_.ire) {
+        int kept = 0;
+        for (int i = 0; i < count; ++i) {
+          const int part = D::bring_part(out[i]);
+          if (part < 0 || ((active_parts_ >> part) & 1u)) out[kept++] = out[i];
+        }
+        count = kept;
+      }
+    }
+    return out[rng_.below(static_cast<uint32_t>(count))];
+  }
+
+  double rollout(State& s, int depth) {
+    double total = 0.0, discount = 1.0;
+    for (; depth < p_.max_depth; ++depth) {
+      const StepResult r = shaped_step(s, rollout_action(s));
+      total += discount * r.reward;
+      discount *= d_.discount();
+      if (r.terminal) break;
+    }
+    return total;
+  }
+
+  // RAGE rollout policy (spec §8): try each legal action once on a copy and keep the
+  // maximisers of Φ(s) + Δ(s, s', a). Φ(s) is the same for every candidate, so the
+  // comparison is on Δ alone.
+  int pgs_action(const State& s) {
+    if constexpr (D::kHasShaping) {
+      int* out = buffer_.data();
+      const uint32_t active = p_.ire ? active_parts_ : d_.part_mask();
+      const int count = d_.pgs_actions(s, active, out);
+      const auto before = d_.probe(s);
+      double best = -std::numeric_limits<double>::infinity();
+      int choice = out[0];
+      uint32_t ties = 0;
+      for (int i = 0; i < count; ++i) {
+        State trial = s;
+        d_.step(trial, out[i], rng_);
+        const double score = d_.shaping_delta(before, trial, out[i]);
+        if (score > best) {
+          best = score;
+          choice = out[i];
+          ties = 1;
+        } else if (score == best && rng_.below(++ties) == 0) {
+          choice = out[i];
+        }
+      }
+      return choice;
+    } else {
+      (void)s;
+      return 0;
+    }
+  }
+
+  // --- IRE: relevance estimation of parts (spec §8, an option) ---
+  void init_relevance() {
+    relevance_.clear();
+    features_.clear();
+    active_parts_ = 0;
+    if constexpr (D::kHasShaping) {
+      active_parts_ = d_.part_mask();
+      if (p_.ire) {
+        features_.assign(static_cast<size_t>(d_.num_parts()), Feature{});
+        relevance_.assign(static_cast<size_t>(d_.num_parts()), 0.0);
+      }
+    }
+  }
+
+  struct Feature {
+    uint32_t count = 0;
+    double mean = 0.0;
+  };
+
+  void record_feature(int action, double value) {
+    const int part = D::bring_part(action);
+    if (part < 0) return;
+    Feature& f = features_[static_cast<size_t>(part)];
+    ++f.count;
+    f.mean += (value - f.mean) / f.count;
+  }
+
+  void update_relevance() {
+    if constexpr (D::kHasShaping) {
+      uint32_t active = 0;
+      for (size_t p = 0; p < features_.size(); ++p) {
+        const Feature& f = features_[p];
+        const double value = f.count == 0 ? -8.0 : (f.mean <= 0.0 ? f.mean : f.mean * f.mean);
+        relevance_[p] = value;
+        if (value >= -6.0) active |= 1u << p;
+      }
+      if (active == 0 && !features_.empty())
+        active = 1u << rng_.below(static_cast<uint32_t>(features_.size()));
+      active_parts_ = active;
+      for (auto& f : features_) {
+        if (f.count == 0) continue;
+        f.mean *= 0.1;
+        f.count = 1;
+      }
+    }
+  }
+
+  const D& d_;
+  SearchParams p_;
+  Rng rng_;
+  int num_actions_;
+  std::vector<State> particles_;
+  bool out_of_particles_ = false;
+  long last_simulations_ = 1;
+  std::vector<VNode> vnodes_;
+  std::vector<QNode> qnodes_;
+  std::vector<Edge> edges_;
+  std::vector<std::vector<State>> depth1_;
+  size_t depth1_used_ = 0;
+  int max_tree_depth_ = 0;
+  std::vector<int> buffer_;
+  std::vector<Feature> features_;
+  std::vector<double> relevance_;
+  uint32_t active_parts_ = 0;
+};
+
+}  // namespace agr

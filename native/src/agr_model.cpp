@@ -1,0 +1,489 @@
+// The AGR-POMDP generative model (spec §2–§6, §8). See agr_model.hpp for the design.
+#include "agr/agr_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace agr {
+namespace {
+
+constexpr uint32_t bit(int p) { return 1u << p; }
+
+uint32_t reverse32(uint32_t x) {
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
+  x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
+  return (x >> 16) | (x << 16);
+}
+
+// n · log(x), with 0 · log(0) = 0: a likelihood factor that was never applied.
+double evidence_term(int n, double log_x) { return n == 0 ? 0.0 : n * log_x; }
+
+double binary_entropy(double p) { return -p * std::log2(p) - (1.0 - p) * std::log2(1.0 - p); }
+
+void require(bool ok, const std::string& field, const std::string& message) {
+  if (!ok) throw std::invalid_argument(field + ": " + message);
+}
+
+void validate(const HotelDescription& d) {
+  const auto n = static_cast<int>(d.part_names.size());
+  require(n >= 1, "hotel.parts", "a hotel needs at least one part");
+  require(n <= kMaxParts, "hotel.parts",
+          "at most " + std::to_string(kMaxParts) + " parts are supported, got " +
+              std::to_string(n));
+  const auto k = static_cast<int>(d.types.size());
+  require(k >= 2, "hotel.types", "at least two hotel types are needed");
+  require(k <= kMaxTypes, "hotel.types",
+          "at most " + std::to_string(kMaxTypes) + " hotel types are supported");
+  require(d.type_names.empty() || static_cast<int>(d.type_names.size()) == k, "hotel.types",
+          "one name per type");
+  for (int t = 0; t < k; ++t) {
+    const std::string field =
+        "hotel.types." + (d.type_names.empty() ? std::to_string(t) : d.type_names[static_cast<size_t>(t)]);
+    const auto& parts = d.types[static_cast<size_t>(t)];
+    require(!parts.empty(), field, "a hotel type needs at least one part");
+    uint32_t seen = 0;
+    for (int p : parts) {
+      require(p >= 0 && p < n, field, "part index " + std::to_string(p) + " is out of range");
+      require(!(seen & bit(p)), field, "part " + std::to_string(p) + " is listed twice");
+      seen |= bit(p);
+    }
+  }
+  auto probability = [](double v) { return v >= 0.0 && v <= 1.0; };
+  require(d.accuracy >= 0.5 && d.accuracy <= 1.0, "hotel.model.accuracy",
+          "must lie in [0.5, 1], got " + std::to_string(d.accuracy));
+  require(probability(d.expertise), "hotel.model.expertise", "must lie in [0, 1]");
+  require(probability(d.pause), "hotel.model.pause", "must lie in [0, 1]");
+  require(probability(d.bring_success), "hotel.model.bring_success", "must lie in [0, 1]");
+  require(d.discount > 0.0 && d.discount <= 1.0, "hotel.model.discount", "must lie in (0, 1]");
+  require(d.horizon >= 1, "hotel.model.horizon", "must be at least 1");
+  require(d.entropy_threshold > 0.0 && d.entropy_threshold < 1.0,
+          "hotel.model.entropy_threshold", "must lie in (0, 1)");
+  require(d.assembled_floor > 0.0 && d.assembled_floor < 1.0, "hotel.model.assembled_floor",
+          "must lie in (0, 1)");
+}
+
+}  // namespace
+
+AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
+  validate(d_);
+  n_ = static_cast<int>(d_.part_names.size());
+  k_ = static_cast<int>(d_.types.size());
+  all_ = n_ == 32 ? 0xFFFFFFFFu : (bit(n_) - 1u);
+  uint32_t every = all_, some = 0;
+  for (int t = 0; t < k_; ++t) {
+    uint32_t m = 0;
+    const auto& parts = d_.types[static_cast<size_t>(t)];
+    type_size_[static_cast<size_t>(t)] = static_cast<uint8_t>(parts.size());
+    for (size_t i = 0; i < parts.size(); ++i) {
+      m |= bit(parts[i]);
+      type_parts_[static_cast<size_t>(t)][i] = static_cast<uint8_t>(parts[i]);
+    }
+    type_mask_[static_cast<size_t>(t)] = m;
+    every &= m;
+    some |= m;
+  }
+  specific_ = some & ~every;
+  for (int t = 0; t < k_; ++t)
+    unique_evidence_[static_cast<size_t>(t)] = type_mask_[static_cast<size_t>(t)] & specific_;
+
+  const double a = d_.accuracy;
+  log_alpha_ = std::log(a);
+  log_miss_ = a < 1.0 ? std::log(1.0 - a) : -std::numeric_limits<double>::infinity();
+  log_floor_ = std::log(d_.assembled_floor);
+  // Containers: P(empty) after k net "present" answers is (1-α)^k / ((1-α)^k + α^k).
+  inv_threshold_ = 0;
+  if (a > 0.5 && a < 1.0) {
+    for (int k = 1; k < 4096; ++k) {
+      const double le = std::pow(1.0 - a, k), lne = std::pow(a, k);
+      if (entropy_reliable(le / (le + lne))) {
+        inv_threshold_ = k;
+        break;
+      }
+    }
+  }
+  // Assembled estimates: reliable iff |log L_A − log L_NA| reaches the logit of the
+  // probability p* > 0.5 at which H(p*) = ε (H falls on (0.5, 1)).
+  double lo = 0.5, hi = 1.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (binary_entropy(mid) > d_.entropy_threshold ? lo : hi) = mid;
+  }
+  logit_threshold_ = std::log(hi / (1.0 - hi));
+}
+
+bool AgrModel::entropy_reliable(double p) const {
+  // Quirk (spec §4): p exactly 0 or 1 is not reliable; an undefined p is not either.
+  if (!(p > 0.0 && p < 1.0)) return false;
+  return binary_entropy(p) <= d_.entropy_threshold;
+}
+
+uint64_t AgrModel::encode(uint32_t mask) const {
+  return static_cast<uint64_t>(reverse32(mask & all_) >> (32 - n_));
+}
+
+uint32_t AgrModel::decode(uint64_t obs) const {
+  return reverse32(static_cast<uint32_t>(obs) << (32 - n_)) & all_;
+}
+
+void AgrModel::sample_initial(State& s, Rng& rng) const {
+  s = State{};
+  s.type = static_cast<uint8_t>(rng.below(static_cast<uint32_t>(k_)));
+  s.available = static_cast<uint32_t>(rng.next()) & all_;  // each part a fair coin
+  refresh_type(s);
+}
+
+uint64_t AgrModel::noisy_bits(uint32_t mask, Rng& rng) const {
+  if (!rng.bernoulli(d_.accuracy)) mask ^= bit(static_cast<int>(rng.below(static_cast<uint32_t>(n_))));
+  return encode(mask);
+}
+
+uint64_t AgrModel::observe_workspace(const State& s, Rng& rng) const {
+  return noisy_bits(s.assembled, rng);
+}
+
+uint64_t AgrModel::observe_inventory(const State& s, Rng& rng) const {
+  return noisy_bits(s.available, rng);
+}
+
+uint64_t AgrModel::observe_type(const State& s, Rng& rng) const {
+  // Informative only when the assembled type-specific parts point to exactly one type
+  // (for two types: "some A-only part" differs from "some B-only part").
+  int pointing = 0;
+  for (int t = 0; t < k_; ++t) pointing += (s.assembled & unique_evidence_[static_cast<size_t>(t)]) != 0;
+  if (pointing != 1) return 0;
+  int t = s.type;
+  if (!rng.bernoulli(d_.accuracy)) {
+    const auto r = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
+    t = r >= t ? r + 1 : r;
+  }
+  return static_cast<uint64_t>(1 + t);
+}
+
+bool AgrModel::assembled_reliable(const State& s, int p) const {
+  const auto i = static_cast<size_t>(p);
+  const int yes = s.asm_present[i], no = s.asm_absent[i];
+  // Quirk (spec §4): both likelihoods are clamped at the floor after every update;
+  // clamping is absorbing, so the clamped value is max(floor, product).
+  const double la = std::max(log_floor_, evidence_term(yes, log_alpha_) + evidence_term(no, log_miss_));
+  const double lna = std::max(log_floor_, evidence_term(no, log_alpha_) + evidence_term(yes, log_miss_));
+  return std::fabs(la - lna) >= logit_threshold_;
+}
+
+void AgrModel::update_assembled(State& s, uint64_t obs) const {
+  const uint32_t seen = decode(obs);
+  uint32_t reliable = 0;
+  for (int p = 0; p < n_; ++p) {
+    const auto i = static_cast<size_t>(p);
+    auto& counter = (seen & bit(p)) ? s.asm_present[i] : s.asm_absent[i];
+    if (counter < std::numeric_limits<uint16_t>::max()) ++counter;
+    if (assembled_reliable(s, p)) reliable |= bit(p);
+  }
+  s.asm_reliable = reliable;
+}
+
+void AgrModel::update_inventory(State& s, uint64_t obs) const {
+  const uint32_t seen = decode(obs);
+  uint32_t reliable = 0;
+  for (int p = 0; p < n_; ++p) {
+    auto& e = s.inv_evidence[static_cast<size_t>(p)];
+    if (seen & bit(p)) {
+      if (e < std::numeric_limits<int16_t>::max()) ++e;
+    } else if (e > std::numeric_limits<int16_t>::min()) {
+      --e;
+    }
+    if (inv_threshold_ > 0 && std::abs(static_cast<int>(e)) >= inv_threshold_) reliable |= bit(p);
+  }
+  s.inv_reliable = reliable;
+  s.inv_delivered = 0;  // P(empty) is recomputed from the likelihoods again
+  s.inv_flipped = 0;
+}
+
+void AgrModel::refresh_type(State& s) const {
+  // L_t = α^hits_t · ((1−α)/(K−1))^(answers − hits_t); for two types this is the
+  // published (L_T, L_NT) pair.
+  const double log_other = d_.accuracy < 1.0 ? std::log((1.0 - d_.accuracy) / (k_ - 1))
+                                             : -std::numeric_limits<double>::infinity();
+  std::array<double, kMaxTypes> logl{};
+  double top = -std::numeric_limits<double>::infinity();
+  for (int t = 0; t < k_; ++t) {
+    const int hits = s.type_hits[static_cast<size_t>(t)];
+    logl[static_cast<size_t>(t)] = evidence_term(hits, log_alpha_) + evidence_term(s.type_answers - hits, log_other);
+    top = std::max(top, logl[static_cast<size_t>(t)]);
+  }
+  if (!std::isfinite(top)) {
+    // Rule: contradictory answers under a perfect sensor leave every likelihood at 0;
+    // the estimate is undefined, hence unreliable, and the believed type is the last
+    // one (what "P(A) > 0.5" gives for two types).
+    s.type_reliable = false;
+    s.believed_type = static_cast<uint8_t>(k_ - 1);
+    return;
+  }
+  std::array<double, kMaxTypes> prob{};
+  double total = 0.0;
+  for (int t = 0; t < k_; ++t) total += (prob[static_cast<size_t>(t)] = std::exp(logl[static_cast<size_t>(t)] - top));
+  double entropy = 0.0, best = -1.0;
+  bool certain = false;
+  int believed = 0;
+  for (int t = 0; t < k_; ++t) {
+    const double p = prob[static_cast<size_t>(t)] / total;
+    if (p > 0.0) entropy -= p * std::log2(p);
+    if (p >= 1.0) certain = true;
+    if (p >= best) {  // ties go to the later type: "P(A) > 0.5 means A"
+      best = p;
+      believed = t;
+    }
+  }
+  entropy /= std::log2(static_cast<double>(k_));
+  // Quirk (spec §4): a probability of exactly 1 is not reliable.
+  s.type_reliable = !certain && entropy <= d_.entropy_threshold;
+  s.believed_type = static_cast<uint8_t>(believed);
+}
+
+void AgrModel::update_type(State& s, uint64_t obs) const {
+  if (obs == 0) return;  // ambiguous: no evidence
+  const auto t = static_cast<size_t>(obs - 1);
+  if (s.type_hits[t] < std::numeric_limits<uint16_t>::max()) ++s.type_hits[t];
+  if (s.type_answers < std::numeric_limits<uint16_t>::max()) ++s.type_answers;
+  refresh_type(s);
+  if (!s.type_assumed && s.type_reliable) s.type_assumed = true;
+}
+
+double AgrModel::bring_reward(const State& s, int part) const {
+  const uint32_t b = bit(part);
+  const auto& r = d_.rewards;
+  const bool informed = (s.inv_reliable & s.asm_reliable & b) != 0;
+  if (!informed || (s.assembled & b) || (s.available & b)) return r.bring_uninformed;
+  if ((specific_ & b) &&
+      (!s.type_assumed || !(type_mask_[s.believed_type] & b)))
+    return r.bring_uninformed;
+  return (s.needed & b) ? r.bring_needed : r.bring_anticipated;
+}
+
+void AgrModel::deliver(State& s, int part) const {
+  const uint32_t b = bit(part);
+  // Quirk (spec §5): the container's likelihoods reset to 1 but P(empty) is set to
+  // exactly 0, which the entropy test judges unreliable until the next inspection.
+  s.inv_evidence[static_cast<size_t>(part)] = 0;
+  s.inv_delivered |= b;
+  s.inv_flipped &= ~b;
+  s.inv_reliable &= ~b;
+  s.available |= b;
+  s.needed &= ~b;
+}
+
+void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const {
+  const double e = d_.expertise;
+  if (s.complete) {
+    s.activity = Activity::None;
+    s.object = kNoPart;
+    done = true;
+  } else {
+    done = false;
+    const uint32_t required = type_mask_[s.type];
+    const uint32_t wrong = s.assembled & ~required;
+    if ((s.assembled & required) == required && wrong == 0) {
+      s.complete = true;
+      s.activity = Activity::None;
+      s.object = kNoPart;
+    } else if (s.activity == Activity::None) {
+      if (wrong && rng.bernoulli(e)) {
+        s.activity = Activity::Remove;
+        s.object = static_cast<uint8_t>(__builtin_ctz(wrong));  // lowest index first
+      } else {
+        s.object = kNoPart;
+        if (!rng.bernoulli(d_.pause)) {
+          int t = s.type;
+          if (rng.bernoulli(1.0 - e)) {  // a mistake: work from another type's parts
+            const auto r = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
+            t = r >= t ? r + 1 : r;
+          }
+          const auto ti = static_cast<size_t>(t);
+          const uint32_t size = type_size_[ti];
+          for (uint32_t i = 0; i <= size; ++i) {  // sampling with replacement
+            const uint8_t p = type_parts_[ti][rng.below(size)];
+            if (!(s.assembled & bit(p))) {
+              s.activity = Activity::Assemble;
+              s.object = p;
+              break;
+            }
+          }
+        }
+      }
+    } else if (s.activity == Activity::Assemble) {
+      s.activity = s.result == WorkerResult::Ok ? Activity::None : Activity::Wait;
+    } else {  // Wait and Remove last one step
+      s.activity = Activity::None;
+    }
+  }
+  const auto& r = d_.rewards;
+  s.result = WorkerResult::Ok;
+  if (s.activity == Activity::None && s.complete) {
+    // Quirk (spec §5): paid on the completion step and again on the terminal step.
+    s.result = WorkerResult::Done;
+    reward += r.complete;
+  } else if (s.activity == Activity::Assemble) {
+    const uint32_t b = bit(s.object);
+    if (s.available & b) {
+      s.available &= ~b;
+      s.assembled |= b;
+      reward += r.assemble_ok;
+    } else {
+      s.result = WorkerResult::Fail;
+      reward += r.assemble_failed;
+    }
+  } else if (s.activity == Activity::Remove) {
+    const uint32_t b = bit(s.object);
+    if (s.assembled & b) {
+      s.assembled &= ~b;
+      s.available |= b;
+    } else {
+      s.result = WorkerResult::Fail;
+    }
+  }
+}
+
+StepResult AgrModel::step(State& s, int action, Rng& rng) const {
+  StepResult out;
+  out.observation = 1;
+  const auto& r = d_.rewards;
+  if (action >= kFirstBring) {
+    const int part = action - kFirstBring;
+    if (rng.bernoulli(d_.bring_success)) {
+      out.reward += bring_reward(s, part);  // evaluated before the restock
+      deliver(s, part);
+    } else {
+      out.observation = 0;
+      out.reward += r.bring_failed;
+    }
+  } else if (action == kInspectInventory) {
+    out.reward = r.inspect_inventory;
+    out.observation = observe_inventory(s, rng);
+    update_inventory(s, out.observation);
+  } else if (action == kInspectType) {
+    out.observation = observe_type(s, rng);
+    out.reward = out.observation == 0 ? r.inspect_type_ambiguous : r.inspect_type;
+    update_type(s, out.observation);
+  } else {
+    out.reward = r.perceive;
+    out.observation = observe_workspace(s, rng);
+    update_assembled(s, out.observation);
+  }
+  worker_step(s, rng, out.reward, out.terminal);
+  if (s.activity == Activity::Assemble && s.result == WorkerResult::Fail) s.needed |= bit(s.object);
+  return out;
+}
+
+bool AgrModel::local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const {
+  const auto n = static_cast<uint32_t>(n_);
+  switch (rng.below(3)) {
+    case 0: {  // the inventory holds, or lacks, one more part than we thought
+      const int p = static_cast<int>(rng.below(n));
+      s.available ^= bit(p);
+      s.inv_flipped ^= bit(p);  // P(empty) → 1 − P(empty)
+      if (last_action == kFirstBring + p && last_obs == 1 && !(s.available & bit(p))) return false;
+      if (last_action == kInspectInventory) return observe_inventory(s, rng) == last_obs;
+      return true;
+    }
+    case 1: {  // one part more, or less, is on the hotel
+      const int p = static_cast<int>(rng.below(n));
+      s.assembled ^= bit(p);
+      if (last_action == kPerceive) return observe_workspace(s, rng) == last_obs;
+      return true;
+    }
+    default: {  // the worker builds another type
+      s.type = static_cast<uint8_t>(rng.below(static_cast<uint32_t>(k_)));
+      if (last_action == kInspectType) return observe_type(s, rng) == last_obs;
+      return true;
+    }
+  }
+}
+
+double AgrModel::potential(const State& s) const {
+  const auto& sh = d_.shaping;
+  double phi = s.complete ? sh.goal : sh.uncertain;
+  phi += sh.not_goal * __builtin_popcount(s.needed & all_);
+  phi += s.type_reliable ? 0.0 : sh.uncertain;
+  phi += sh.uncertain * unreliable_containers(s);
+  return phi;
+}
+
+double AgrModel::shaping_delta(const Probe& before, const State& after, int action) const {
+  // Quirk (spec §8): Δ ignores new `needed` flags and the P(empty) reset of a delivery.
+  const auto& sh = d_.shaping;
+  double delta = 0.0;
+  if (after.activity == Activity::None && after.result == WorkerResult::Done) delta += sh.done_bonus;
+  const int part = bring_part(action);
+  if (part >= 0 && (before.needed & bit(part))) delta += sh.needed_bonus;
+  if (action == kInspectType)
+    delta += sh.uncertain * (static_cast<int>(!after.type_reliable) - static_cast<int>(!before.type_reliable));
+  if (action == kInspectInventory)
+    delta += sh.uncertain * (unreliable_containers(after) - before.inv_unreliable);
+  return delta;
+}
+
+int AgrModel::pgs_actions(const State& s, uint32_t active_parts, int* out) const {
+  int count = 0;
+  out[count++] = kPerceive;
+  if (!s.type_assumed) out[count++] = kInspectType;
+  out[count++] = kInspectInventory;
+  for (uint32_t m = active_parts & all_; m; m &= m - 1) out[count++] = kFirstBring + __builtin_ctz(m);
+  return count;
+}
+
+double AgrModel::p_type(const State& s, int t) const {
+  const double log_other = d_.accuracy < 1.0 ? std::log((1.0 - d_.accuracy) / (k_ - 1))
+                                             : -std::numeric_limits<double>::infinity();
+  std::array<double, kMaxTypes> logl{};
+  double top = -std::numeric_limits<double>::infinity();
+  for (int u = 0; u < k_; ++u) {
+    const int hits = s.type_hits[static_cast<size_t>(u)];
+    logl[static_cast<size_t>(u)] = evidence_term(hits, log_alpha_) + evidence_term(s.type_answers - hits, log_other);
+    top = std::max(top, logl[static_cast<size_t>(u)]);
+  }
+  if (!std::isfinite(top)) return 1.0 / k_;  // undefined estimate: shown as uniform
+  double total = 0.0;
+  for (int u = 0; u < k_; ++u) total += std::exp(logl[static_cast<size_t>(u)] - top);
+  return std::exp(logl[static_cast<size_t>(t)] - top) / total;
+}
+
+double AgrModel::p_assembled(const State& s, int p) const {
+  const auto i = static_cast<size_t>(p);
+  const int yes = s.asm_present[i], no = s.asm_absent[i];
+  const double la = std::max(log_floor_, evidence_term(yes, log_alpha_) + evidence_term(no, log_miss_));
+  const double lna = std::max(log_floor_, evidence_term(no, log_alpha_) + evidence_term(yes, log_miss_));
+  return 1.0 / (1.0 + std::exp(lna - la));
+}
+
+double AgrModel::p_empty(const State& s, int p) const {
+  const uint32_t b = bit(p);
+  double value;
+  if (s.inv_delivered & b) {
+    value = 0.0;
+  } else {
+    const int e = s.inv_evidence[static_cast<size_t>(p)];
+    if (d_.accuracy >= 1.0) {
+      value = e > 0 ? 0.0 : (e < 0 ? 1.0 : 0.5);
+    } else {
+      // L_E / (L_E + L_NE) with L_E / L_NE = ((1 − α) / α)^e.
+      value = 1.0 / (1.0 + std::exp(-e * (log_miss_ - log_alpha_)));
+    }
+  }
+  return (s.inv_flipped & b) ? 1.0 - value : value;
+}
+
+EstimateSummary AgrModel::estimates(const State& s) const {
+  EstimateSummary out;
+  for (int t = 0; t < k_; ++t) out.p_type.push_back(p_type(s, t));
+  for (int p = 0; p < n_; ++p) {
+    out.p_assembled.push_back(p_assembled(s, p));
+    out.p_empty.push_back(p_empty(s, p));
+  }
+  out.type_assumed = s.type_assumed;
+  return out;
+}
+
+}  // namespace agr

@@ -1,0 +1,1 @@
+"""Cameras, detectors, detections to POMDP observations, data generation and training."""

@@ -1,0 +1,1 @@
+"""The robot interface, its pybullet implementation and the skills that trees use."""

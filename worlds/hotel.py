@@ -1,0 +1,179 @@
+"""The ``hotel`` section of a world file: the parts, the hotel types and the model.
+
+This is the one place a hotel is defined. The planning core is built from it (see
+``agr.app.pomdp``) and the simulated workshop reads the same parts for its bodies,
+so a part's name, colour and role are written once, in the world file.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+from .schema import build, spec
+from .yamlio import Document, Path_, did_you_mean, load_yaml
+
+MAX_PARTS = 32
+"""Parts per hotel: the native core keeps part sets as 32-bit masks."""
+MAX_TYPES = 8
+"""Hotel types per world: the native core keeps per-type evidence in a fixed array."""
+
+Colour = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class PartSpec:
+    """One colour-coded part of the insect hotel."""
+
+    name: str = spec("unique name of the part, e.g. 'red'")
+    colour: Colour = spec("RGB colour, each channel in [0, 1]", ge=0.0, le=1.0)
+    role: str = spec("which place of the hotel it fills, e.g. 'right_wall'", default="")
+    size: tuple[float, float, float] = spec(
+        "box size in metres (x, y, z) of the physical part", default=(0.12, 0.08, 0.02), gt=0.0
+    )
+
+
+@dataclass(frozen=True)
+class RewardSpec:
+    """Reward values of the AGR-POMDP (spec §6); the defaults are the published ones."""
+
+    perceive: float = spec("PERCEIVE", default=-0.5)
+    inspect_type: float = spec("INSPECT_TYPE with an informative answer", default=-0.5)
+    inspect_type_ambiguous: float = spec("INSPECT_TYPE answered 'ambiguous'", default=-1.0)
+    inspect_inventory: float = spec("INSPECT_INVENTORY", default=-0.5)
+    bring_failed: float = spec("a delivery that failed", default=-2.0)
+    bring_uninformed: float = spec(
+        "a delivery without enough information, of a part already there, or of a part "
+        "the believed type does not use",
+        default=-10.0,
+    )
+    bring_needed: float = spec("a delivery of a part the worker found missing", default=2.0)
+    bring_anticipated: float = spec("a correct delivery before it was needed", default=-2.0)
+    assemble_ok: float = spec("the worker mounts a part", default=2.0)
+    assemble_failed: float = spec("the worker finds a part missing", default=-2.0)
+    complete: float = spec("the hotel is complete", default=5.0)
+
+
+@dataclass(frozen=True)
+class ShapingSpec:
+    """Potential-based goal shaping of RAGE (spec §8); the defaults are the published ones."""
+
+    weight: float = spec("α_PGS: weight of the shaping term inside search", default=10.0, ge=0.0)
+    goal: float = spec("potential of a satisfied goal term", default=1.0)
+    not_goal: float = spec("potential of a violated goal term", default=-1.0)
+    uncertain: float = spec("potential of an uncertain term", default=-0.5)
+    done_bonus: float = spec("Δ when the worker finishes the hotel", default=1.5)
+    needed_bonus: float = spec("Δ when a delivery targets a needed part", default=1.0)
+
+
+@dataclass(frozen=True)
+class ModelSpec:
+    """Parameters of the worker and sensor models (spec §4–§6)."""
+
+    profile: Literal["ecmr2025"] = spec(
+        "behaviour profile; 'ecmr2025' keeps the published model's documented quirks",
+        default="ecmr2025",
+    )
+    accuracy: float = spec("sensor accuracy α, in [0.5, 1]", default=0.85, ge=0.5, le=1.0)
+    expertise: float = spec("worker expertise e, in [0, 1]", default=0.9, ge=0.0, le=1.0)
+    pause: float = spec("probability that an idle worker pauses a step", default=0.25, ge=0, le=1)
+    bring_success: float = spec("probability that a delivery succeeds", default=1.0, ge=0, le=1)
+    discount: float = spec("discount factor γ", default=0.99, gt=0.0, le=1.0)
+    horizon: int = spec("steps per episode", default=100, ge=1)
+    entropy_threshold: float = spec(
+        "ε of the entropy test: an estimate is reliable when H(p) ≤ ε", default=0.5, gt=0, lt=1
+    )
+    assembled_floor: float = spec(
+        "lower clamp of the PERCEIVE likelihoods", default=0.001, gt=0.0, lt=1.0
+    )
+    rewards: RewardSpec = spec("reward values", default_factory=RewardSpec)
+    shaping: ShapingSpec = spec("RAGE shaping parameters", default_factory=ShapingSpec)
+
+
+@dataclass(frozen=True)
+class HotelSpec:
+    """The parts, the hotel types (part sets) and the model parameters of one world."""
+
+    parts: list[PartSpec] = spec(
+        "the parts, in index order", min_items=1, max_items=MAX_PARTS
+    )
+    types: dict[str, list[str]] = spec(
+        "hotel types: a name and the parts it is built from", min_items=2
+    )
+    model: ModelSpec = spec("model parameters", default_factory=ModelSpec)
+    _indices: dict[str, int] = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def check(self, doc: Document, path: Path_) -> None:
+        """Cross-field rules: unique names, types naming known parts, no empty type."""
+        seen: dict[str, int] = {}
+        for i, part in enumerate(self.parts):
+            if part.name in seen:
+                raise doc.error(
+                    (*path, "parts", i, "name"),
+                    f"part '{part.name}' is defined twice (also parts[{seen[part.name]}])",
+                    "part names must be unique",
+                )
+            seen[part.name] = i
+        if len(self.types) > MAX_TYPES:
+            raise doc.error(
+                (*path, "types"),
+                f"at most {MAX_TYPES} hotel types are supported, got {len(self.types)}",
+            )
+        sets: dict[frozenset[str], str] = {}
+        for name, members in self.types.items():
+            where = (*path, "types", name)
+            if not members:
+                raise doc.error(where, f"hotel type '{name}' has no parts", "list its parts")
+            for j, member in enumerate(members):
+                if member not in seen:
+                    raise doc.error(
+                        (*where, j),
+                        f"hotel type '{name}' names unknown part '{member}'",
+                        did_you_mean(member, seen) or f"known parts: {', '.join(seen)}",
+                    )
+                if member in members[:j]:
+                    raise doc.error((*where, j), f"part '{member}' is listed twice in '{name}'")
+            key = frozenset(members)
+            if key in sets:
+                raise doc.error(
+                    where, f"hotel type '{name}' has the same parts as '{sets[key]}'"
+                )
+            sets[key] = name
+        self._indices.update(seen)
+
+    @property
+    def part_names(self) -> list[str]:
+        return [p.name for p in self.parts]
+
+    @property
+    def type_names(self) -> list[str]:
+        return list(self.types)
+
+    def index(self, part: str) -> int:
+        """Index of a part by name (KeyError for an unknown part)."""
+        if not self._indices:
+            self._indices.update({p.name: i for i, p in enumerate(self.parts)})
+        return self._indices[part]
+
+    def type_parts(self, type_name: str) -> list[int]:
+        """Part indices of a hotel type, in the order the file lists them."""
+        return [self.index(p) for p in self.types[type_name]]
+
+
+def hotel_from_document(doc: Document, path: Path_ = ("hotel",)) -> HotelSpec:
+    """Build the hotel section at ``path`` of an already-parsed world file."""
+    if not isinstance(doc.data, dict) or "hotel" not in doc.data:
+        raise doc.error((), "missing required section 'hotel'", "add 'hotel: {parts, types}'")
+    return build(HotelSpec, doc, path)
+
+
+def load_hotel(path: str | Path) -> HotelSpec:
+    """Read the ``hotel`` section of a world file."""
+    return hotel_from_document(load_yaml(path))
+
+
+def builtin_world(name: str) -> Path:
+    """Path of a world file shipped with agr-assist (``'workshop'``, ``'small_hotel'``)."""
+    path = Path(__file__).with_name(f"{name}.yaml")
+    return path
