@@ -95,9 +95,7 @@ class ModelSpec:
 class HotelSpec:
     """The parts, the hotel types (part sets) and the model parameters of one world."""
 
-    parts: list[PartSpec] = spec(
-        "the parts, in index order", min_items=1, max_items=MAX_PARTS
-    )
+    parts: list[PartSpec] = spec("the parts, in index order", min_items=1, max_items=MAX_PARTS)
     types: dict[str, list[str]] = spec(
         "hotel types: a name and the parts it is built from", min_items=2
     )
@@ -136,9 +134,7 @@ class HotelSpec:
                     raise doc.error((*where, j), f"part '{member}' is listed twice in '{name}'")
             key = frozenset(members)
             if key in sets:
-                raise doc.error(
-                    where, f"hotel type '{name}' has the same parts as '{sets[key]}'"
-                )
+                raise doc.error(where, f"hotel type '{name}' has the same parts as '{sets[key]}'")
             sets[key] = name
         self._indices.update(seen)
 

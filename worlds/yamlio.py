@@ -123,7 +123,7 @@ class _Converter:
 
     def __init__(self, file: str) -> None:
         self.file = file
-        self.scalars = yaml.constructor.SafeConstructor()  # type: ignore[no-untyped-call]
+        self.scalars = yaml.constructor.SafeConstructor()
 
     def __call__(self, node: yaml.Node, path: Path_, marks: dict[Path_, Location]) -> Any:
         file = self.file
@@ -152,7 +152,7 @@ class _Converter:
         if isinstance(node, yaml.SequenceNode):
             return [self(item, (*path, i), marks) for i, item in enumerate(node.value)]
         try:
-            return self.scalars.construct_object(node)  # type: ignore[no-untyped-call]
+            return self.scalars.construct_object(node)
         except yaml.YAMLError as exc:
             raise ConfigError(
                 f"bad value: {exc}", location=_mark(file, node), field=format_path(path)

@@ -211,10 +211,12 @@ PYBIND11_MODULE(_native, m) {
   py::class_<AgrState>(m, "AgrState", "One particle: the true world and the running estimates.")
       .def(py::init<>())
       .def("copy", [](const AgrState& s) { return AgrState(s); })
-      .def_readonly("assembled", &AgrState::assembled)
-      .def_readonly("available", &AgrState::available)
-      .def_readonly("needed", &AgrState::needed)
-      .def_readonly("type", &AgrState::type)
+      // The true world may be set (tests, scripted scenarios); the estimates follow
+      // from observations only (AgrModel.observe).
+      .def_readwrite("assembled", &AgrState::assembled)
+      .def_readwrite("available", &AgrState::available)
+      .def_readwrite("needed", &AgrState::needed)
+      .def_readwrite("type", &AgrState::type)
       .def_readonly("complete", &AgrState::complete)
       .def_readonly("type_assumed", &AgrState::type_assumed)
       .def_property_readonly("activity", [](const AgrState& s) { return activity_name(s.activity); })
@@ -246,6 +248,17 @@ PYBIND11_MODULE(_native, m) {
            },
            py::arg("state"), py::arg("action"), py::arg("rng"),
            "Step the state in place; returns (observation, reward, terminal).")
+      .def("observe",
+           [](const AgrModel& self, AgrState& s, int action, uint64_t observation) {
+             switch (action) {
+               case kPerceive: self.update_assembled(s, observation); break;
+               case kInspectInventory: self.update_inventory(s, observation); break;
+               case kInspectType: self.update_type(s, observation); break;
+               default: throw py::value_error("action: only perception actions update estimates");
+             }
+           },
+           py::arg("state"), py::arg("action"), py::arg("observation"),
+           "Apply a perception observation to the state's running estimates (spec §4).")
       .def("local_move", &AgrModel::local_move, py::arg("state"), py::arg("last_action"),
            py::arg("last_observation"), py::arg("rng"))
       .def("encode", &AgrModel::encode, py::arg("mask"))
@@ -282,9 +295,32 @@ PYBIND11_MODULE(_native, m) {
       [](const Pomcp<AgrModel>& planner) { return agr_belief(planner.domain(), planner.particles()); },
       py::arg("planner"), "Belief summary of a planner's particles.");
 
+  py::class_<RockState>(m, "RockState", "A RockSample state.")
+      .def(py::init<>())
+      .def("copy", [](const RockState& s) { return RockState(s); })
+      .def_readonly("x", &RockState::x)
+      .def_readonly("y", &RockState::y)
+      .def_readonly("valuable", &RockState::valuable)
+      .def_readonly("collected", &RockState::collected);
+
   py::class_<RockSample>(m, "RockSample", "RockSample(n, k), the classic POMCP benchmark.")
       .def(py::init<int, int, double, uint64_t>(), py::arg("size") = 7, py::arg("rocks") = 8,
            py::arg("half_efficiency_distance") = 20.0, py::arg("layout_seed") = 0)
+      .def("sample_initial",
+           [](const RockSample& self, Rng& rng) {
+             RockState s;
+             self.sample_initial(s, rng);
+             return s;
+           },
+           py::arg("rng"))
+      .def("step",
+           [](const RockSample& self, RockState& s, int action, Rng& rng) {
+             if (action < 0 || action >= self.num_actions())
+               throw py::value_error("action: " + std::to_string(action) + " is out of range");
+             const StepResult r = self.step(s, action, rng);
+             return py::make_tuple(r.observation, r.reward, r.terminal);
+           },
+           py::arg("state"), py::arg("action"), py::arg("rng"))
       .def_property_readonly("num_actions", &RockSample::num_actions)
       .def_property_readonly("num_rocks", &RockSample::num_rocks)
       .def_property_readonly("discount", &RockSample::discount);

@@ -114,3 +114,15 @@ int RockSample::rollout_actions(const State& s, int* out) const {
 }
 
 }  // namespace agr
+
+namespace agr {
+
+uint64_t RockSample::legal_actions(const State& s) const {
+  int actions[64];
+  const int count = rollout_actions(s, actions);
+  uint64_t mask = 0;
+  for (int i = 0; i < count; ++i) mask |= 1ull << actions[i];
+  return mask;
+}
+
+}  // namespace agr

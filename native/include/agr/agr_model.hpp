@@ -131,6 +131,7 @@ class AgrModel {
   void sample_initial(State& s, Rng& rng) const;
   StepResult step(State& s, int action, Rng& rng) const;
   bool local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
+  uint64_t legal_actions(const State&) const { return (1ull << num_actions()) - 1; }
   int rollout_actions(const State&, int* out) const {
     for (int a = 0; a < num_actions(); ++a) out[a] = a;
     return num_actions();

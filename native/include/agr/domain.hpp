@@ -9,8 +9,10 @@
 //   // Reinvigoration: perturb a particle that has just been stepped with the real
 //   // action; return false to reject it (spec §7 "local moves").
 //   bool local_move(State&, int last_action, uint64_t last_obs, Rng&) const;
-//   // Actions a uniformly random rollout draws from in this state.
+//   // Actions a uniformly random rollout draws from in this state, and the same
+//   // set as a bit mask for the search tree (at most 64 actions).
 //   int rollout_actions(const State&, int* out) const;
+//   uint64_t legal_actions(const State&) const;
 //   static constexpr bool kHasShaping;      // RAGE's potential-based shaping (spec §8)
 // and, when kHasShaping, the shaping interface of AgrModel (probe / shaping_delta /
 // pgs_actions / bring_part). The planners are templates over the domain, so the

@@ -62,6 +62,8 @@ class Pomcp {
       : d_(domain), p_(params), rng_(seed), num_actions_(domain.num_actions()) {
     if (p_.max_depth < 1) throw std::invalid_argument("max_depth: must be at least 1");
     if (p_.exploration < 0) throw std::invalid_argument("exploration: must be >= 0");
+    if (num_actions_ < 1 || num_actions_ > 64)
+      throw std::invalid_argument("actions: a domain needs 1 to 64 actions");
     if constexpr (!D::kHasShaping) {
       if (p_.shaping || p_.pgs_rollouts || p_.ire)
         throw std::invalid_argument("shaping: this domain has no goal potential (use POMCP)");
@@ -167,6 +169,7 @@ class Pomcp {
     uint32_t visits = 0;
     uint32_t first_q = 0;
     uint32_t particles = kNone;  // index into depth1_ (depth-1 nodes only)
+    uint64_t legal = ~0ull;      // actions the tree may take here (domain's legal set)
   };
   struct QNode {
     uint32_t visits = 0;
@@ -189,7 +192,8 @@ class Pomcp {
     edges_.clear();
     for (auto& set : depth1_) set.clear();
     depth1_used_ = 0;
-    new_vnode();
+    const uint32_t root = new_vnode();
+    if (!particles_.empty()) vnodes_[root].legal = d_.legal_actions(particles_.front());
   }
 
   uint32_t new_vnode() {
@@ -206,8 +210,11 @@ class Pomcp {
     return kNone;
   }
 
-  uint32_t expand(uint32_t q, uint64_t observation) {
+  // A new history node; its legal actions come from the state that reached it (in
+  // both domains every state of one history has the same legal set).
+  uint32_t expand(uint32_t q, uint64_t observation, const State& s) {
     const uint32_t node = new_vnode();
+    vnodes_[node].legal = d_.legal_actions(s);
     edges_.push_back({observation, node, qnodes_[q].children});
     qnodes_[q].children = static_cast<uint32_t>(edges_.size() - 1);
     return node;
@@ -241,7 +248,7 @@ class Pomcp {
     int choice = -1;
     uint32_t ties = 0;
     for (int a = 0; a < num_actions_; ++a) {
-      if (!allowed(a, at_root)) continue;
+      if (!((node.legal >> a) & 1u) || !allowed(a, at_root)) continue;
       const QNode& q = qnodes_[node.first_q + static_cast<uint32_t>(a)];
       const double score = q.visits == 0 ? std::numeric_limits<double>::infinity()
                                          : q.value + p_.exploration * std::sqrt(log_n / q.visits);
@@ -264,7 +271,7 @@ class Pomcp {
     int choice = 0;
     uint32_t ties = 0;
     for (int a = 0; a < num_actions_; ++a) {
-      if (!allowed(a, true)) continue;
+      if (!((node.legal >> a) & 1u) || !allowed(a, true)) continue;
       const double value = qnodes_[node.first_q + static_cast<uint32_t>(a)].value;
       if (value > best) {
         best = value;
@@ -305,7 +312,7 @@ class Pomcp {
     const uint32_t q = vnodes_[v].first_q + static_cast<uint32_t>(action);
     uint32_t child = find_child(q, r.observation);
     if (child == kNone && !r.terminal && qnodes_[q].visits >= static_cast<uint32_t>(p_.expand_count))
-      child = expand(q, r.observation);
+      child = expand(q, r.observation, s);
     double delayed = 0.0, child_feature = 0.0;
     if (!r.terminal)
       delayed = child != kNone ? simulate_v(s, child, depth + 1, child_feature) : rollout(s, depth + 1);

@@ -46,6 +46,7 @@ class RockSample {
   StepResult step(State& s, int action, Rng& rng) const;
   bool local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
   int rollout_actions(const State& s, int* out) const;  // the legal actions
+  uint64_t legal_actions(const State& s) const;
   static int bring_part(int) { return -1; }
 
  private:

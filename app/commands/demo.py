@@ -1,0 +1,76 @@
+"""``agr demo``: a few episodes of a planner on a world's hotel, decision by decision.
+
+Until the simulated workshop scenario lands this is the planning demo: the planner
+acts against the AGR-POMDP itself (the environment is a sample of the model), and
+every decision, observation, reward and belief is printed.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from agr import _native
+from agr.app.pomdp import Problem, load_problem
+from agr.plugins.api import Budget, load_planner
+
+
+def register(sub: Any) -> None:
+    parser = sub.add_parser("demo", help="watch a planner assist, decision by decision")
+    parser.add_argument("--world", default="small_hotel", help="world file or built-in name")
+    parser.add_argument("--planner", default="rage", help="planner plugin name")
+    parser.add_argument("--simulations", type=int, default=4096, help="per decision")
+    parser.add_argument("--episodes", type=int, default=3)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.set_defaults(handler=run)
+
+
+def describe_observation(problem: Problem, action: int, observation: int) -> str:
+    """A readable observation: the parts a bit vector names, a type, or a delivery."""
+    hotel = problem.hotel
+    if action in (_native.PERCEIVE, _native.INSPECT_INVENTORY):
+        mask = problem.model.decode(observation)
+        parts = [p.name for i, p in enumerate(hotel.parts) if (mask >> i) & 1]
+        return "{" + ", ".join(parts) + "}"
+    if action == _native.INSPECT_TYPE:
+        return "ambiguous" if observation == 0 else f"type {hotel.type_names[observation - 1]}"
+    return "delivered" if observation == 1 else "delivery failed"
+
+
+def run(args: argparse.Namespace) -> int:
+    problem = load_problem(args.world)
+    budget = Budget(simulations=args.simulations)
+    hotel = problem.hotel
+    returns = []
+    for episode in range(args.episodes):
+        seed = args.seed + episode
+        planner = load_planner(args.planner)
+        planner.reset(problem, seed, particles=args.simulations)
+        env_rng = _native.Rng(seed * 7919 + 1)
+        world = problem.model.sample_initial(env_rng)
+        truth = hotel.type_names[world.type]
+        print(
+            f"episode {episode + 1}: the worker builds type {truth} ({args.planner}, "
+            f"{args.simulations} simulations per decision, α = {hotel.model.accuracy})"
+        )
+        total, discount = 0.0, 1.0
+        for t in range(hotel.model.horizon):
+            decision = planner.plan(budget)
+            observation, reward, terminal = problem.model.step(world, decision.action, env_rng)
+            total += discount * reward
+            discount *= problem.model.discount
+            planner.update(decision.action, observation, terminal)
+            belief = "" if terminal else _belief_text(planner.belief().p_type)
+            seen = describe_observation(problem, decision.action, observation)
+            print(f"  t={t:3d}  {decision.name:22s} -> {seen:34s} r={reward:+6.1f}  {belief}")
+            if terminal:
+                print(f"  hotel complete after {t + 1} steps")
+                break
+        returns.append(total)
+        print(f"  discounted return {total:.2f}\n")
+    print(f"mean discounted return over {len(returns)} episodes: {sum(returns) / len(returns):.2f}")
+    return 0
+
+
+def _belief_text(p_type: dict[str, float]) -> str:
+    return "P(type) " + " ".join(f"{k}={v:.2f}" for k, v in p_type.items())

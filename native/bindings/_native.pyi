@@ -1,0 +1,164 @@
+"""Type stubs of agr._native (the pybind11 module built from native/)."""
+
+from typing import Any
+
+MAX_PARTS: int
+MAX_TYPES: int
+PERCEIVE: int
+INSPECT_TYPE: int
+INSPECT_INVENTORY: int
+FIRST_BRING: int
+
+class Rng:
+    def __init__(self, seed: int) -> None: ...
+    def uniform(self) -> float: ...
+    def below(self, n: int) -> int: ...
+    def fork(self) -> int: ...
+
+class Rewards:
+    perceive: float
+    inspect_type: float
+    inspect_type_ambiguous: float
+    inspect_inventory: float
+    bring_failed: float
+    bring_uninformed: float
+    bring_needed: float
+    bring_anticipated: float
+    assemble_ok: float
+    assemble_failed: float
+    complete: float
+    def __init__(self) -> None: ...
+
+class Shaping:
+    weight: float
+    goal: float
+    not_goal: float
+    uncertain: float
+    done_bonus: float
+    needed_bonus: float
+    def __init__(self) -> None: ...
+
+class HotelDescription:
+    part_names: list[str]
+    type_names: list[str]
+    types: list[list[int]]
+    accuracy: float
+    expertise: float
+    pause: float
+    bring_success: float
+    discount: float
+    horizon: int
+    entropy_threshold: float
+    assembled_floor: float
+    rewards: Rewards
+    shaping: Shaping
+    def __init__(self) -> None: ...
+
+class AgrState:
+    assembled: int
+    available: int
+    needed: int
+    type: int
+    complete: bool
+    type_assumed: bool
+    activity: str
+    result: str
+    object: int
+    def __init__(self) -> None: ...
+    def copy(self) -> AgrState: ...
+
+class AgrModel:
+    num_parts: int
+    num_types: int
+    num_actions: int
+    discount: float
+    specific_mask: int
+    def __init__(self, description: HotelDescription) -> None: ...
+    def type_mask(self, type: int) -> int: ...
+    def sample_initial(self, rng: Rng) -> AgrState: ...
+    def step(self, state: AgrState, action: int, rng: Rng) -> tuple[int, float, bool]: ...
+    def observe(self, state: AgrState, action: int, observation: int) -> None: ...
+    def local_move(
+        self, state: AgrState, last_action: int, last_observation: int, rng: Rng
+    ) -> bool: ...
+    def encode(self, mask: int) -> int: ...
+    def decode(self, observation: int) -> int: ...
+    def bring_reward(self, state: AgrState, part: int) -> float: ...
+    def potential(self, state: AgrState) -> float: ...
+    def entropy_reliable(self, p: float) -> bool: ...
+    def estimates(self, state: AgrState) -> dict[str, Any]: ...
+
+class SearchParams:
+    exploration: float
+    max_depth: int
+    expand_count: int
+    shaping: bool
+    pgs_rollouts: bool
+    ire: bool
+    transforms: int
+    transform_attempts: int
+    def __init__(self) -> None: ...
+
+class AgrPlanner:
+    out_of_particles: bool
+    particle_count: int
+    def __init__(self, model: AgrModel, params: SearchParams, seed: int) -> None: ...
+    def reset(self, particles: int) -> None: ...
+    def plan(self, simulations: int = 0, time_limit: float = 0.0) -> dict[str, Any]: ...
+    def update(self, action: int, observation: int) -> bool: ...
+
+class RockState:
+    x: int
+    y: int
+    valuable: int
+    collected: int
+    def __init__(self) -> None: ...
+    def copy(self) -> RockState: ...
+
+class RockSample:
+    num_actions: int
+    num_rocks: int
+    discount: float
+    def sample_initial(self, rng: Rng) -> RockState: ...
+    def step(self, state: RockState, action: int, rng: Rng) -> tuple[int, float, bool]: ...
+    def __init__(
+        self,
+        size: int = 7,
+        rocks: int = 8,
+        half_efficiency_distance: float = 20.0,
+        layout_seed: int = 0,
+    ) -> None: ...
+
+class RockSamplePlanner:
+    out_of_particles: bool
+    particle_count: int
+    def __init__(self, model: RockSample, params: SearchParams, seed: int) -> None: ...
+    def reset(self, particles: int) -> None: ...
+    def plan(self, simulations: int = 0, time_limit: float = 0.0) -> dict[str, Any]: ...
+    def update(self, action: int, observation: int) -> bool: ...
+
+def agr_belief(planner: AgrPlanner) -> dict[str, Any]: ...
+def run_agr_episodes(
+    model: AgrModel,
+    params: SearchParams,
+    simulations: int,
+    time_limit: float,
+    seeds: list[int],
+    max_steps: int,
+) -> list[dict[str, Any]]: ...
+def run_rocksample_episodes(
+    model: RockSample,
+    params: SearchParams,
+    simulations: int,
+    time_limit: float,
+    seeds: list[int],
+    max_steps: int,
+) -> list[dict[str, Any]]: ...
+def evaluate_fixed_policy(
+    model: AgrModel,
+    policy: str,
+    episodes: int,
+    seed: int,
+    max_steps: int = 100,
+    shaped: bool = False,
+) -> dict[str, Any]: ...

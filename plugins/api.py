@@ -1,0 +1,275 @@
+"""The plugin API of agr-assist: planners, perception and behaviour-tree nodes.
+
+Plugins are found through entry points, so a third-party package adds one by
+declaring, in its ``pyproject.toml``::
+
+    [project.entry-points."agr.planners"]
+    my-planner = "my_package.planner:MyPlanner"
+
+The built-in plugins register the same way and are the worked examples.
+
+A planner keeps three concerns apart (as POMDPs.jl does): *solving* (``plan`` searches
+under a :class:`Budget`), the *policy* it returns (a :class:`Decision`), and *belief
+updating* (``update`` with the action taken and the observation received). Subclass
+:class:`PlannerBase` and implement ``_reset``, ``_plan``, ``_update`` and ``_belief``;
+the base class enforces the lifecycle (reset before planning, no update after the
+episode ended, actions in range) so every plugin behaves the same to its callers.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from importlib import metadata
+from typing import Any, ClassVar, Protocol, runtime_checkable
+
+from agr.app.pomdp import Problem
+from agr.worlds.yamlio import ConfigError, Location, did_you_mean
+
+PLANNER_GROUP = "agr.planners"
+PERCEPTION_GROUP = "agr.perception"
+NODE_GROUP = "agr.nodes"
+
+
+class PlannerError(RuntimeError):
+    """A planner was used out of order (plan before reset, update after the end, ...)."""
+
+
+class PluginError(ConfigError):
+    """A plugin could not be found or loaded; names the plugin, package and YAML place."""
+
+
+@dataclass(frozen=True)
+class Budget:
+    """How much search one decision may spend: simulations, wall-clock seconds, or both.
+
+    When both are given the search stops at whichever comes first.
+    """
+
+    simulations: int | None = None
+    time_limit: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.simulations is None and self.time_limit is None:
+            raise ValueError("budget: give simulations, time_limit or both")
+        if self.simulations is not None and (
+            isinstance(self.simulations, bool) or self.simulations <= 0
+        ):
+            raise ValueError(f"budget.simulations: must be > 0, got {self.simulations}")
+        if self.time_limit is not None and not (
+            math.isfinite(self.time_limit) and self.time_limit > 0
+        ):
+            raise ValueError(f"budget.time_limit: must be > 0 seconds, got {self.time_limit}")
+
+
+@dataclass(frozen=True)
+class ActionValue:
+    """Search statistics of one candidate action at the root."""
+
+    action: int
+    name: str
+    visits: int
+    value: float
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The action a planner chose and what the search behind it looked like."""
+
+    action: int
+    name: str
+    simulations: int
+    seconds: float
+    particles: int
+    tree_nodes: int = 0
+    max_depth: int = 0
+    fallback: str | None = None
+    """Why the action is a fallback (e.g. out of particles), or None for a planned one."""
+    actions: tuple[ActionValue, ...] = ()
+    extra: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def simulations_per_second(self) -> float:
+        return self.simulations / self.seconds if self.seconds > 0 else 0.0
+
+
+@dataclass(frozen=True)
+class BeliefSummary:
+    """What the planner believes about the world, by name (for the dashboard and logs)."""
+
+    p_type: dict[str, float]
+    p_assembled: dict[str, float]
+    p_empty: dict[str, float]
+    particles: int
+    type_assumed: bool = False
+
+    @property
+    def entropy(self) -> float:
+        """Entropy of the hotel-type distribution in bits."""
+        return -sum(p * math.log2(p) for p in self.p_type.values() if p > 0)
+
+
+@runtime_checkable
+class Planner(Protocol):
+    """What the decision node needs from a planner plugin."""
+
+    name: ClassVar[str]
+
+    def reset(self, problem: Problem, seed: int, particles: int = 4096) -> None: ...
+
+    def plan(self, budget: Budget) -> Decision: ...
+
+    def update(self, action: int, observation: int, terminal: bool = False) -> None: ...
+
+    def belief(self) -> BeliefSummary: ...
+
+    def diagnostics(self) -> Mapping[str, Any]: ...
+
+
+class PlannerBase(ABC):
+    """Lifecycle checks shared by every planner; subclasses implement the ``_`` hooks.
+
+    ``reset`` starts an episode; ``plan`` and ``update`` alternate; an ``update`` with
+    ``terminal=True`` (or the model's horizon) ends it, after which both raise
+    :class:`PlannerError` until the next ``reset``.
+    """
+
+    name: ClassVar[str] = "planner"
+
+    def __init__(self) -> None:
+        self._problem: Problem | None = None
+        self._ended = False
+        self._steps = 0
+        self._last: Decision | None = None
+
+    @property
+    def problem(self) -> Problem:
+        if self._problem is None:
+            raise PlannerError(f"{self.name}: call reset(problem, seed) first")
+        return self._problem
+
+    def reset(self, problem: Problem, seed: int, particles: int = 4096) -> None:
+        if particles <= 0:
+            raise ValueError(f"particles: must be > 0, got {particles}")
+        self._problem = problem
+        self._ended = False
+        self._steps = 0
+        self._last = None
+        self._reset(problem, seed, particles)
+
+    def plan(self, budget: Budget) -> Decision:
+        self._check_running("plan")
+        decision = self._plan(budget)
+        self._last = decision
+        return decision
+
+    def update(self, action: int, observation: int, terminal: bool = False) -> None:
+        self._check_running("update")
+        n = self.problem.num_actions
+        if not 0 <= action < n:
+            raise ValueError(f"action: {action} is out of range [0, {n})")
+        if observation < 0:
+            raise ValueError(f"observation: must be >= 0, got {observation}")
+        self._steps += 1
+        if terminal or self._steps >= self.problem.hotel.model.horizon:
+            self._ended = True
+            return
+        self._update(action, observation)
+
+    def belief(self) -> BeliefSummary:
+        self.problem  # noqa: B018 - raises before reset
+        return self._belief()
+
+    def diagnostics(self) -> Mapping[str, Any]:
+        """The last decision's statistics (empty before the first plan)."""
+        d = self._last
+        if d is None:
+            return {}
+        return {
+            "action": d.name,
+            "simulations": d.simulations,
+            "seconds": d.seconds,
+            "simulations_per_second": d.simulations_per_second,
+            "tree_nodes": d.tree_nodes,
+            "max_depth": d.max_depth,
+            "particles": d.particles,
+            "fallback": d.fallback,
+            "actions": [vars(a) for a in d.actions],
+            **d.extra,
+        }
+
+    @property
+    def ended(self) -> bool:
+        return self._ended
+
+    def _check_running(self, what: str) -> None:
+        self.problem  # noqa: B018 - raises before reset
+        if self._ended:
+            raise PlannerError(
+                f"{self.name}: cannot {what}: the episode has ended; call reset() to start again"
+            )
+
+    @abstractmethod
+    def _reset(self, problem: Problem, seed: int, particles: int) -> None: ...
+
+    @abstractmethod
+    def _plan(self, budget: Budget) -> Decision: ...
+
+    @abstractmethod
+    def _update(self, action: int, observation: int) -> None: ...
+
+    @abstractmethod
+    def _belief(self) -> BeliefSummary: ...
+
+
+def _entry_points(group: str) -> dict[str, metadata.EntryPoint]:
+    return {ep.name: ep for ep in metadata.entry_points(group=group)}
+
+
+def available(group: str) -> list[str]:
+    """Names registered in an entry-point group, sorted."""
+    return sorted(_entry_points(group))
+
+
+def load_plugin(group: str, name: str, where: Location | None = None) -> Any:
+    """Load the object registered as ``name`` in ``group``.
+
+    Errors name the plugin, the package that provides it and, when given, the YAML
+    place that asked for it.
+    """
+    points = _entry_points(group)
+    kind = group.removeprefix("agr.").rstrip("s")
+    if name not in points:
+        names = ", ".join(sorted(points)) or "none installed"
+        raise PluginError(
+            f"unknown {kind} '{name}'",
+            location=where,
+            field=kind,
+            hint=did_you_mean(name, points) or f"available: {names}",
+        )
+    ep = points[name]
+    package = ep.dist.name if ep.dist is not None else "an unknown package"
+    try:
+        return ep.load()
+    except Exception as exc:  # any import-time failure of third-party code
+        raise PluginError(
+            f"{kind} '{name}' ({ep.value}, from package {package}) failed to load: {exc}",
+            location=where,
+            field=kind,
+            hint=f"reinstall {package} or check its dependencies",
+        ) from exc
+
+
+def load_planner(name: str, where: Location | None = None) -> Planner:
+    """A new instance of the planner registered as ``name``."""
+    cls = load_plugin(PLANNER_GROUP, name, where)
+    planner = cls()
+    if not isinstance(planner, Planner):
+        raise PluginError(
+            f"planner '{name}' does not implement the Planner protocol",
+            location=where,
+            hint="subclass agr.plugins.api.PlannerBase",
+        )
+    return planner

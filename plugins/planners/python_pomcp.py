@@ -1,0 +1,193 @@
+"""``python-pomcp``: POMCP written plainly in Python, the worked example for plugin authors.
+
+It searches the same generative model as the native planners (``problem.model.step``
+through the bindings) and follows the same rules (spec §7): UCB1 with untried actions
+first, an observation child created on the second visit of its action, particles kept
+at depth 1 for the next belief, reinvigoration by local moves, and a random fallback
+when the belief runs out. It is ~100× slower than ``pomcp``: read it, don't race it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+from agr import _native
+from agr.app.pomdp import Problem
+from agr.plugins.api import ActionValue, BeliefSummary, Budget, Decision, PlannerBase
+
+from ._belief import prior_summary
+
+EXPLORATION = 30.0
+MAX_DEPTH = 458
+
+
+@dataclass
+class ActionNode:
+    """Statistics of taking one action from a history, and its observation children."""
+
+    visits: int = 0
+    value: float = 0.0
+    children: dict[int, HistoryNode] = field(default_factory=dict)
+
+
+@dataclass
+class HistoryNode:
+    """A history in the search tree: its visit count, actions and (at depth 1) particles."""
+
+    num_actions: int
+    visits: int = 0
+    actions: list[ActionNode] = field(default_factory=list)
+    particles: list[_native.AgrState] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.actions = [ActionNode() for _ in range(self.num_actions)]
+
+
+class PythonPomcpPlanner(PlannerBase):
+    """POMCP in pure Python over the native AGR-POMDP model."""
+
+    name: ClassVar[str] = "python-pomcp"
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._rng = _native.Rng(0)
+        self._particles: list[_native.AgrState] = []
+        self._root: HistoryNode | None = None
+        self._last_simulations = 1
+
+    # --- lifecycle -------------------------------------------------------------
+    def _reset(self, problem: Problem, seed: int, particles: int) -> None:
+        self._rng = _native.Rng(seed)
+        self._particles = [problem.model.sample_initial(self._rng) for _ in range(particles)]
+        self._root = HistoryNode(problem.num_actions)
+        self._last_simulations = particles
+
+    def _plan(self, budget: Budget) -> Decision:
+        problem = self.problem
+        start = time.perf_counter()
+        if not self._particles:
+            action = self._rng.below(problem.num_actions)
+            return Decision(
+                action=action,
+                name=problem.action_name(action),
+                simulations=0,
+                seconds=time.perf_counter() - start,
+                particles=0,
+                fallback="out of particles: acting uniformly at random",
+            )
+        root = self._root = HistoryNode(problem.num_actions)
+        done = 0
+        while budget.simulations is None or done < budget.simulations:
+            if (
+                budget.time_limit is not None
+                and done
+                and time.perf_counter() - start > budget.time_limit
+            ):
+                break
+            state = self._particles[self._rng.below(len(self._particles))].copy()
+            self._simulate(state, root, 0)
+            done += 1
+        self._last_simulations = done
+        action = self._greedy(root)
+        return Decision(
+            action=action,
+            name=problem.action_name(action),
+            simulations=done,
+            seconds=time.perf_counter() - start,
+            particles=len(self._particles),
+            actions=tuple(
+                ActionValue(a, problem.action_name(a), q.visits, q.value)
+                for a, q in enumerate(root.actions)
+            ),
+        )
+
+    def _update(self, action: int, observation: int) -> None:
+        model = self.problem.model
+        child = None
+        if self._root is not None:
+            child = self._root.actions[action].children.get(observation)
+        following = list(child.particles) if child is not None else []
+        if self._particles:
+            for _ in range(max(1, self._last_simulations // 16)):
+                for _attempt in range(1000):
+                    state = self._particles[self._rng.below(len(self._particles))].copy()
+                    model.step(state, action, self._rng)
+                    if model.local_move(state, action, observation, self._rng):
+                        following.append(state)
+                        break
+        self._particles = following
+        self._root = HistoryNode(self.problem.num_actions)
+
+    def _belief(self) -> BeliefSummary:
+        hotel = self.problem.hotel
+        if not self._particles:
+            return prior_summary(self.problem)
+        n = len(self._particles)
+        p_type = dict.fromkeys(hotel.type_names, 0.0)
+        p_assembled = dict.fromkeys(hotel.part_names, 0.0)
+        p_empty = dict.fromkeys(hotel.part_names, 0.0)
+        for s in self._particles:
+            p_type[hotel.type_names[s.type]] += 1 / n
+            for i, part in enumerate(hotel.part_names):
+                p_assembled[part] += ((s.assembled >> i) & 1) / n
+                p_empty[part] += (1 - ((s.available >> i) & 1)) / n
+        assumed = bool(self._particles) and self._particles[0].type_assumed
+        return BeliefSummary(p_type, p_assembled, p_empty, len(self._particles), assumed)
+
+    # --- search ----------------------------------------------------------------
+    def _simulate(self, state: _native.AgrState, node: HistoryNode, depth: int) -> float:
+        if depth >= MAX_DEPTH:
+            return 0.0
+        if depth == 1:
+            node.particles.append(state.copy())
+        action = self._ucb(node)
+        model = self.problem.model
+        observation, reward, terminal = model.step(state, action, self._rng)
+        q = node.actions[action]
+        child = q.children.get(observation)
+        if child is None and not terminal and q.visits >= 1:  # expand on the second visit
+            child = q.children[observation] = HistoryNode(self.problem.num_actions)
+        delayed = 0.0
+        if not terminal:
+            if child is not None:
+                delayed = self._simulate(state, child, depth + 1)
+            else:
+                delayed = self._rollout(state, depth + 1)
+        total = reward + model.discount * delayed
+        q.visits += 1
+        q.value += (total - q.value) / q.visits
+        node.visits += 1
+        return total
+
+    def _rollout(self, state: _native.AgrState, depth: int) -> float:
+        model = self.problem.model
+        total, discount = 0.0, 1.0
+        while depth < MAX_DEPTH:
+            _, reward, terminal = model.step(state, self._rng.below(model.num_actions), self._rng)
+            total += discount * reward
+            discount *= model.discount
+            depth += 1
+            if terminal:
+                break
+        return total
+
+    def _ucb(self, node: HistoryNode) -> int:
+        log_n = math.log(node.visits) if node.visits else 0.0
+
+        def score(q: ActionNode) -> float:
+            if q.visits == 0:
+                return math.inf
+            return q.value + EXPLORATION * math.sqrt(log_n / q.visits)
+
+        return self._argmax([score(q) for q in node.actions])
+
+    def _greedy(self, node: HistoryNode) -> int:
+        return self._argmax([q.value for q in node.actions])
+
+    def _argmax(self, scores: list[float]) -> int:
+        best = max(scores)
+        ties = [a for a, s in enumerate(scores) if s == best]
+        return ties[self._rng.below(len(ties))]
