@@ -1,0 +1,89 @@
+"""``agr validate FILE...`` and ``agr validate --schema KIND``: check hand-written YAML.
+
+A file's kind is recognised by its top-level keys through :data:`VALIDATORS` (``hotel:``
+→ a world file). Other file kinds (behaviour trees under ``tree:``, scenarios under
+``scenario:``) plug in by adding a :class:`Validator` there; the command itself does
+not change. A bad file raises :class:`~agr.worlds.yamlio.ConfigError`, which the
+command line prints with file, line, field and hint and turns into exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from agr.worlds.loader import world_from_document, world_schema
+from agr.worlds.yamlio import ConfigError, Document, load_yaml
+
+
+@dataclass(frozen=True)
+class Validator:
+    """How to check one kind of file: its name, its check and its JSON Schema."""
+
+    kind: str
+    check: Callable[[Document], str]
+    """Validates a parsed file; returns a short summary such as '8 parts, 2 types'."""
+    schema: Callable[[], dict[str, Any]]
+
+
+def _check_world(doc: Document) -> str:
+    world = world_from_document(doc)
+    return f"{len(world.hotel.parts)} parts, {len(world.hotel.types)} types"
+
+
+VALIDATORS: dict[str, Validator] = {
+    "hotel": Validator("world", _check_world, world_schema),
+}
+"""File kinds by the top-level key that identifies them."""
+
+
+def validator_for(doc: Document) -> Validator:
+    """The validator of a parsed file, chosen by its first recognised top-level key."""
+    if isinstance(doc.data, dict):
+        for key in doc.data:
+            if key in VALIDATORS:
+                return VALIDATORS[key]
+    known = ", ".join(f"'{k}:' ({v.kind})" for k, v in VALIDATORS.items())
+    raise doc.error((), "cannot tell what kind of file this is", f"expected a top-level {known}")
+
+
+def validate_file(path: str) -> str:
+    """Validate one file; return the ``ok:`` line (raises ConfigError on the first problem)."""
+    doc = load_yaml(path)
+    validator = validator_for(doc)
+    summary = validator.check(doc)
+    return f"ok: {path} ({validator.kind}, {summary})"
+
+
+def register(sub: Any) -> None:
+    parser = sub.add_parser(
+        "validate",
+        help="check world (and other) YAML files, or print a JSON Schema",
+        description="Check hand-written YAML files; errors give file, line, field and a hint.",
+    )
+    parser.add_argument("files", nargs="*", metavar="FILE", help="files to check")
+    kinds = sorted({v.kind for v in VALIDATORS.values()})
+    parser.add_argument(
+        "--schema",
+        choices=kinds,
+        metavar="KIND",
+        help=f"print the JSON Schema of a file kind ({', '.join(kinds)})",
+    )
+    parser.set_defaults(handler=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    if args.schema:
+        validator = next(v for v in VALIDATORS.values() if v.kind == args.schema)
+        # One write: a pipe that closes early (``| head``) then costs nothing.
+        sys.stdout.write(json.dumps(validator.schema(), indent=2, ensure_ascii=False) + "\n")
+        return 0
+    if not args.files:
+        raise ConfigError("nothing to validate", hint="give one or more FILEs, or --schema KIND")
+    for path in args.files:
+        print(validate_file(path))
+    return 0
