@@ -26,6 +26,6 @@ target_compile_options(agr_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconv
 
 pybind11_add_module(_native MODULE bindings/module.cpp)
 target_link_libraries(_native PRIVATE agr_core)
-target_compile_options(_native PRIVATE -Wall -Wextra)
+target_compile_options(_native PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 install(TARGETS _native LIBRARY DESTINATION agr)
 install(FILES bindings/_native.pyi DESTINATION agr)

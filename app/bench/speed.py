@@ -11,9 +11,10 @@ a fresh process per planner, so each figure is that planner's own.
 from __future__ import annotations
 
 import argparse
-import multiprocessing
-import resource
+import json
 import statistics
+import subprocess
+import sys
 from typing import Any
 
 from agr import _native
@@ -46,7 +47,7 @@ def _params(planner: str) -> _native.SearchParams:
     return params
 
 
-def _measure(
+def measure(
     planner: str, simulations: int, decisions: int, accuracy: float, seed: int
 ) -> dict[str, Any]:
     """Plan `decisions` times along episodes; returns throughput and latency figures."""
@@ -85,27 +86,27 @@ def _measure(
     }
 
 
-def _peak_memory(planner: str, simulations: int, accuracy: float, seed: int) -> float:
-    """Peak RSS (MB) of this process after a few decisions at `simulations`."""
-    _measure(planner, simulations, 3, accuracy, seed)
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+def _peak_memory(planner: str, simulations: int, accuracy: float, seed: int) -> dict[str, float]:
+    """Baseline and peak resident memory (MB) of a fresh process running one planner."""
+    command = [sys.executable, "-m", "agr.app.bench._memory", planner, str(simulations)]
+    done = subprocess.run(
+        [*command, str(accuracy), str(seed)], capture_output=True, text=True, check=True
+    )
+    figures: dict[str, float] = json.loads(done.stdout.strip().splitlines()[-1])
+    return figures
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
     budgets = [int(s) for s in str(args.sims).split(",") if s]
     rows = [
-        _measure(planner, sims, args.decisions, args.accuracy, args.seed)
+        measure(planner, sims, args.decisions, args.accuracy, args.seed)
         for planner in PLANNERS
         for sims in budgets
     ]
-    memory: dict[str, float] = {}
+    memory: dict[str, dict[str, float]] = {}
     if not args.no_memory:
-        context = multiprocessing.get_context("spawn")
         for planner in PLANNERS:
-            with context.Pool(1) as pool:
-                memory[planner] = pool.apply(
-                    _peak_memory, (planner, args.memory_sims, args.accuracy, args.seed)
-                )
+            memory[planner] = _peak_memory(planner, args.memory_sims, args.accuracy, args.seed)
     return {
         "accuracy": args.accuracy,
         "rows": rows,
@@ -131,5 +132,8 @@ def render(result: dict[str, Any]) -> str:
     lines = [f"Single-thread planning speed (small hotel, α = {result['accuracy']})", table]
     if result["peak_memory_mb"]:
         lines.append(f"\nPeak resident memory at {result['memory_simulations']} sims/decision:")
-        lines.extend(f"  {k:18s} {v:7.1f} MB" for k, v in result["peak_memory_mb"].items())
+        lines.extend(
+            f"  {k:18s} {v['peak_mb']:7.1f} MB peak ({v['baseline_mb']:.1f} MB before planning)"
+            for k, v in result["peak_memory_mb"].items()
+        )
     return "\n".join(lines)

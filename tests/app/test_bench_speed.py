@@ -20,7 +20,8 @@ def test_speed_json(capsys: pytest.CaptureFixture[str]) -> None:
     for row in result["rows"]:
         assert row["simulations_per_second"] > 1000 and row["decisions"] == 4
     assert set(result["peak_memory_mb"]) == {"pomcp", "rage", "rocksample-pomcp"}
-    assert all(0 < mb < 1024 for mb in result["peak_memory_mb"].values())
+    for figures in result["peak_memory_mb"].values():
+        assert 0 < figures["baseline_mb"] <= figures["peak_mb"] < 1024
 
 
 def test_speed_table(capsys: pytest.CaptureFixture[str]) -> None:

@@ -130,11 +130,12 @@ inline PolicyStats evaluate_fixed_policy(const AgrModel& model, FixedPolicy poli
   }
   PolicyStats out;
   out.episodes = episodes;
-  out.mean = sum / episodes;
-  const double variance = episodes > 1 ? (sum_sq - sum * sum / episodes) / (episodes - 1) : 0.0;
-  out.standard_error = std::sqrt(std::max(0.0, variance) / episodes);
-  out.mean_length = length / episodes;
-  out.terminated_fraction = terminated / episodes;
+  const auto n = static_cast<double>(episodes);
+  out.mean = sum / n;
+  const double variance = episodes > 1 ? (sum_sq - sum * sum / n) / (n - 1) : 0.0;
+  out.standard_error = std::sqrt(std::max(0.0, variance) / n);
+  out.mean_length = length / n;
+  out.terminated_fraction = terminated / n;
   return out;
 }
 

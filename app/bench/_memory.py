@@ -1,0 +1,37 @@
+"""Peak memory of one planner, measured in a fresh interpreter.
+
+Run as ``python -m agr.app.bench._memory PLANNER SIMS ACCURACY SEED``: it imports only
+the native core and the hotel loader, records the resident set before planning, plays
+a few decisions at SIMS simulations each and prints ``{"baseline_mb", "peak_mb"}``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+
+def _status_mb(field: str) -> float:
+    """A memory figure of this process from /proc (VmRSS now, VmHWM the peak).
+
+    getrusage's ru_maxrss is no use here: Linux carries the parent's peak across exec.
+    """
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith(field + ":"):
+                return int(line.split()[1]) / 1024.0
+    raise RuntimeError(f"{field} not found in /proc/self/status")
+
+
+def main(argv: list[str]) -> None:
+    planner, sims, accuracy, seed = argv[0], int(argv[1]), float(argv[2]), int(argv[3])
+    from agr.app.bench.speed import measure
+
+    baseline = _status_mb("VmRSS")
+    measure(planner, sims, 3, accuracy, seed)
+    peak = _status_mb("VmHWM")
+    print(json.dumps({"baseline_mb": baseline, "peak_mb": peak}))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
