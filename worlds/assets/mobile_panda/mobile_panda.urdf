@@ -18,8 +18,10 @@
   <material name="agr_mast_black"><color rgba="0.08 0.08 0.08 1"/></material>
   <material name="agr_camera_blue"><color rgba="0.10 0.30 0.80 1"/></material>
   <link name="base_link">
+    <!-- inertial frame = link frame: pybullet's resetBasePositionAndOrientation places
+         the inertial frame, and the base is moved that way every step -->
     <inertial>
-      <origin xyz="0 0 0.2"/>
+      <origin xyz="0 0 0"/>
       <mass value="60"/>
       <inertia ixx="2.2" ixy="0" ixz="0" iyy="2.9" iyz="0" izz="3.2"/>
     </inertial>
