@@ -17,8 +17,14 @@ hotel:
     profile: ecmr2025
     accuracy: 0.95
     expertise: 0.9
-    pause: 0.25
+    # One POMDP step is one robot decision (a perception takes ~2 s, a delivery ~40 s);
+    # the worker takes a step every 30 s, so per decision it mostly does nothing: the
+    # model's pause is the chance that the worker does not act during one decision.
+    pause: 0.9
     bring_success: 1.0
+    # Beyond the published model: a correct delivery before the worker misses the
+    # part is as good as one after (the assistant should anticipate, not react).
+    rewards: {bring_anticipated: 2.0}
 
 # The workshop: a 10 × 6 m room. The worker stands at the south wall between the
 # workspace (the hotel) and the inventory table; the storage rack stands at the north
@@ -81,12 +87,14 @@ robot:
   footprint: [0.64, 0.48]
   base: {max_speed: 0.5, max_accel: 0.5, max_yaw_rate: 1.0, max_yaw_accel: 1.5}
 
-# Expertise and pause come from hotel.model unless set here.
+# Expertise comes from hotel.model; the simulated person pauses a quarter of their
+# steps (the published worker model), every `pace` seconds.
 worker:
   pose: {x: -2.7, y: -2.75, yaw: 1.5708}
   pace: 30.0
   carry_time: 2.0
   mistakes: remove
+  pause: 0.25
 
 faults:
   navigate: {path_blocked: 0.0, extra_delay: 0.0}

@@ -16,11 +16,6 @@ from pathlib import Path
 from typing import Any
 
 from agr.app.bench._table import render_table
-from agr.robot.faults import FaultInjector
-from agr.robot.robot import Robot
-from agr.robot.skills import run_skill
-from agr.worlds.clock import SimClock
-from agr.worlds.scene import Scene
 
 NAME = "skills"
 HELP = "robot skills: real-time factor of bring tasks, skill durations, planning time"
@@ -55,6 +50,13 @@ def _one_core() -> set[int] | None:
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
+    # Imported here: `agr --help` must not load pybullet and OMPL.
+    from agr.robot.faults import FaultInjector
+    from agr.robot.robot import Robot
+    from agr.robot.skills import run_skill
+    from agr.worlds.clock import SimClock
+    from agr.worlds.scene import Scene
+
     scene = Scene.from_file(args.world)
     before = _one_core()
     try:

@@ -1,8 +1,11 @@
-"""``agr demo``: a few episodes of a planner on a world's hotel, decision by decision.
+"""``agr demo``: the paper's archetypal scenario in the simulated workshop.
 
-Until the simulated workshop scenario lands this is the planning demo: the planner
-acts against the AGR-POMDP itself (the environment is a sample of the model), and
-every decision, observation, reward and belief is printed.
+The worker builds type A with yellow, dark green and black missing from the inventory;
+the assistant (RAGE, oracle perception) runs until the hotel is complete, then the
+summary and the paths of the run folder (events, timeline) are printed.
+
+``agr demo --planning`` is the planning-only demo: a few episodes of a planner against
+the AGR-POMDP itself, printing every decision, observation, reward and belief.
 """
 
 from __future__ import annotations
@@ -16,12 +19,19 @@ from agr.plugins.api import Budget, load_planner
 
 
 def register(sub: Any) -> None:
-    parser = sub.add_parser("demo", help="watch a planner assist, decision by decision")
-    parser.add_argument("--world", default="small_hotel", help="world file or built-in name")
+    parser = sub.add_parser("demo", help="run the paper's archetypal assistance scenario")
+    parser.add_argument(
+        "--planning",
+        action="store_true",
+        help="planning only: episodes against the POMDP, decision by decision",
+    )
+    parser.add_argument("--out", help="run folder (default: runs/archetypal-DATE)")
+    parser.add_argument("--quiet", action="store_true", help="no progress lines")
+    parser.add_argument("--world", default="small_hotel", help="--planning: world file or name")
     parser.add_argument("--planner", default="rage", help="planner plugin name")
     parser.add_argument("--simulations", type=int, default=4096, help="per decision")
     parser.add_argument("--episodes", type=int, default=3)
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--seed", type=int, default=1, help="--planning: first episode seed")
     parser.set_defaults(handler=run)
 
 
@@ -38,6 +48,14 @@ def describe_observation(problem: Problem, action: int, observation: int) -> str
 
 
 def run(args: argparse.Namespace) -> int:
+    if not args.planning:
+        from agr.app.commands.run import execute, print_summary
+        from agr.app.scenario import builtin_scenario, load_scenario
+
+        args.perception = None
+        result = execute(load_scenario(builtin_scenario("archetypal")), args)
+        print_summary(result)
+        return 0 if result.summary["completed"] else 1
     problem = load_problem(args.world)
     budget = Budget(simulations=args.simulations)
     hotel = problem.hotel

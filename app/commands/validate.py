@@ -35,8 +35,40 @@ def _check_world(doc: Document) -> str:
     return f"{len(world.hotel.parts)} parts, {len(world.hotel.types)} types"
 
 
+def _check_tree(doc: Document) -> str:
+    from agr.app.tree.loader import load_tree
+
+    tree = load_tree(doc.file)
+    return f"tree '{tree.name}', {len(tree.nodes())} nodes, {len(tree.files)} file(s)"
+
+
+def _tree_schema() -> dict[str, Any]:
+    from agr.app.tree.registry import default_registry, tree_schema
+
+    return tree_schema(default_registry())
+
+
+def _check_scenario(doc: Document) -> str:
+    from agr.app.scenario import scenario_from_document
+    from agr.app.tree.loader import load_tree
+
+    scenario = scenario_from_document(doc)
+    load_tree(scenario.tree_path)
+    s = scenario.spec
+    return f"scenario '{s.scenario}', world {scenario.world_path.name}, type {s.hotel_type}"
+
+
+def _scenario_schema() -> dict[str, Any]:
+    from agr.app.scenario import ScenarioSpec
+    from agr.worlds.schema import json_schema
+
+    return json_schema(ScenarioSpec, "agr-assist scenario")
+
+
 VALIDATORS: dict[str, Validator] = {
     "hotel": Validator("world", _check_world, world_schema),
+    "tree": Validator("tree", _check_tree, _tree_schema),
+    "scenario": Validator("scenario", _check_scenario, _scenario_schema),
 }
 """File kinds by the top-level key that identifies them."""
 

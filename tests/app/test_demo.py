@@ -8,12 +8,14 @@ from agr.app.cli import main
 
 
 def test_demo_prints_decisions_and_returns(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["demo", "--episodes", "1", "--simulations", "256", "--seed", "3"]) == 0
+    assert (
+        main(["demo", "--planning", "--episodes", "1", "--simulations", "256", "--seed", "3"]) == 0
+    )
     out = capsys.readouterr().out
     assert "episode 1: the worker builds type" in out
     assert "t=  0" in out and "discounted return" in out
 
 
 def test_demo_with_unknown_planner_is_a_located_error(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["demo", "--planner", "ragee", "--episodes", "1"]) == 2
+    assert main(["demo", "--planning", "--planner", "ragee", "--episodes", "1"]) == 2
     assert "unknown planner 'ragee'" in capsys.readouterr().err

@@ -1,0 +1,98 @@
+"""``agr bench scenario``: the assistance scenario run many times (the paper ran it 20×).
+
+Each run is the archetypal scenario (or ``--scenario``) with seeds ``seed … seed+runs−1``
+in its own process (``--jobs``). Reports how many completed, the mean completion
+time, worker waiting time and robot search-and-bring time (simulated seconds), and in
+how many runs a part the worker's type does not use was brought.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import multiprocessing
+import statistics
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from agr.app.bench._table import render_table
+
+NAME = "scenario"
+HELP = "the assistance scenario over many seeds: completion, waiting, wrong deliveries"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--scenario", default="archetypal", help="scenario file or built-in name")
+    parser.add_argument("--runs", type=int, default=20)
+    parser.add_argument("--seed", type=int, default=1, help="seed of the first run")
+    parser.add_argument("--jobs", type=int, default=2, help="runs in parallel")
+    parser.add_argument("--perception", help="override the perception plugin")
+    parser.add_argument("--out", help="keep the run folders here (default: a temporary folder)")
+
+
+def _one(job: tuple[str, int, str | None, str]) -> dict[str, Any]:
+    from agr.app.commands.run import resolve
+    from agr.app.runner import ScenarioRun
+    from agr.app.scenario import load_scenario
+
+    scenario_ref, seed, perception, out = job
+    scenario = load_scenario(resolve(scenario_ref))
+    scenario = dataclasses.replace(scenario, spec=dataclasses.replace(scenario.spec, seed=seed))
+    result = ScenarioRun(scenario, Path(out) / f"seed-{seed}", perception_override=perception).run()
+    return result.summary
+
+
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    if args.runs < 1 or args.jobs < 1:
+        raise SystemExit("error: --runs and --jobs must be positive")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = args.out or tmp
+        jobs = [(args.scenario, args.seed + i, args.perception, out) for i in range(args.runs)]
+        with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
+            summaries = pool.map(_one, jobs, chunksize=1)
+    done = [s for s in summaries if s["completed"]]
+
+    def mean(key: str, rows: list[dict[str, Any]]) -> float | None:
+        values = [float(r[key]) for r in rows if r[key] is not None]
+        return statistics.fmean(values) if values else None
+
+    return {
+        "scenario": args.scenario,
+        "runs": len(summaries),
+        "completed": len(done),
+        "mean_completion_time": mean("completion_time", done),
+        "mean_worker_waiting_time": mean("worker_waiting_time", summaries),
+        "mean_robot_bring_time": mean("robot_bring_time", summaries),
+        "mean_robot_busy_time": mean("robot_busy_time", summaries),
+        "runs_with_wrong_part": sum(1 for s in summaries if s["wrong_parts_brought"]),
+        "mean_real_time_factor": mean("real_time_factor", summaries),
+        "per_run": summaries,
+    }
+
+
+def render(result: dict[str, Any]) -> str:
+    def fmt(v: float | None) -> str:
+        return "-" if v is None else f"{v:.1f}"
+
+    rows = [
+        [
+            s["seed"],
+            "yes" if s["completed"] else "no",
+            fmt(s["completion_time"]),
+            fmt(s["worker_waiting_time"]),
+            fmt(s["robot_bring_time"]),
+            ", ".join(b["part"] for b in s["parts_brought"]) or "-",
+        ]
+        for s in result["per_run"]
+    ]
+    table = render_table(
+        ["seed", "done", "completion s", "waiting s", "bringing s", "brought"], rows
+    )
+    return (
+        f"{table}\n\n{result['completed']}/{result['runs']} completed; mean completion "
+        f"{fmt(result['mean_completion_time'])} s, worker waiting "
+        f"{fmt(result['mean_worker_waiting_time'])} s, robot bringing "
+        f"{fmt(result['mean_robot_bring_time'])} s; a part of the other type was brought in "
+        f"{result['runs_with_wrong_part']} run(s)"
+    )

@@ -1,0 +1,92 @@
+"""``agr run SCENARIO``: one assistance run, headless, with a run folder of results."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from agr.app.runner import RunResult, ScenarioRun
+from agr.app.scenario import Scenario, builtin_scenario, load_scenario
+
+
+def register(sub: Any) -> None:
+    parser = sub.add_parser("run", help="run a scenario headless and write a run folder")
+    add_run_arguments(parser)
+    parser.add_argument("scenario", help="scenario file, or a built-in name (archetypal)")
+    parser.set_defaults(handler=run)
+
+
+def add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", help="run folder (default: runs/NAME-DATE)")
+    parser.add_argument("--seed", type=int, help="override the scenario's seed")
+    parser.add_argument("--perception", help="override the perception plugin")
+    parser.add_argument("--quiet", action="store_true", help="no progress lines")
+
+
+def resolve(name: str) -> Path:
+    """A scenario path from a path or a built-in scenario name."""
+    path = Path(name)
+    if path.exists() or path.suffix:
+        return path
+    return builtin_scenario(name)
+
+
+def prepare(args: argparse.Namespace) -> Scenario:
+    scenario = load_scenario(resolve(args.scenario))
+    if args.seed is not None:
+        scenario = dataclasses.replace(
+            scenario, spec=dataclasses.replace(scenario.spec, seed=args.seed)
+        )
+    return scenario
+
+
+def execute(scenario: Scenario, args: argparse.Namespace) -> RunResult:
+    import time
+
+    out = (
+        Path(args.out)
+        if args.out
+        else Path("runs") / time.strftime(f"{scenario.spec.scenario}-%Y%m%d-%H%M%S")
+    )
+
+    def progress(line: str) -> None:
+        if not args.quiet:
+            print(line, file=sys.stderr, flush=True)
+
+    return ScenarioRun(scenario, out, progress=progress, perception_override=args.perception).run()
+
+
+def print_summary(result: RunResult) -> None:
+    s = result.summary
+    done = f"completed in {s['completion_time']:.0f} s" if s["completed"] else "NOT completed"
+    print(f"{s['scenario']} (seed {s['seed']}, type {s['hotel_type']}): {done}")
+    print(f"  worker waiting       {s['worker_waiting_time']:7.1f} s")
+    print(
+        f"  robot busy           {s['robot_busy_time']:7.1f} s "
+        f"(perception {s['robot_perception_time']:.1f} s, bringing {s['robot_bring_time']:.1f} s)"
+    )
+    brought = (
+        ", ".join(
+            f"{b['part']}{'' if b['needed'] else ' (not needed)'}" for b in s["parts_brought"]
+        )
+        or "none"
+    )
+    print(f"  parts brought        {brought}")
+    latency = s["mean_decision_latency"]
+    print(f"  decisions            {s['decisions']} (mean planning {1000 * (latency or 0):.0f} ms)")
+    print(f"  real-time factor     {s['real_time_factor']:.1f}x")
+    print(f"  summary  {result.summary_path}")
+    print(f"  events   {result.events_path}")
+    print(f"  timeline {result.timeline_path}")
+
+
+def run(args: argparse.Namespace) -> int:
+    result = execute(prepare(args), args)
+    print_summary(result)
+    if getattr(args, "json", False):
+        print(json.dumps(result.summary))
+    return 0 if result.summary["completed"] else 1

@@ -1,0 +1,122 @@
+"""Steering a running scenario from another thread (the dashboard's controls).
+
+The scenario runner calls :meth:`RunControl.wait_turn` once per simulation step; that
+is where pausing, single-stepping and the real-time factor take effect. Settings for
+the *next* run (seed, hotel type, planner, ...) are only recorded here; the runner
+applies them when a restart is requested.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+AS_FAST_AS_POSSIBLE = 0.0
+
+
+@dataclass
+class NextRun:
+    """Settings that only take effect on a restart, as the dashboard says."""
+
+    seed: int | None = None
+    hotel_type: str | None = None
+    inventory: list[str] | None = None
+    planner: str | None = None
+    simulations: int | None = None
+    perception: str | None = None
+    accuracy: float | None = None
+    faults: bool | None = None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+class RunControl:
+    """Pause, resume, single step, speed and restart requests; thread-safe."""
+
+    def __init__(self, real_time_factor: float = AS_FAST_AS_POSSIBLE) -> None:
+        self._cond = threading.Condition()
+        self._paused = False
+        self._steps_allowed = 0
+        self._stop = False
+        self._restart = False
+        self.real_time_factor = real_time_factor
+        self.next_run = NextRun()
+        self._anchor: tuple[float, float] | None = None  # (sim time, wall time)
+
+    # --- requests (any thread) ---
+    def pause(self) -> None:
+        with self._cond:
+            self._paused = True
+            self._cond.notify_all()
+
+    def resume(self) -> None:
+        with self._cond:
+            self._paused = False
+            self._anchor = None
+            self._cond.notify_all()
+
+    def step(self, steps: int = 1) -> None:
+        """While paused, let ``steps`` more simulation steps run."""
+        with self._cond:
+            self._steps_allowed += steps
+            self._cond.notify_all()
+
+    def set_speed(self, real_time_factor: float) -> None:
+        """0 runs as fast as possible; 1 is real time; 5 is five times real time."""
+        if real_time_factor < 0:
+            raise ValueError("real_time_factor: must be >= 0")
+        with self._cond:
+            self.real_time_factor = real_time_factor
+            self._anchor = None
+
+    def request_restart(self) -> None:
+        with self._cond:
+            self._restart = True
+            self._paused = False
+            self._cond.notify_all()
+
+    def stop(self) -> None:
+        with self._cond:
+            self._stop = True
+            self._paused = False
+            self._cond.notify_all()
+
+    # --- state ---
+    @property
+    def paused(self) -> bool:
+        return self._paused
+
+    @property
+    def stopping(self) -> bool:
+        return self._stop
+
+    def take_restart(self) -> bool:
+        """True once after a restart was requested (the runner then starts anew)."""
+        with self._cond:
+            wanted, self._restart = self._restart, False
+            return wanted
+
+    # --- the runner's side ---
+    def wait_turn(self, sim_time: float) -> bool:
+        """Block while paused and pace to the real-time factor; False means stop now."""
+        with self._cond:
+            while (
+                self._paused and self._steps_allowed == 0 and not self._stop and not self._restart
+            ):
+                self._cond.wait(0.1)
+            if self._paused and self._steps_allowed > 0:
+                self._steps_allowed -= 1
+            if self._stop or self._restart:
+                return False
+            factor = self.real_time_factor
+            if factor <= 0:
+                return True
+            now = time.monotonic()
+            if self._anchor is None:
+                self._anchor = (sim_time, now)
+            target = self._anchor[1] + (sim_time - self._anchor[0]) / factor
+        delay = target - now
+        if delay > 0:
+            time.sleep(min(delay, 0.25))
+        return True

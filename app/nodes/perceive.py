@@ -1,0 +1,88 @@
+"""``perceive``: one perception action through the run's perception plugin.
+
+``observe: workspace`` answers PERCEIVE (which parts are on the hotel), ``inventory``
+answers INSPECT_INVENTORY (which containers hold their part) and ``type`` answers
+INSPECT_TYPE. The observation goes to the blackboard key ``observation``; a failed
+observation (black frame, nothing in view) makes the node fail with its reason.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any, Literal
+
+from py_trees.behaviour import Behaviour
+from py_trees.common import Status
+
+from agr.app import events
+from agr.app.tree.context import BuildContext
+from agr.app.tree.registry import NodeSpec, NodeType
+from agr.worlds.schema import spec
+
+from .base import AgrLeaf
+
+
+@dataclass(frozen=True)
+class PerceiveParams:
+    """Parameters of perceive."""
+
+    observe: Literal["workspace", "inventory", "type"] = spec(
+        "workspace: PERCEIVE; inventory: INSPECT_INVENTORY; type: INSPECT_TYPE"
+    )
+    seconds: float = spec("simulation seconds the observation takes", default=1.0, ge=0)
+
+
+class Perceive(AgrLeaf):
+    """Runs the perception plugin once and holds RUNNING for the observation's duration."""
+
+    def __init__(self, ctx: BuildContext, node: NodeSpec) -> None:
+        super().__init__(ctx, node)
+        self.started = 0.0
+        self.result: Any = None
+
+    def initialise(self) -> None:
+        self.started = self.ctx.now()
+        perception = self.ctx.service("perception", self.name)
+        view = self.ctx.service("perception_view", self.name)
+        method = {
+            "workspace": perception.perceive,
+            "inventory": perception.inspect_inventory,
+            "type": perception.inspect_type,
+        }[self.spec.params.observe]
+        self.result = method(view)
+        self.write("observation", self.result)
+        r = self.result
+        self.publish(
+            events.OBSERVATION,
+            action=self.spec.params.observe,
+            value=r.value,
+            bits=list(r.bits),
+            ok=r.ok,
+            reason=r.reason,
+            detections=[dataclasses.asdict(d) for d in r.detections],
+            camera=r.camera,
+        )
+
+    def update(self) -> Status:
+        if self.ctx.now() - self.started < self.spec.params.seconds:
+            return Status.RUNNING
+        if not self.result.ok:
+            self.feedback_message = f"failed: {self.result.reason}"
+            return Status.FAILURE
+        self.feedback_message = f"observation {self.result.value}"
+        return Status.SUCCESS
+
+
+def _build(ctx: BuildContext, node: NodeSpec, children: list[Behaviour]) -> Behaviour:
+    return Perceive(ctx, node)
+
+
+NODE = NodeType(
+    "perceive",
+    "leaf",
+    "observe the workspace, the inventory or the hotel type",
+    _build,
+    PerceiveParams,
+    writes=("observation",),
+)

@@ -1,0 +1,70 @@
+"""``report_outcome``: tells the decision node how the current task ended.
+
+``result: observation`` reports the perception observation on the blackboard;
+``delivered`` and ``not_delivered`` report a delivery (the POMDP's BRING observation
+1 or 0).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from py_trees.behaviour import Behaviour
+from py_trees.common import Status
+
+from agr.app.tree.context import BuildContext
+from agr.app.tree.registry import NodeSpec, NodeType
+from agr.worlds.schema import spec
+
+from .base import AgrLeaf
+
+
+@dataclass(frozen=True)
+class ReportParams:
+    """Parameters of report_outcome."""
+
+    result: Literal["observation", "delivered", "not_delivered"] = spec(
+        "what to report: the perception observation, or a delivery's success"
+    )
+
+
+class ReportOutcome(AgrLeaf):
+    """Writes ``task_outcome`` for the current task; fails on a failed observation."""
+
+    def update(self) -> Status:
+        task = self.read("task")
+        if task is None:
+            self.feedback_message = "no task to report on"
+            return Status.FAILURE
+        result = self.spec.params.result
+        if result == "observation":
+            observation = self.read("observation")
+            ok = observation is not None and bool(getattr(observation, "ok", False))
+            value = int(observation.value) if ok else None
+            reason = None if ok else getattr(observation, "reason", None) or "no observation"
+        else:
+            ok = result == "delivered"
+            value = 1 if ok else 0
+            reason = None if ok else self.read("failure") or "delivery failed"
+        self.write(
+            "task_outcome", {"id": task["id"], "ok": ok, "observation": value, "reason": reason}
+        )
+        self.feedback_message = f"reported {result}" + ("" if ok else f" ({reason})")
+        return Status.SUCCESS if ok or result != "observation" else Status.FAILURE
+
+
+def _build(ctx: BuildContext, node: NodeSpec, children: list[Behaviour]) -> Behaviour:
+    return ReportOutcome(ctx, node)
+
+
+NODE = NodeType(
+    "report_outcome",
+    "leaf",
+    "report the current task's outcome to the decision node",
+    _build,
+    ReportParams,
+    reads=("task",),
+    optional_reads=("observation", "failure"),
+    writes=("task_outcome",),
+)

@@ -1,0 +1,373 @@
+"""The scenario runner: one assistance run in the simulated workshop, end to end.
+
+It builds the pybullet scene of the scenario's world, the simulated worker, the robot,
+the perception plugin and the planning problem, loads the behaviour tree, and then
+steps one simulation clock: physics, worker and running skills every physics step,
+the tree at ``tick_hz``. Everything observable goes out as events (:mod:`agr.app.events`)
+to the run folder's ``events.jsonl`` and to any live subscriber (the dashboard). When
+the hotel is complete (or the time limit passes) it writes ``summary.json`` and
+``timeline.png``.
+
+Tree files are watched while the run goes on: a valid edit is swapped in at the next
+safe point (no skill in flight, no task half done), an invalid one is reported and
+the old tree keeps running.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import py_trees
+from py_trees.common import Status
+
+from agr.app import events
+from agr.app.control import RunControl
+from agr.app.nodes.decision import DecisionState, make_state_factory
+from agr.app.pomdp import make_problem
+from agr.app.scenario import Scenario, load_scenario
+from agr.app.summary import summarise
+from agr.app.timeline import draw_timeline
+from agr.app.tree.context import BuildContext
+from agr.app.tree.loader import LoadedTree, build_tree, load_tree
+from agr.app.tree.render import describe_nodes
+from agr.worlds.yamlio import ConfigError
+
+Progress = Callable[[str], None]
+
+
+@dataclass
+class RunResult:
+    """Where a run wrote its outputs, and its summary."""
+
+    out_dir: Path
+    summary: dict[str, Any]
+    events_path: Path
+    timeline_path: Path
+    summary_path: Path
+
+
+@dataclass
+class _Tree:
+    loaded: LoadedTree
+    root: py_trees.behaviour.Behaviour
+    mtimes: dict[Path, int] = field(default_factory=dict)
+
+
+def _mtimes(files: list[Path]) -> dict[Path, int]:
+    out = {}
+    for f in files:
+        try:
+            out[f] = f.stat().st_mtime_ns
+        except OSError:
+            out[f] = -1
+    return out
+
+
+def _statuses(root: py_trees.behaviour.Behaviour) -> dict[int, str]:
+    return {getattr(b, "agr_id", -1): b.status.value for b in root.iterate()}
+
+
+class ScenarioRun:
+    """One run; :meth:`run` steps it to the end (call from any thread)."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        out_dir: Path,
+        *,
+        bus: events.EventBus | None = None,
+        control: RunControl | None = None,
+        progress: Progress | None = None,
+        perception_override: str | None = None,
+    ) -> None:
+        self.scenario = scenario
+        self.out_dir = out_dir
+        self.bus = bus or events.EventBus()
+        self.control = control or RunControl()
+        self.progress = progress or (lambda line: None)
+        self.plugin_name = perception_override or scenario.spec.perception.plugin
+        self._log: events.JsonlLog | None = None
+
+    # --- set-up ------------------------------------------------------------------
+    def _setup(self) -> None:
+        from agr.perception.cameras import mounted_camera
+        from agr.perception.scene_view import SceneView
+        from agr.plugins.perception.registry import create
+        from agr.robot.faults import FaultInjector
+        from agr.robot.robot import Robot
+        from agr.worlds.clock import SimClock
+        from agr.worlds.scene import Scene
+        from agr.worlds.worker import SimWorker, worker_rng
+
+        s = self.scenario.spec
+        world = self.scenario.world
+        self.scene = Scene(world)
+        self.clock = SimClock.for_scene(self.scene)
+        self.worker = SimWorker(
+            self.scene, s.hotel_type, rng=worker_rng(s.seed), on_event=self._worker_event
+        )
+        self.clock.add(self.worker)
+        faults = FaultInjector.from_world(world, seed=s.seed) if s.faults else FaultInjector()
+        self.robot = Robot(self.scene, faults=faults)
+        self.view = SceneView(self.scene, hotel_type=lambda: s.hotel_type)
+        self.perception = create(self.plugin_name)
+        accuracy = self._accuracy()
+        hotel = world.hotel
+        if accuracy is not None:
+            import dataclasses
+
+            hotel = dataclasses.replace(
+                hotel, model=dataclasses.replace(hotel.model, accuracy=accuracy)
+            )
+        self.perception.setup(hotel, s.seed)
+        self.problem = make_problem(hotel)
+        self.accuracy = hotel.model.accuracy
+
+        def robot_camera(part: str) -> tuple[Any, str | None]:
+            pos, orn = self.robot.model.camera_pose()
+            self.view.set_camera(mounted_camera("robot", pos, orn))
+            box_of = part if part in self.scene.box_parts() else None
+            return self.view.frame("robot"), box_of
+
+        overrides = {
+            "planner": s.planner.name,
+            "simulations": s.planner.simulations,
+            "time_limit": s.planner.time_limit,
+        }
+        self.ctx = BuildContext(
+            now=lambda: self.clock.now,
+            services={
+                "robot": self.robot,
+                "clock": self.clock,
+                "scene": self.scene,
+                "perception": self.perception,
+                "perception_view": self.view,
+                "robot_camera": robot_camera,
+                "bus": self.bus,
+                "decision_factory": make_state_factory(self.problem, s.seed, self.bus, overrides),
+            },
+        )
+
+    def _accuracy(self) -> float | None:
+        s = self.scenario.spec
+        if s.perception.accuracy is not None:
+            return s.perception.accuracy
+        if self.plugin_name == "oracle":
+            return None  # the world's α is the oracle's noise and the planner's model
+        from agr.perception.evaluate import load_alpha
+
+        return load_alpha(self.plugin_name, self.scenario.world_path.stem)
+
+    def _worker_event(self, event: Any) -> None:
+        data = event.as_dict()
+        data.pop("t", None)
+        self.bus.publish(events.WORKER, event.time, **data)
+        if data.get("event") in ("assembled", "failed", "removed", "hotel_complete"):
+            part = data.get("part") or ""
+            self.progress(f"[{event.time:7.1f} s] worker {data['event']} {part}")
+
+    # --- the tree ----------------------------------------------------------------
+    def _load(self) -> _Tree:
+        loaded = load_tree(self.scenario.tree_path)
+        root = build_tree(loaded, self.ctx)
+        root.setup_with_descendants()
+        return _Tree(loaded, root, _mtimes(loaded.files))
+
+    def _publish_tree(self, tree: _Tree) -> None:
+        self.bus.publish(
+            events.TREE,
+            self.clock.now,
+            nodes=describe_nodes(tree.loaded.root),
+            files=[str(f) for f in tree.loaded.files],
+        )
+
+    def _safe_point(self, tree: _Tree) -> bool:
+        for b in tree.root.iterate():
+            node = getattr(b, "agr_spec", None)
+            if node is not None and node.type.skill and b.status == Status.RUNNING:
+                return False
+        states: dict[str, DecisionState] = self.ctx.services.get("decision_states", {})
+        return all(state.current is None for state in states.values())
+
+    def _watch(self, tree: _Tree, pending: list[_Tree]) -> None:
+        now = _mtimes(tree.loaded.files)
+        if now == tree.mtimes:
+            return
+        tree.mtimes = now
+        try:
+            fresh = self._load()
+        except ConfigError as exc:
+            self.bus.publish(
+                events.RELOAD,
+                self.clock.now,
+                file=str(self.scenario.tree_path),
+                accepted=False,
+                error=str(exc),
+            )
+            self.progress(f"[{self.clock.now:7.1f} s] tree edit rejected: {exc}")
+            return
+        pending[:] = [fresh]
+
+    # --- the loop ----------------------------------------------------------------
+    def run(self) -> RunResult:
+        s = self.scenario.spec
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        self._log = events.JsonlLog(self.out_dir / "events.jsonl")
+        self.bus.listen(self._log)
+        py_trees.blackboard.Blackboard.clear()
+        wall_start = time.perf_counter()
+        try:
+            self._setup()
+            hotel = self.scenario.world.hotel
+            self.bus.publish(
+                events.RUN_STARTED,
+                0.0,
+                scenario=s.scenario,
+                world=str(self.scenario.world_path),
+                tree=str(self.scenario.tree_path),
+                seed=s.seed,
+                hotel_type=s.hotel_type,
+                planner=s.planner.name,
+                perception=self.plugin_name,
+                accuracy=self.accuracy,
+                inventory=list(self.scenario.world.inventory.parts),
+                parts=[{"name": p.name, "colour": list(p.colour)} for p in hotel.parts],
+                types={k: list(v) for k, v in hotel.types.items()},
+            )
+            tree = self._load()
+            self._publish_tree(tree)
+            self._loop(tree)
+        except Exception as exc:
+            # The run log keeps the reason, whatever went wrong; the caller still sees it.
+            self.bus.publish(events.LOG, self._now(), level="error", message=str(exc))
+            raise
+        finally:
+            summary = summarise(self.bus.history, self.scenario, time.perf_counter() - wall_start)
+            self.bus.publish(events.RUN_FINISHED, self._now(), summary=summary)
+            self._close()
+            result = self._write(summary)
+        return result
+
+    def _now(self) -> float:
+        clock = getattr(self, "clock", None)
+        return clock.now if clock is not None else 0.0
+
+    def _loop(self, tree: _Tree) -> None:
+        s = self.scenario.spec
+        dt = self.clock.time_step
+        tick_every = max(1, round(1.0 / (s.tick_hz * dt)))
+        pose_every = max(1, round(1.0 / (s.pose_hz * dt)))
+        watch_every = max(1, round(1.0 / dt))
+        last_status: dict[int, str] = {}
+        pending: list[_Tree] = []
+        step = 0
+        while self.clock.now < s.limits.sim_seconds:
+            if not self.control.wait_turn(self.clock.now):
+                self.bus.publish(events.LOG, self.clock.now, level="info", message="run stopped")
+                break
+            if step % tick_every == 0:
+                for _ in tree.root.tick():
+                    pass
+                statuses = _statuses(tree.root)
+                changes = {k: v for k, v in statuses.items() if last_status.get(k) != v}
+                if changes:
+                    running = [k for k, v in statuses.items() if v == Status.RUNNING.value]
+                    self.bus.publish(
+                        events.NODE_STATUS,
+                        self.clock.now,
+                        changes=changes,
+                        running=running,
+                        tick=step // tick_every,
+                    )
+                last_status = statuses
+                if self.worker.complete:
+                    break
+            if step % pose_every == 0:
+                self._publish_poses()
+            if step % watch_every == 0:
+                self._watch(tree, pending)
+            if pending and self._safe_point(tree):
+                tree.root.stop(Status.INVALID)
+                tree = pending.pop()
+                last_status = {}
+                self.bus.publish(
+                    events.RELOAD,
+                    self.clock.now,
+                    file=str(self.scenario.tree_path),
+                    accepted=True,
+                    error=None,
+                )
+                self._publish_tree(tree)
+                self.progress(f"[{self.clock.now:7.1f} s] tree reloaded")
+            self.clock.step()
+            step += 1
+        tree.root.stop(Status.INVALID)
+
+    def _publish_poses(self) -> None:
+        import pybullet as p
+
+        client = self.scene.client
+        bodies: dict[str, list[float]] = {}
+        for part in self.scene.world.hotel.part_names:
+            for i, body in enumerate(self.scene.part_bodies(part)):
+                pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=client)
+                bodies[f"part/{part}/{i}"] = [*pos, *orn]
+        for part in self.scene.box_parts():
+            pos, orn = p.getBasePositionAndOrientation(
+                self.scene.box_body(part), physicsClientId=client
+            )
+            bodies[f"box/{part}"] = [*pos, *orn]
+        model = self.robot.model
+        pos, orn = p.getBasePositionAndOrientation(model.body, physicsClientId=client)
+        bodies["robot"] = [*pos, *orn]
+        joints = {}
+        for j in range(p.getNumJoints(model.body, physicsClientId=client)):
+            info = p.getJointInfo(model.body, j, physicsClientId=client)
+            if info[2] != p.JOINT_FIXED:
+                joints[info[1].decode()] = p.getJointState(model.body, j, physicsClientId=client)[0]
+        self.bus.publish(events.POSES, self.clock.now, bodies=bodies, joints=joints)
+
+    def _close(self) -> None:
+        for state in (
+            self.ctx.services.get("decision_states", {}).values() if hasattr(self, "ctx") else ()
+        ):
+            state.close()
+        if hasattr(self, "scene"):
+            self.scene.close()
+
+    def _write(self, summary: dict[str, Any]) -> RunResult:
+        assert self._log is not None
+        self._log.close()
+        summary_path = self.out_dir / "summary.json"
+        summary_path.write_text(json.dumps(summary, indent=2, sort_keys=True))
+        timeline_path = self.out_dir / "timeline.png"
+        draw_timeline(events.read_events(self.out_dir / "events.jsonl"), timeline_path)
+        return RunResult(
+            self.out_dir, summary, self.out_dir / "events.jsonl", timeline_path, summary_path
+        )
+
+
+def run_scenario(
+    scenario_path: str | Path,
+    *,
+    bus: events.EventBus | None = None,
+    control: RunControl | None = None,
+    out_dir: str | Path | None = None,
+    progress: Progress | None = None,
+    perception: str | None = None,
+) -> RunResult:
+    """Load a scenario file and run it; the dashboard calls this on a background thread."""
+    scenario = load_scenario(scenario_path)
+    out = (
+        Path(out_dir)
+        if out_dir is not None
+        else Path("runs") / time.strftime(f"{scenario.spec.scenario}-%Y%m%d-%H%M%S")
+    )
+    return ScenarioRun(
+        scenario, out, bus=bus, control=control, progress=progress, perception_override=perception
+    ).run()

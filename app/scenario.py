@@ -1,0 +1,148 @@
+"""Scenario files: which world, tree, planner, perception, hotel type and seed a run uses.
+
+::
+
+    scenario: archetypal
+    world: ../workshop.yaml            # a path (relative to this file) or a built-in name
+    tree: assist                       # a path, or a tree shipped in trees/
+    planner: {name: rage, simulations: 4096, time_limit: 2.0}
+    perception: {plugin: oracle}       # accuracy: calibrated α unless given
+    hotel_type: A
+    inventory: [red, purple, magenta, orange, bright_green]
+    seed: 1
+    faults: false                      # true: the world's fault injection is on
+    limits: {sim_seconds: 1200}
+
+Scenario files live in ``worlds/scenarios/``; ``agr validate`` checks them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+
+from agr.worlds.hotel import builtin_world
+from agr.worlds.loader import world_from_document
+from agr.worlds.schema import build, spec
+from agr.worlds.world import World
+from agr.worlds.yamlio import Document, Path_, did_you_mean, load_yaml
+
+from .tree.loader import trees_root
+
+
+@dataclass(frozen=True)
+class PlannerChoice:
+    """The planner and its budget (override the tree's agr_decision parameters)."""
+
+    name: str | None = spec("planner plugin name", default=None)
+    simulations: int | None = spec("simulations per decision", default=None, ge=1)
+    time_limit: float | None = spec("seconds per decision", default=None, ge=0)
+
+
+@dataclass(frozen=True)
+class PerceptionChoice:
+    """The perception plugin and the sensor accuracy the planner assumes."""
+
+    plugin: str = spec("perception plugin (oracle, hsv, cnn, ...)", default="oracle")
+    accuracy: float | None = spec(
+        "α for the POMDP (and the oracle's noise); default: the plugin's calibrated α, "
+        "else the world's",
+        default=None,
+        ge=0.5,
+        le=1.0,
+    )
+
+
+@dataclass(frozen=True)
+class Limits:
+    """When a run stops without a completed hotel."""
+
+    sim_seconds: float = spec("simulated seconds before the run gives up", default=1800.0, gt=0)
+
+
+@dataclass(frozen=True)
+class ScenarioSpec:
+    """One assistance run."""
+
+    scenario: str = spec("name of the scenario")
+    world: str = spec("world file (relative to this file) or built-in world name")
+    hotel_type: str = spec("the type the worker builds")
+    tree: str = spec("tree file (relative to this file) or a tree in trees/", default="assist")
+    planner: PlannerChoice = spec("planner overrides", default_factory=PlannerChoice)
+    perception: PerceptionChoice = spec("perception", default_factory=PerceptionChoice)
+    inventory: list[str] | None = spec("parts on the inventory table at the start", default=None)
+    seed: int = spec("the run seed: every random source derives from it", default=1, ge=0)
+    faults: bool = spec("inject the world's faults", default=False)
+    tick_hz: float = spec("behaviour tree ticks per simulated second", default=10.0, gt=0, le=200)
+    pose_hz: float = spec("pose updates per simulated second (dashboard)", default=10.0, gt=0)
+    limits: Limits = spec("stop conditions", default_factory=Limits)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A loaded scenario: its spec, the world it runs in (inventory applied), its files."""
+
+    spec: ScenarioSpec
+    world: World
+    world_path: Path
+    tree_path: Path
+    file: Path
+
+
+def _resolve(base: Path, ref: str, folder: Path, suffix: str = ".yaml") -> Path | None:
+    for candidate in (base.parent / ref, folder / ref, folder / f"{ref}{suffix}"):
+        if candidate.is_file():
+            return candidate.resolve()
+    return None
+
+
+def scenario_from_document(doc: Document, path: Path_ = ()) -> Scenario:
+    """Validate a parsed scenario file and load its world."""
+    s = build(ScenarioSpec, doc, path)
+    file = Path(doc.file)
+    world_path = _resolve(file, s.world, builtin_world("workshop").parent)
+    if world_path is None:
+        raise doc.error(
+            (*path, "world"),
+            f"world '{s.world}' not found",
+            "give a path relative to the scenario file or a built-in world name",
+        )
+    world = world_from_document(load_yaml(world_path))
+    tree_path = _resolve(file, s.tree, trees_root())
+    if tree_path is None:
+        raise doc.error(
+            (*path, "tree"),
+            f"tree '{s.tree}' not found",
+            f"give a path relative to the scenario file or a tree in {trees_root()}",
+        )
+    hotel = world.hotel
+    if s.hotel_type not in hotel.types:
+        raise doc.error(
+            (*path, "hotel_type"),
+            f"unknown hotel type '{s.hotel_type}'",
+            did_you_mean(s.hotel_type, hotel.types)
+            or f"types of {world_path.name}: {', '.join(hotel.types)}",
+        )
+    if s.inventory is not None:
+        for i, part in enumerate(s.inventory):
+            if part not in hotel.part_names:
+                raise doc.error(
+                    (*path, "inventory", i),
+                    f"unknown part '{part}'",
+                    did_you_mean(part, hotel.part_names) or f"parts: {', '.join(hotel.part_names)}",
+                )
+        world = dataclasses.replace(
+            world, inventory=dataclasses.replace(world.inventory, parts=list(s.inventory))
+        )
+    return Scenario(s, world, world_path, tree_path, file)
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and check a scenario file."""
+    return scenario_from_document(load_yaml(path))
+
+
+def builtin_scenario(name: str) -> Path:
+    """Path of a scenario shipped in ``worlds/scenarios/``."""
+    return builtin_world("workshop").parent / "scenarios" / f"{name}.yaml"

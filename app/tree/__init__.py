@@ -1,0 +1,1 @@
+"""Behaviour trees from YAML: node declarations, the loader, rendering and hot reload."""

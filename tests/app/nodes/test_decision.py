@@ -1,0 +1,109 @@
+"""The decision node: plans off the tick thread, charges planning time, updates the belief."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import py_trees
+import pytest
+from py_trees.common import Status
+
+from agr import _native
+from agr.app import events
+from agr.app.nodes.decision import AgrDecision, DecisionState
+from agr.app.pomdp import Problem
+from agr.plugins.api import Budget, Decision
+from agr.plugins.planners.native import RagePlanner
+
+
+class Clock:
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    def __call__(self) -> float:
+        return self.t
+
+
+@pytest.fixture(autouse=True)
+def fresh_blackboard() -> None:
+    py_trees.blackboard.Blackboard.clear()
+
+
+def node_with(planner: Any, small: Problem, clock: Clock) -> tuple[AgrDecision, events.EventBus]:
+    bus = events.EventBus()
+    state = DecisionState(small, planner, Budget(simulations=2048), seed=3, particles=2048, bus=bus)
+    node = AgrDecision("decide", state, clock)
+    node.setup_with_descendants()
+    return node, bus
+
+
+def tick(node: AgrDecision) -> Status:
+    for _ in node.tick():
+        pass
+    return node.status
+
+
+def run_until_decided(node: AgrDecision, clock: Clock, step: float = 0.001) -> int:
+    ticks = 0
+    while tick(node) == Status.RUNNING:
+        clock.t += step
+        ticks += 1
+        assert ticks < 100_000
+    return ticks
+
+
+def test_plans_then_writes_a_task_and_waits_for_its_outcome(small: Problem) -> None:
+    clock = Clock()
+    node, bus = node_with(RagePlanner(), small, clock)
+    assert tick(node) == Status.RUNNING  # planning started on the worker thread
+    run_until_decided(node, clock)
+    state = node.state
+    assert state.wall_spent is not None and clock.t >= state.wall_spent  # time was charged
+    task = py_trees.blackboard.Blackboard.get("task")
+    assert task["id"] == 1 and 0 <= task["action"] < small.num_actions
+    kinds = [e.kind for e in bus.history]
+    assert kinds[-2:] == [events.DECISION, events.TASK_STARTED]
+    assert tick(node) == Status.SUCCESS  # the task runs; nothing to do
+    observation = 1 if task["action"] >= _native.FIRST_BRING else 0
+    py_trees.blackboard.Blackboard.set("task_outcome", {"id": 1, "observation": observation})
+    assert tick(node) == Status.RUNNING  # outcome consumed, next plan under way
+    assert state.updates == 1 and bus.history[-1].kind == events.BELIEF
+    run_until_decided(node, clock)
+    assert py_trees.blackboard.Blackboard.get("task")["id"] == 2
+
+
+def test_an_outcome_without_observation_does_not_update_the_belief(small: Problem) -> None:
+    clock = Clock()
+    node, bus = node_with(RagePlanner(), small, clock)
+    run_until_decided(node, clock)
+    py_trees.blackboard.Blackboard.set(
+        "task_outcome", {"id": 1, "observation": None, "reason": "black frame"}
+    )
+    tick(node)
+    assert node.state.updates == 0
+    assert any("black frame" in str(e.data.get("message")) for e in bus.history)
+
+
+class Failing(RagePlanner):
+    def _plan(self, budget: Budget) -> Decision:
+        raise RuntimeError("solver exploded")
+
+
+def test_a_failing_planner_falls_back_to_the_safe_action(small: Problem) -> None:
+    clock = Clock()
+    node, bus = node_with(Failing(), small, clock)
+    run_until_decided(node, clock)
+    task = py_trees.blackboard.Blackboard.get("task")
+    assert task["action"] == _native.PERCEIVE and task["name"] == "observe_workspace"
+    warnings = [e for e in bus.history if e.kind == events.LOG and e.data["level"] == "warning"]
+    assert warnings and "solver exploded" in warnings[0].data["message"]
+
+
+def test_the_tree_keeps_ticking_while_planning(small: Problem) -> None:
+    clock = Clock()
+    node, _ = node_with(RagePlanner(), small, clock)
+    start = time.perf_counter()
+    tick(node)
+    assert time.perf_counter() - start < 0.05  # the first tick only starts planning
+    assert tick(node) == Status.RUNNING
