@@ -1,0 +1,467 @@
+"""The dashboard: a viser server showing a run live (from an event bus) or replayed.
+
+The simulation never waits for the browser: :meth:`Dashboard.attach` subscribes to the
+bus and folds events into a :class:`DashboardState` on the dashboard's own thread,
+which redraws at most :data:`RENDER_HZ` times a second and only the panels whose
+section changed. All scene nodes and widgets are server-wide, so every open tab shows
+the same page and a tab opened (or reopened) late gets the current scene, tree, plots'
+history and timeline from viser's own state; the state itself starts from the bus's
+``history`` and ``last_poses``.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from importlib.metadata import entry_points
+from pathlib import Path
+from typing import Any, Final
+
+import numpy as np
+import viser
+
+from agr.app.control import RunControl
+from agr.app.events import Event, EventBus, Subscription
+from agr.worlds.world import World
+
+from . import panels
+from .controls import SPEEDS, Controls, Settings, pending_note, speed_label
+from .replay import Replay
+from .scene import SceneView
+from .state import DashboardState
+from .tree_svg import legend_html, render_tree_svg
+from .urdf import Robot, load_robot
+
+RENDER_HZ: Final = 20.0
+TIMELINE_REDRAW_S: Final = 0.5
+"""Simulated seconds between redraws of growing timeline bars."""
+TYPE_COLOURS: Final = ("#1e3799", "#e55039", "#38ada9", "#f6b93b", "#8e44ad", "#2d3436")
+DEFAULT_URDF: Final = (
+    Path(__file__).resolve().parents[2] / "worlds" / "assets" / "mobile_panda" / "mobile_panda.urdf"
+)
+NO_FRAMES: Final = '<div style="font:12px sans-serif;color:#888">no camera frames yet</div>'
+
+UplotData = tuple[tuple[np.ndarray, ...], tuple[viser.uplot.Series, ...]]
+
+
+def plugin_names(group: str) -> list[str]:
+    """Names registered under an entry-point group (for the planner/perception menus)."""
+    return sorted({e.name for e in entry_points(group=group)})
+
+
+def load_default_robot(path: Path = DEFAULT_URDF, collision: bool = False) -> Robot | None:
+    """The mobile manipulator's URDF with ``package://`` meshes from pybullet_data.
+
+    ``collision`` draws the coarse collision meshes instead of the visual ones.
+    """
+    if not path.is_file():
+        return None
+    packages: dict[str, Path] = {}
+    try:
+        import pybullet_data
+
+        data = Path(pybullet_data.getDataPath())
+        packages = {d.name: d for d in data.iterdir() if d.is_dir()}
+    except ImportError:
+        pass
+    return load_robot(path, packages, collision=collision)
+
+
+def set_value(handle: Any, value: object) -> None:
+    """Set a widget's value from Python, which runs its ``on_update`` callbacks.
+
+    viser's setter also accepts arrays, which mypy reads as a read-only property.
+    """
+    handle.value = value
+
+
+class Dashboard:
+    """One viser server for one world; feed it with :meth:`attach` or a :class:`Replay`."""
+
+    def __init__(
+        self,
+        world: World,
+        *,
+        host: str = "127.0.0.1",
+        port: int = 8080,
+        control: RunControl | None = None,
+        replay: Replay | None = None,
+        base_dir: Path | None = None,
+        robot: Robot | None = None,
+        light: bool = False,
+    ) -> None:
+        """``light`` trades looks for speed in software-rendered browsers (headless
+        Chromium, remote desktops): coarse robot meshes and no shadows."""
+        self.world = world
+        self.replay = replay
+        self.server = viser.ViserServer(host=host, port=port, verbose=False)
+        self.server.gui.configure_theme(show_share_button=False, control_width="large")
+        self.server.initial_camera.position = (-1.0, -8.0, 6.5)
+        self.server.initial_camera.look_at = (-0.6, -0.6, 0.4)
+        self.state = DashboardState(base_dir or (replay.run_dir if replay else None))
+        self._lock = threading.RLock()
+        self._rendered: dict[str, int] = {}
+        self._timeline_t = -math.inf
+        self._stop = threading.Event()
+        self._threads: list[threading.Thread] = []
+        self._subscription: Subscription | None = None
+        self._bus: EventBus | None = None
+        self._staged: Any = None
+        self._next_widgets: dict[str, Any] = {}
+        if light:
+            self.server.scene.configure_default_lights(cast_shadow=False)
+        if robot is None:
+            robot = load_default_robot(collision=light)
+        self.scene = SceneView(self.server, world, robot)
+        self.controls = Controls(control) if control is not None else None
+        self._build_gui()
+
+    # -- addresses and life cycle ---------------------------------------------------------
+
+    @property
+    def url(self) -> str:
+        return f"http://{self.server.get_host()}:{self.server.get_port()}/"
+
+    def attach(self, bus: EventBus) -> None:
+        """Follow ``bus`` on a thread of our own, starting from what already happened."""
+        self._bus = bus
+        self._subscription = bus.subscribe()
+        thread = threading.Thread(target=self._consume, name="agr-dashboard", daemon=True)
+        self._threads.append(thread)
+        thread.start()
+
+    def close(self) -> None:
+        """Stop the threads and the server (idempotent)."""
+        self._stop.set()
+        if self._bus is not None and self._subscription is not None:
+            self._bus.unsubscribe(self._subscription)
+        for thread in self._threads:
+            thread.join(timeout=2.0)
+        self.server.stop()
+
+    def __enter__(self) -> Dashboard:
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        self.close()
+
+    # -- following the bus ----------------------------------------------------------------
+
+    def _consume(self) -> None:
+        """Fold the bus's history, then every new event; redraw at most RENDER_HZ."""
+        bus, sub = self._bus, self._subscription
+        assert bus is not None and sub is not None
+        snapshot = list(bus.history)
+        last_poses = bus.last_poses
+        already = {id(e) for e in snapshot}
+        with self._lock:
+            for old in snapshot:
+                self.state.apply(old)
+            if last_poses is not None:
+                self.state.apply(last_poses)
+                already.add(id(last_poses))
+        self.render()
+        period = 1.0 / RENDER_HZ
+        while not self._stop.is_set():
+            deadline = time.monotonic() + period
+            batch: list[Event] = []
+            while (left := deadline - time.monotonic()) > 0:
+                event = sub.get(timeout=left)
+                if event is None:
+                    continue
+                if already and id(event) in already:
+                    already.discard(id(event))  # both in the snapshot and the queue
+                    continue
+                batch.append(event)
+            with self._lock:
+                for new in batch:
+                    self.state.apply(new)
+            self.render()
+
+    # -- the page -------------------------------------------------------------------------
+
+    def _build_gui(self) -> None:
+        gui = self.server.gui
+        gui.main_panel.dock_left()
+        self._run = gui.add_html(panels.run_html(self.state))
+        self._clock: viser.GuiHtmlHandle | None = None
+        if self.replay is not None:
+            self._build_replay(self.replay)
+        elif self.controls is not None:
+            self._build_controls(self.controls)
+        with gui.add_folder("Behaviour tree"):
+            self._task = gui.add_html(panels.task_html(self.state))
+            gui.add_html(legend_html())
+            self._tree = gui.add_html(render_tree_svg([], {}))
+        side = gui.add_panel()
+        with side.add_tab("Belief", viser.Icon.CHART_LINE):
+            self._belief_plot = gui.add_uplot(
+                *self._p_type_data(),
+                title="P(type)",
+                scales={"x": {"time": False}, "y": {"auto": False, "range": (0.0, 1.0)}},
+                aspect=1.6,
+            )
+            self._entropy_plot = gui.add_uplot(
+                *self._entropy_data(),
+                title="belief entropy (bits)",
+                scales={"x": {"time": False}},
+                aspect=2.2,
+            )
+            self._belief = gui.add_html(panels.belief_html(self.state.belief, {}))
+        with side.add_tab("Planner", viser.Icon.BRAIN):
+            self._planner = gui.add_html(panels.planner_html(None, None))
+        with side.add_tab("Timeline", viser.Icon.TIMELINE):
+            self._timeline = gui.add_html(panels.timeline_svg(self.state.timeline, 0.0, {}))
+        self._camera_tab = side.add_tab("Cameras", viser.Icon.CAMERA)
+        with self._camera_tab:
+            self._camera_note = gui.add_html(NO_FRAMES)
+        self._cameras: dict[str, viser.GuiHtmlHandle] = {}
+        with side.add_tab("Log", viser.Icon.LIST):
+            self._log = gui.add_html("")
+        side.dock_right()
+        side.set_width(440)
+        if self.replay is not None:
+            self.seek(self.replay.end_time)  # a replay opens at the end of the run
+
+    def _build_controls(self, controls: Controls) -> None:
+        gui = self.server.gui
+        control = controls.control
+        with gui.add_folder("Simulation"):
+            buttons = gui.add_button_group("Run", ("Pause", "Resume", "Step"))
+            speed = gui.add_dropdown(
+                "Speed", tuple(SPEEDS), initial_value=speed_label(control.real_time_factor)
+            )
+            self._clock = gui.add_html("")
+
+            @buttons.on_click
+            def _(event: viser.GuiEvent[viser.GuiButtonGroupHandle]) -> None:
+                actions = {"Pause": controls.pause, "Resume": controls.resume}
+                actions.get(event.target.value, controls.step)()
+                with self._lock:
+                    self._render_run()
+
+            @speed.on_update
+            def _(_: Any) -> None:
+                controls.set_speed(speed.value)
+
+        with gui.add_folder("Next run", expand_by_default=False):
+            types = list(self.world.hotel.type_names)
+            seed = gui.add_number("Seed", self.world.simulation.seed, min=0, step=1)
+            new_seed = gui.add_button("New random seed")
+            hotel_type = gui.add_dropdown(
+                "Hotel type", ["(random)", *types], initial_value="(random)"
+            )
+            inventory: dict[str, viser.GuiCheckboxHandle] = {}
+            with gui.add_folder("Inventory", expand_by_default=False):
+                for part in self.world.hotel.part_names:
+                    inventory[part] = gui.add_checkbox(part, part in self.world.inventory.parts)
+            planners = plugin_names("agr.planners") or ["pomcp"]
+            planner = gui.add_dropdown(
+                "Planner", planners, initial_value="rage" if "rage" in planners else planners[0]
+            )
+            budget = gui.add_number("Simulations", 4096, min=16, max=1_000_000, step=16)
+            perceptions = plugin_names("agr.perception") or ["oracle"]
+            perception = gui.add_dropdown("Perception", perceptions, initial_value=perceptions[0])
+            accuracy = gui.add_slider(
+                "Accuracy α", 0.5, 1.0, 0.01, float(self.world.hotel.model.accuracy)
+            )
+            faults = gui.add_checkbox("Inject faults", False)
+            note = gui.add_markdown(pending_note([]))
+            restart = gui.add_button("Restart with these settings", color="red")
+
+        def staged() -> None:
+            pending = controls.stage(
+                seed=int(seed.value),
+                hotel_type=None if hotel_type.value == "(random)" else hotel_type.value,
+                inventory=tuple(p for p, box in inventory.items() if box.value),
+                planner=planner.value,
+                simulations=int(budget.value),
+                perception=perception.value,
+                accuracy=float(accuracy.value),
+                faults=bool(faults.value),
+            )
+            note.content = pending_note(pending)
+
+        widgets: list[Any] = [seed, hotel_type, planner, budget, perception, accuracy, faults]
+        for widget in [*widgets, *inventory.values()]:
+            widget.on_update(lambda _e: staged())
+
+        @new_seed.on_click
+        def _(_: Any) -> None:
+            set_value(seed, controls.new_seed())  # runs staged() through on_update
+
+        @restart.on_click
+        def _(_: Any) -> None:
+            staged()
+            controls.restart()
+            note.content = "Restarting…"
+
+        self._staged = staged
+        self._next_widgets = {
+            "seed": seed,
+            "planner": planner,
+            "simulations": budget,
+            "perception": perception,
+            "accuracy": accuracy,
+            "faults": faults,
+        }
+
+    def _build_replay(self, replay: Replay) -> None:
+        gui = self.server.gui
+        with gui.add_folder("Replay"):
+            slider = gui.add_slider(
+                "Time (s)",
+                replay.start_time,
+                max(replay.end_time, replay.start_time + 1e-3),
+                0.1,
+                replay.end_time,
+            )
+            play = gui.add_checkbox("Play", False)
+            speed = gui.add_dropdown("Speed", ("1×", "5×", "20×"), initial_value="5×")
+        self.slider = slider
+
+        @slider.on_update
+        def _(_: Any) -> None:
+            self.seek(float(slider.value))
+
+        def playing() -> None:
+            while not self._stop.wait(0.1):
+                if play.value:
+                    factor = float(speed.value.rstrip("×"))
+                    nxt = min(replay.end_time, float(slider.value) + 0.1 * factor)
+                    set_value(slider, nxt)  # on_update seeks
+                    if nxt >= replay.end_time:
+                        set_value(play, False)
+
+        thread = threading.Thread(target=playing, name="agr-dashboard-replay", daemon=True)
+        self._threads.append(thread)
+        thread.start()
+
+    def seek(self, t: float) -> None:
+        """Show the replayed run as it was at simulation time ``t``."""
+        assert self.replay is not None
+        state = self.replay.state_at(t)
+        with self._lock:
+            state.t = max(state.t, min(t, self.replay.end_time))
+            self.state = state
+            self._rendered = {}
+            self._timeline_t = -math.inf
+            self.scene.reset_poses()
+        self.render()
+
+    # -- drawing --------------------------------------------------------------------------
+
+    def _changed(self, section: str) -> bool:
+        version = self.state.versions[section]
+        if self._rendered.get(section) == version:
+            return False
+        self._rendered[section] = version
+        return True
+
+    def render(self) -> None:
+        """Redraw every panel whose section changed since the last call."""
+        with self._lock:
+            s = self.state
+            colours = s.part_colours
+            with self.server.atomic():
+                self._render_run()
+                if self._changed("poses"):
+                    self.scene.update_poses(s.bodies, s.joints)
+                if self._changed("plan"):
+                    self.scene.update_plan(s.path, s.arm_goal, s.base_goal)
+                if self._changed("tree"):
+                    self._tree.content = render_tree_svg(s.nodes, s.statuses, s.active_branch())
+                    self._task.content = panels.task_html(s)
+                if self._changed("belief"):
+                    # Data only: the series are fixed when the plots are made.
+                    self._belief_plot.data = self._p_type_data()[0]
+                    self._entropy_plot.data = self._entropy_data()[0]
+                    self._belief.content = panels.belief_html(s.belief, colours)
+                if self._changed("planner"):
+                    self._planner.content = panels.planner_html(s.decision, s.observation)
+                if self._changed("timeline") or s.t - self._timeline_t >= TIMELINE_REDRAW_S:
+                    self._timeline_t = s.t
+                    self._timeline.content = panels.timeline_svg(s.timeline, s.t, colours)
+                if self._changed("cameras"):
+                    self._render_cameras()
+                if self._changed("log"):
+                    self._log.content = panels.log_html(s.log)
+
+    def _render_run(self) -> None:
+        s = self.state
+        text = panels.run_html(s)
+        if self._run.content != text:
+            self._run.content = text
+        if self.controls is None or self._clock is None:
+            return
+        if self._changed("run") and s.run and self._staged is not None:
+            self._follow_run(self.controls, Settings.from_run(s.run))
+        control = self.controls.control
+        status = "<b style='color:#c53030'>paused</b>" if control.paused else "running"
+        clock = (
+            f'<div class="agr-clock" style="font:12px sans-serif">{status} · '
+            f"{speed_label(control.real_time_factor)}</div>"
+        )
+        if self._clock.content != clock:
+            self._clock.content = clock
+
+    def _follow_run(self, controls: Controls, reported: Settings) -> None:
+        """A run started: show its settings in the next-run widgets, so that only what
+        the user changes afterwards is flagged as needing a restart."""
+        for name, widget in self._next_widgets.items():
+            value = getattr(reported, name)
+            options = getattr(widget, "options", None)
+            if value is not None and (options is None or value in options):
+                set_value(widget, value)
+        self._staged()  # the widgets' values, now including the run's
+        staged = controls.staged
+        controls.running(
+            Settings(
+                **{
+                    f: getattr(reported, f)
+                    if getattr(reported, f) is not None
+                    else getattr(staged, f)
+                    for f in Settings.__dataclass_fields__
+                }
+            )
+        )
+        self._staged()
+
+    def _render_cameras(self) -> None:
+        """One panel per camera: its last image, or its last detections without one."""
+        s = self.state
+        sizes = {c.name: (c.width, c.height) for c in self.world.cameras}
+        for name in sorted(set(s.cameras) | set(s.seen)):
+            frame = s.cameras.get(name) or s.seen[name]
+            html = panels.camera_html(frame, size=sizes.get(name, (320, 240)))
+            handle = self._cameras.get(name)
+            if handle is None:
+                with self._camera_tab:
+                    self._cameras[name] = self.server.gui.add_html(html)
+                self._camera_note.visible = False
+            else:
+                handle.content = html
+
+    def _p_type_data(self) -> UplotData:
+        b = self.state.belief
+        times = b.t or [0.0]
+        data = [np.asarray(times, dtype=np.float64)]
+        series: list[viser.uplot.Series] = [{"label": "t (s)"}]
+        # A fixed set of series (the world's types): the client's chart keeps its series.
+        for i, name in enumerate(self.world.hotel.type_names):
+            values = b.p_type.get(name) or [0.0] * len(times)
+            data.append(np.nan_to_num(np.asarray(values, dtype=np.float64)))
+            colour = TYPE_COLOURS[i % len(TYPE_COLOURS)]
+            series.append({"label": f"P({name})", "stroke": colour, "width": 2})
+        assumed_at = b.assumed_t
+        flags = [1.0 if assumed_at is not None and t >= assumed_at else 0.0 for t in times]
+        data.append(np.asarray(flags, dtype=np.float64))
+        series.append({"label": "type assumed", "stroke": "#999", "dash": (4.0, 4.0), "width": 1})
+        return tuple(data), tuple(series)
+
+    def _entropy_data(self) -> UplotData:
+        b = self.state.belief
+        x = np.asarray(b.t or [0.0], dtype=np.float64)
+        y = np.nan_to_num(np.asarray(b.entropy or [0.0], dtype=np.float64))
+        return (x, y), ({"label": "t (s)"}, {"label": "entropy", "stroke": "#38ada9", "width": 2})

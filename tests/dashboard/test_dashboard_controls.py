@@ -1,0 +1,98 @@
+"""The control panel's actions drive a real RunControl; next-run settings need a restart."""
+
+from __future__ import annotations
+
+import random
+import threading
+import time
+
+from agr.app.control import AS_FAST_AS_POSSIBLE, RunControl
+from agr.app.dashboard.controls import SPEEDS, Controls, Settings, pending_note, speed_label
+
+
+def _clock(control: RunControl, stop: threading.Event) -> tuple[threading.Thread, list[float]]:
+    """A stand-in simulation loop: one wait_turn per 0.01 s simulated step."""
+    ticks: list[float] = []
+
+    def loop() -> None:
+        t = 0.0
+        while not stop.is_set() and control.wait_turn(t):
+            ticks.append(t)
+            t += 0.01
+
+    thread = threading.Thread(target=loop, daemon=True)
+    thread.start()
+    return thread, ticks
+
+
+def test_pause_step_resume_act_on_the_simulation_loop() -> None:
+    control = RunControl(AS_FAST_AS_POSSIBLE)
+    controls = Controls(control)
+    stop = threading.Event()
+    controls.pause()
+    thread, ticks = _clock(control, stop)
+    try:
+        time.sleep(0.2)
+        assert control.paused and len(ticks) <= 1
+        before = len(ticks)
+        controls.step(3)
+        time.sleep(0.3)
+        assert len(ticks) == before + 3
+        controls.resume()
+        time.sleep(0.1)
+        assert len(ticks) > before + 3 and not control.paused
+    finally:
+        stop.set()
+        control.stop()
+        thread.join(2)
+
+
+def test_step_while_running_pauses_first() -> None:
+    control = RunControl()
+    Controls(control).step()
+    assert control.paused
+
+
+def test_speed_choices_set_the_real_time_factor() -> None:
+    control = RunControl()
+    controls = Controls(control)
+    assert controls.set_speed("10×") == 10.0 and control.real_time_factor == 10.0
+    controls.set_speed("as fast as possible")
+    assert control.real_time_factor == AS_FAST_AS_POSSIBLE
+    assert speed_label(0.0) == "as fast as possible"
+    assert speed_label(1.1) == "real time (1×)"
+    assert speed_label(4.0) == "5×"
+    assert SPEEDS[speed_label(50.0)] == 50.0
+
+
+def test_staged_settings_say_they_need_a_restart() -> None:
+    current = Settings.from_run({"seed": 3, "planner": "rage", "perception": "oracle"})
+    controls = Controls(RunControl(), current)
+    assert controls.pending() == []
+    assert controls.stage(seed=3, planner="rage") == []
+    assert controls.stage(seed=4, faults=True) == ["seed", "faults"]
+    assert "Restart needed" in pending_note(controls.pending())
+    assert "match" in pending_note([])
+    controls.running(Settings.from_run({"seed": 4, "faults": True}))
+    assert controls.pending() == []
+
+
+def test_restart_hands_the_settings_to_the_runner() -> None:
+    control = RunControl()
+    controls = Controls(control)
+    seed = controls.new_seed(random.Random(1))
+    controls.stage(
+        hotel_type="B",
+        inventory=("red", "black"),
+        planner="pomcp",
+        simulations=512,
+        perception="hsv",
+        accuracy=0.8,
+        faults=True,
+    )
+    controls.restart()
+    n = control.next_run
+    assert (n.seed, n.hotel_type, n.inventory, n.planner) == (seed, "B", ["red", "black"], "pomcp")
+    assert (n.simulations, n.perception, n.accuracy, n.faults) == (512, "hsv", 0.8, True)
+    assert control.take_restart() and not control.take_restart()
+    assert control.wait_turn(0.0) is True
