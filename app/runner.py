@@ -15,6 +15,7 @@ the old tree keeps running.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from collections.abc import Callable
@@ -92,6 +93,7 @@ class ScenarioRun:
         self.progress = progress or (lambda line: None)
         self.plugin_name = perception_override or scenario.spec.perception.plugin
         self._log: events.JsonlLog | None = None
+        self._frames = 0
 
     # --- set-up ------------------------------------------------------------------
     def _setup(self) -> None:
@@ -150,7 +152,24 @@ class ScenarioRun:
                 "robot_camera": robot_camera,
                 "bus": self.bus,
                 "decision_factory": make_state_factory(self.problem, s.seed, self.bus, overrides),
+                "camera_sink": self._camera_image,
             },
+        )
+
+    def _camera_image(self, camera: str, detections: list[dict[str, Any]]) -> None:
+        """Save the camera's current image next to the log and announce it (dashboard)."""
+        from matplotlib import image
+
+        frame = self.view.frame(camera)
+        if frame is None:
+            return
+        self._frames += 1
+        folder = self.out_dir / "cameras"
+        folder.mkdir(exist_ok=True)
+        path = folder / f"{camera}-{self._frames:04d}.png"
+        image.imsave(path, frame.rgb)
+        self.bus.publish(
+            events.CAMERA, self.clock.now, name=camera, path=str(path), detections=detections
         )
 
     def _accuracy(self) -> float | None:
@@ -233,6 +252,8 @@ class ScenarioRun:
                 seed=s.seed,
                 hotel_type=s.hotel_type,
                 planner=s.planner.name,
+                simulations=s.planner.simulations,
+                faults=s.faults,
                 perception=self.plugin_name,
                 accuracy=self.accuracy,
                 inventory=list(self.scenario.world.inventory.parts),
@@ -352,6 +373,37 @@ class ScenarioRun:
         )
 
 
+def apply_next_run(scenario: Scenario, control: RunControl) -> Scenario:
+    """The scenario with the settings the dashboard chose for the next run."""
+    n = control.next_run
+    spec = scenario.spec
+    changes: dict[str, Any] = {}
+    if n.seed is not None:
+        changes["seed"] = n.seed
+    if n.hotel_type is not None:
+        changes["hotel_type"] = n.hotel_type
+    if n.faults is not None:
+        changes["faults"] = n.faults
+    if n.planner is not None or n.simulations is not None:
+        changes["planner"] = dataclasses.replace(
+            spec.planner,
+            name=n.planner or spec.planner.name,
+            simulations=n.simulations or spec.planner.simulations,
+        )
+    if n.perception is not None or n.accuracy is not None:
+        changes["perception"] = dataclasses.replace(
+            spec.perception,
+            plugin=n.perception or spec.perception.plugin,
+            accuracy=n.accuracy if n.accuracy is not None else spec.perception.accuracy,
+        )
+    world = scenario.world
+    if n.inventory is not None:
+        world = dataclasses.replace(
+            world, inventory=dataclasses.replace(world.inventory, parts=list(n.inventory))
+        )
+    return dataclasses.replace(scenario, spec=dataclasses.replace(spec, **changes), world=world)
+
+
 def run_scenario(
     scenario_path: str | Path,
     *,
@@ -361,8 +413,14 @@ def run_scenario(
     progress: Progress | None = None,
     perception: str | None = None,
 ) -> RunResult:
-    """Load a scenario file and run it; the dashboard calls this on a background thread."""
+    """Load a scenario file and run it; the dashboard calls this on a background thread.
+
+    Settings in ``control.next_run`` (set by the dashboard for a restart) override the
+    file's.
+    """
     scenario = load_scenario(scenario_path)
+    if control is not None:
+        scenario = apply_next_run(scenario, control)
     out = (
         Path(out_dir)
         if out_dir is not None

@@ -22,6 +22,9 @@ from agr.worlds.schema import spec
 
 from .base import AgrLeaf
 
+CAMERA_OF = {"workspace": "workspace", "inventory": "inventory", "type": "workspace"}
+"""The overhead camera each observation looks through (the world's camera names)."""
+
 
 @dataclass(frozen=True)
 class PerceiveParams:
@@ -63,6 +66,10 @@ class Perceive(AgrLeaf):
             detections=[dataclasses.asdict(d) for d in r.detections],
             camera=r.camera,
         )
+        sink = self.ctx.services.get("camera_sink")
+        if sink is not None:
+            camera = r.camera or CAMERA_OF[self.spec.params.observe]
+            sink(camera, [dataclasses.asdict(d) for d in r.detections])
 
     def update(self) -> Status:
         if self.ctx.now() - self.started < self.spec.params.seconds:

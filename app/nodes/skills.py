@@ -99,11 +99,15 @@ class SkillNode(AgrLeaf):
     def update(self) -> Status:
         if self.skill is None:
             return self._finish(False, "target_missing", self.feedback_message)
+        self.report_progress()
         outcome = self.skill.outcome
         if outcome is None:
             return Status.RUNNING
         reason = outcome.reason.value if outcome.reason is not None else None
         return self._finish(outcome.succeeded, reason, outcome.detail, outcome.duration_s)
+
+    def report_progress(self) -> None:
+        """Hook for skills with something to show while they run (a planned path)."""
 
     def _finish(self, ok: bool, reason: str | None, detail: str, duration: float = 0.0) -> Status:
         self._detach()
@@ -147,6 +151,7 @@ class Navigate(SkillNode):
     skill_name = "navigate"
 
     def make(self, robot: Any) -> Any:
+        self.shown = 0
         to, part = self.params["to"], self.params["part"]
         scene = robot.scene
         goal: Pose2D | None
@@ -167,6 +172,15 @@ class Navigate(SkillNode):
             return None
         self.publish(events.PLAN_PATH, points=[[goal.x, goal.y]], goal=[goal.x, goal.y, goal.yaw])
         return robot.navigate_to(goal)
+
+    shown = 0
+
+    def report_progress(self) -> None:
+        paths = getattr(self.skill, "paths", [])
+        if len(paths) > self.shown:  # a new plan (the first, or a re-plan)
+            self.shown = len(paths)
+            points = [[p.x, p.y] for p in paths[-1]]
+            self.publish(events.PLAN_PATH, points=points, goal=points[-1] if points else None)
 
 
 class PickBox(SkillNode):

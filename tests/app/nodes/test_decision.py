@@ -6,7 +6,6 @@ import time
 from typing import Any
 
 import py_trees
-import pytest
 from py_trees.common import Status
 
 from agr import _native
@@ -17,20 +16,7 @@ from agr.plugins.api import Budget, Decision
 from agr.plugins.planners.native import RagePlanner
 
 
-class Clock:
-    def __init__(self) -> None:
-        self.t = 0.0
-
-    def __call__(self) -> float:
-        return self.t
-
-
-@pytest.fixture(autouse=True)
-def fresh_blackboard() -> None:
-    py_trees.blackboard.Blackboard.clear()
-
-
-def node_with(planner: Any, small: Problem, clock: Clock) -> tuple[AgrDecision, events.EventBus]:
+def node_with(planner: Any, small: Problem, clock: Any) -> tuple[AgrDecision, events.EventBus]:
     bus = events.EventBus()
     state = DecisionState(small, planner, Budget(simulations=2048), seed=3, particles=2048, bus=bus)
     node = AgrDecision("decide", state, clock)
@@ -44,7 +30,7 @@ def tick(node: AgrDecision) -> Status:
     return node.status
 
 
-def run_until_decided(node: AgrDecision, clock: Clock, step: float = 0.001) -> int:
+def run_until_decided(node: AgrDecision, clock: Any, step: float = 0.001) -> int:
     ticks = 0
     while tick(node) == Status.RUNNING:
         clock.t += step
@@ -53,8 +39,7 @@ def run_until_decided(node: AgrDecision, clock: Clock, step: float = 0.001) -> i
     return ticks
 
 
-def test_plans_then_writes_a_task_and_waits_for_its_outcome(small: Problem) -> None:
-    clock = Clock()
+def test_plans_then_writes_a_task_and_waits_for_its_outcome(small: Problem, clock: Any) -> None:
     node, bus = node_with(RagePlanner(), small, clock)
     assert tick(node) == Status.RUNNING  # planning started on the worker thread
     run_until_decided(node, clock)
@@ -73,8 +58,9 @@ def test_plans_then_writes_a_task_and_waits_for_its_outcome(small: Problem) -> N
     assert py_trees.blackboard.Blackboard.get("task")["id"] == 2
 
 
-def test_an_outcome_without_observation_does_not_update_the_belief(small: Problem) -> None:
-    clock = Clock()
+def test_an_outcome_without_observation_does_not_update_the_belief(
+    small: Problem, clock: Any
+) -> None:
     node, bus = node_with(RagePlanner(), small, clock)
     run_until_decided(node, clock)
     py_trees.blackboard.Blackboard.set(
@@ -90,8 +76,7 @@ class Failing(RagePlanner):
         raise RuntimeError("solver exploded")
 
 
-def test_a_failing_planner_falls_back_to_the_safe_action(small: Problem) -> None:
-    clock = Clock()
+def test_a_failing_planner_falls_back_to_the_safe_action(small: Problem, clock: Any) -> None:
     node, bus = node_with(Failing(), small, clock)
     run_until_decided(node, clock)
     task = py_trees.blackboard.Blackboard.get("task")
@@ -100,8 +85,7 @@ def test_a_failing_planner_falls_back_to_the_safe_action(small: Problem) -> None
     assert warnings and "solver exploded" in warnings[0].data["message"]
 
 
-def test_the_tree_keeps_ticking_while_planning(small: Problem) -> None:
-    clock = Clock()
+def test_the_tree_keeps_ticking_while_planning(small: Problem, clock: Any) -> None:
     node, _ = node_with(RagePlanner(), small, clock)
     start = time.perf_counter()
     tick(node)

@@ -3,34 +3,19 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import py_trees
-import pytest
 from py_trees.common import Status
 
 from agr.app.tree.context import BuildContext
 from agr.app.tree.loader import build_tree, load_tree
 
 
-class FakeClock:
-    def __init__(self) -> None:
-        self.t = 0.0
-
-    def __call__(self) -> float:
-        return self.t
-
-
-@pytest.fixture(autouse=True)
-def fresh_blackboard() -> None:
-    py_trees.blackboard.Blackboard.clear()
-
-
-def tree_of(
-    tmp_path: Path, root: str, clock: FakeClock | None = None
-) -> py_trees.behaviour.Behaviour:
+def tree_of(tmp_path: Path, root: str, clock: Any = None) -> py_trees.behaviour.Behaviour:
     path = tmp_path / "t.yaml"
     path.write_text(f"tree: t\nroot:\n  {root}\n")
-    ctx = BuildContext(now=clock or FakeClock())
+    ctx = BuildContext(now=clock or (lambda: 0.0))
     behaviour = build_tree(load_tree(path), ctx)
     behaviour.setup_with_descendants()
     return behaviour
@@ -42,8 +27,7 @@ def tick(b: py_trees.behaviour.Behaviour) -> Status:
     return b.status
 
 
-def test_wait_counts_simulation_seconds(tmp_path: Path) -> None:
-    clock = FakeClock()
+def test_wait_counts_simulation_seconds(tmp_path: Path, clock: Any) -> None:
     b = tree_of(tmp_path, "wait: {seconds: 2}", clock)
     assert tick(b) == Status.RUNNING
     clock.t = 1.9
@@ -52,8 +36,7 @@ def test_wait_counts_simulation_seconds(tmp_path: Path) -> None:
     assert tick(b) == Status.SUCCESS
 
 
-def test_timeout_cancels_a_running_child(tmp_path: Path) -> None:
-    clock = FakeClock()
+def test_timeout_cancels_a_running_child(tmp_path: Path, clock: Any) -> None:
     b = tree_of(tmp_path, "timeout: {seconds: 5, child: {running: {}}}", clock)
     assert tick(b) == Status.RUNNING
     clock.t = 5.0
@@ -68,8 +51,7 @@ def test_retry_and_inverter(tmp_path: Path) -> None:
     assert tick(b) == Status.FAILURE
 
 
-def test_sequence_memory(tmp_path: Path) -> None:
-    clock = FakeClock()
+def test_sequence_memory(tmp_path: Path, clock: Any) -> None:
     root = "sequence: {memory: true, children: [wait: {seconds: 1}, running: {}]}"
     b = tree_of(tmp_path, root, clock)
     tick(b)
