@@ -32,11 +32,11 @@ from agr.worlds.world import World
 
 from .checkpoint import WEIGHTS_DIR
 from .observations import BoxReading, Observation, indicated_type, type_value
+from .settings import EVAL_SEED
 from .synth import CONDITIONS, Randomisation, open_workshop
 from .views import SampleView
 
 CALIBRATION_FILE = WEIGHTS_DIR / "calibration.json"
-EVAL_SEED = 1000
 """Default evaluation seed; training uses its own seed stream (see train.py)."""
 SPLITS = ("heldout", *CONDITIONS)
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -25,20 +25,8 @@ from agr.worlds.world import World
 from .checkpoint import save_net
 from .dataset import Dataset, render_dataset
 from .model import PlaceNet, to_tensor
+from .settings import TrainConfig
 from .synth import Randomisation
-
-
-@dataclass(frozen=True)
-class TrainConfig:
-    """Size of the data set and the optimisation (defaults: the shipped weights)."""
-
-    scenes: int = 1200
-    epochs: int = 10
-    batch: int = 128
-    lr: float = 3e-3
-    width: int = 16
-    seed: int = 0
-    threads: int = 1
 
 
 def _augment(x: torch.Tensor, gen: torch.Generator) -> torch.Tensor:

@@ -31,6 +31,8 @@ from agr.worlds.yamlio import ConfigError, Location, did_you_mean
 PLANNER_GROUP = "agr.planners"
 PERCEPTION_GROUP = "agr.perception"
 NODE_GROUP = "agr.nodes"
+KINDS = {PLANNER_GROUP: "planner", PERCEPTION_GROUP: "perception plugin", NODE_GROUP: "node plugin"}
+"""What a plugin of each group is called in messages."""
 
 
 class PlannerError(RuntimeError):
@@ -240,13 +242,13 @@ def load_plugin(group: str, name: str, where: Location | None = None) -> Any:
     place that asked for it.
     """
     points = _entry_points(group)
-    kind = group.removeprefix("agr.").rstrip("s")
+    kind = KINDS.get(group, group)
     if name not in points:
         names = ", ".join(sorted(points)) or "none installed"
         raise PluginError(
             f"unknown {kind} '{name}'",
             location=where,
-            field=kind,
+            field=kind.split()[0],
             hint=did_you_mean(name, points) or f"available: {names}",
         )
     ep = points[name]
@@ -257,7 +259,7 @@ def load_plugin(group: str, name: str, where: Location | None = None) -> Any:
         raise PluginError(
             f"{kind} '{name}' ({ep.value}, from package {package}) failed to load: {exc}",
             location=where,
-            field=kind,
+            field=kind.split()[0],
             hint=f"reinstall {package} or check its dependencies",
         ) from exc
 
@@ -273,3 +275,30 @@ def load_planner(name: str, where: Location | None = None) -> Planner:
             hint="subclass agr.plugins.api.PlannerBase",
         )
     return planner
+
+
+_PERCEPTION_API = (
+    "BoxReading",
+    "Detection",
+    "Frame",
+    "Layout",
+    "Observation",
+    "ObservationKind",
+    "Perception",
+    "PerceptionView",
+    "Region",
+    "TruthView",
+    "WeightsError",
+)
+
+
+def __getattr__(name: str) -> Any:
+    """The perception protocol (agr.plugins.perception.api), imported on first use.
+
+    Lazy so that planners and the command line do not load the renderer.
+    """
+    if name in _PERCEPTION_API:
+        from agr.plugins.perception import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -14,13 +14,6 @@ import time
 from typing import Any
 
 import numpy as np
-import torch
-
-from agr.perception.cameras import render as render_frame
-from agr.perception.synth import Randomisation, SynthWorkshop
-from agr.perception.views import SampleView
-from agr.perception.world_ref import resolve_world
-from agr.plugins.perception.registry import create
 
 NAME = "perception"
 HELP = "perception plugins: inference ms per 320x240 frame on one core"
@@ -50,6 +43,15 @@ def _ms(samples: list[float]) -> dict[str, float]:
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
+    # Imported here: `agr --help` must not load torch and pybullet.
+    import torch
+
+    from agr.perception.cameras import render as render_frame
+    from agr.perception.synth import Randomisation, SynthWorkshop
+    from agr.perception.views import SampleView
+    from agr.perception.world_ref import resolve_world
+    from agr.plugins.perception.registry import create
+
     torch.set_num_threads(1)
     world_name, world = resolve_world(args.world)
     hotel = world.hotel

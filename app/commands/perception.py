@@ -15,11 +15,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from agr.perception.checkpoint import weights_path
-from agr.perception.evaluate import EVAL_SEED, evaluate, write_calibration
-from agr.perception.train import TrainConfig, train
-from agr.perception.world_ref import resolve_world
-from agr.plugins.perception.registry import available, create
+from agr.perception.settings import EVAL_SEED, TrainConfig
+from agr.plugins.perception.registry import available
 
 
 def register(sub: Any) -> None:
@@ -83,6 +80,10 @@ def _log(args: argparse.Namespace) -> Any:
 
 
 def _train(args: argparse.Namespace) -> int:
+    from agr.perception.checkpoint import weights_path
+    from agr.perception.train import train
+    from agr.perception.world_ref import resolve_world
+
     name, world = resolve_world(args.world)
     hotel = world.hotel
     out = args.out or weights_path(name)
@@ -106,6 +107,8 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _plugins(names: list[str], hotel: Any, weights: Path | None) -> dict[str, Any]:
+    from agr.plugins.perception.registry import create
+
     if "all" in names:
         names = list(available())
     plugins = {}
@@ -152,6 +155,9 @@ def render_eval(result: dict[str, Any]) -> str:
 
 
 def _eval(args: argparse.Namespace) -> int:
+    from agr.perception.evaluate import evaluate, write_calibration
+    from agr.perception.world_ref import resolve_world
+
     name, world = resolve_world(args.world)
     plugins = _plugins(args.plugin, world.hotel, args.weights)
     result = evaluate(

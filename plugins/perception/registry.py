@@ -1,51 +1,29 @@
 """Finding perception plugins by name: the ``agr.perception`` entry points.
 
-Built-ins are declared as entry points in pyproject.toml like any third-party
-plugin; :data:`BUILTIN` repeats their class paths so that they load from a source
-tree that is not installed yet (tests, the type-check tree).
+The built-ins are entry points in pyproject.toml like any third-party plugin; lookup
+and its errors are the shared ones of :func:`agr.plugins.api.load_plugin`.
 """
 
 from __future__ import annotations
 
-import importlib
 from importlib.metadata import entry_points
 from typing import Any
 
-from agr.worlds.yamlio import ConfigError, did_you_mean
+from agr.plugins.api import PERCEPTION_GROUP, load_plugin
+from agr.worlds.yamlio import Location
 
-GROUP = "agr.perception"
-BUILTIN = {
-    "oracle": "agr.plugins.perception.oracle:OraclePerception",
-    "hsv": "agr.plugins.perception.hsv:HsvPerception",
-    "cnn": "agr.plugins.perception.cnn:CnnPerception",
-}
+BUILTIN = ("oracle", "hsv", "cnn")
+"""The plugins agr-assist ships."""
 
 
 def available() -> dict[str, str]:
     """Plugin names and the ``module:Class`` they load."""
-    found = dict(BUILTIN)
-    for ep in entry_points(group=GROUP):
-        found[ep.name] = ep.value
-    return found
+    return {ep.name: ep.value for ep in entry_points(group=PERCEPTION_GROUP)}
 
 
-def load_class(name: str) -> Any:
-    """The plugin class registered as ``name``; an unknown name is a ConfigError."""
-    table = available()
-    if name not in table:
-        raise ConfigError(
-            f"unknown perception plugin '{name}'",
-            hint=did_you_mean(name, table) or f"known plugins: {', '.join(sorted(table))}",
-        )
-    module_name, _, attr = table[name].partition(":")
-    try:
-        module = importlib.import_module(module_name)
-        return getattr(module, attr)
-    except (ImportError, AttributeError) as exc:
-        raise ConfigError(
-            f"perception plugin '{name}' ({table[name]}) cannot be loaded: {exc}",
-            hint="check that the package providing it is installed",
-        ) from None
+def load_class(name: str, where: Location | None = None) -> Any:
+    """The plugin class registered as ``name``; an unknown name is a PluginError."""
+    return load_plugin(PERCEPTION_GROUP, name, where)
 
 
 def create(name: str, **kwargs: Any) -> Any:

@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[2]
 def test_builtin_table_matches_pyproject_entry_points() -> None:
     project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
     declared = project["project"]["entry-points"]["agr.perception"]
-    assert declared == BUILTIN
+    assert set(declared) == set(BUILTIN)
     assert set(BUILTIN) <= set(available())
 
 
