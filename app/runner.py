@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -97,7 +98,7 @@ class ScenarioRun:
 
     # --- set-up ------------------------------------------------------------------
     def _setup(self) -> None:
-        from agr.perception.cameras import mounted_camera
+        from agr.perception.cameras import CameraSpec, mounted_camera
         from agr.perception.scene_view import SceneView
         from agr.plugins.perception.registry import create
         from agr.robot.faults import FaultInjector
@@ -131,10 +132,31 @@ class ScenarioRun:
         self.accuracy = hotel.model.accuracy
 
         def robot_camera(part: str) -> tuple[Any, str | None]:
+            """The wrist camera looking down into the box the robot stands at.
+
+            Simplification: the camera is put 0.45 m above the box bottom, where the arm
+            would hold it (the pose the box classifier is trained for), without moving
+            the arm there; with no box, the mast camera's own view.
+            """
+            if part in self.scene.box_parts():
+                box = self.scene.storage_box_pose(part)
+                up = (math.cos(box.yaw), math.sin(box.yaw), 0.0)
+                spec = CameraSpec(
+                    "robot",
+                    (box.x, box.y, box.z + 0.45),
+                    (box.x, box.y, box.z),
+                    up,
+                    320,
+                    240,
+                    60.0,
+                    0.02,
+                    3.0,
+                )
+                self.view.set_camera(spec)
+                return self.view.frame("robot"), part
             pos, orn = self.robot.model.camera_pose()
             self.view.set_camera(mounted_camera("robot", pos, orn))
-            box_of = part if part in self.scene.box_parts() else None
-            return self.view.frame("robot"), box_of
+            return self.view.frame("robot"), None
 
         overrides = {
             "planner": s.planner.name,
