@@ -53,6 +53,7 @@ def describe(hotel: HotelSpec, accuracy: float | None = None) -> _native.HotelDe
     """The native description of ``hotel``; ``accuracy`` overrides the file's α."""
     m = hotel.model
     d = _native.HotelDescription()
+    d.profile = getattr(_native.Profile, m.profile)
     d.part_names = hotel.part_names
     d.type_names = hotel.type_names
     d.types = [hotel.type_parts(t) for t in hotel.type_names]

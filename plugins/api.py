@@ -277,28 +277,13 @@ def load_planner(name: str, where: Location | None = None) -> Planner:
     return planner
 
 
-_PERCEPTION_API = (
-    "BoxReading",
-    "Detection",
-    "Frame",
-    "Layout",
-    "Observation",
-    "ObservationKind",
-    "Perception",
-    "PerceptionView",
-    "Region",
-    "TruthView",
-    "WeightsError",
-)
-
-
 def __getattr__(name: str) -> Any:
-    """The perception protocol (agr.plugins.perception.api), imported on first use.
+    """The perception protocol (``agr.plugins.perception.api``), imported on first use.
 
     Lazy so that planners and the command line do not load the renderer.
     """
-    if name in _PERCEPTION_API:
-        from agr.plugins.perception import api
+    from agr.plugins.perception import api
 
+    if name in api.__all__:
         return getattr(api, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -71,8 +71,9 @@ class ShapingSpec:
 class ModelSpec:
     """Parameters of the worker and sensor models (spec §4–§6)."""
 
-    profile: Literal["ecmr2025"] = spec(
-        "behaviour profile; 'ecmr2025' keeps the published model's documented quirks",
+    profile: Literal["ecmr2025", "assist"] = spec(
+        "behaviour profile: 'ecmr2025' is the published model with its documented quirks; "
+        "'assist' also pays RAGE's needed-part bonus only for informed deliveries",
         default="ecmr2025",
     )
     accuracy: float = spec("sensor accuracy α, in [0.5, 1]", default=0.85, ge=0.5, le=1.0)

@@ -14,7 +14,10 @@ hotel:
     A: [bright_green, dark_green, magenta, purple, red, yellow]
     B: [bright_green, magenta, purple, yellow, black, orange]
   model:
-    profile: ecmr2025
+    # RAGE's shaping of the published model pays a bonus for delivering a part the
+    # worker needs even when the delivery is a guess; 'assist' pays it only for
+    # informed deliveries, so the assistant does not gamble on the other type's parts.
+    profile: assist
     accuracy: 0.95
     expertise: 0.9
     # One POMDP step is one robot decision (a perception takes ~2 s, a delivery ~40 s);

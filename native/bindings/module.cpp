@@ -192,8 +192,13 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("done_bonus", &Shaping::done_bonus)
       .def_readwrite("needed_bonus", &Shaping::needed_bonus);
 
+  py::enum_<Profile>(m, "Profile", "Behaviour profiles of the model.")
+      .value("ecmr2025", Profile::Ecmr2025)
+      .value("assist", Profile::Assist);
+
   py::class_<HotelDescription>(m, "HotelDescription", "Everything that defines one hotel instance.")
       .def(py::init<>())
+      .def_readwrite("profile", &HotelDescription::profile)
       .def_readwrite("part_names", &HotelDescription::part_names)
       .def_readwrite("type_names", &HotelDescription::type_names)
       .def_readwrite("types", &HotelDescription::types)
@@ -265,6 +270,12 @@ PYBIND11_MODULE(_native, m) {
       .def("decode", &AgrModel::decode, py::arg("observation"))
       .def("bring_reward", &AgrModel::bring_reward, py::arg("state"), py::arg("part"))
       .def("potential", &AgrModel::potential, py::arg("state"))
+      .def("shaping_delta",
+           [](const AgrModel& self, const AgrState& before, const AgrState& after, int action) {
+             return self.shaping_delta(self.probe(before), after, action);
+           },
+           py::arg("before"), py::arg("after"), py::arg("action"),
+           "RAGE's Δ(s, s', a) of spec §8 (before the weight α_PGS).")
       .def("entropy_reliable", &AgrModel::entropy_reliable, py::arg("p"))
       .def("estimates",
            [](const AgrModel& self, const AgrState& s) {

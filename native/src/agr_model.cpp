@@ -202,18 +202,23 @@ void AgrModel::update_inventory(State& s, uint64_t obs) const {
   s.inv_flipped = 0;
 }
 
-void AgrModel::refresh_type(State& s) const {
+double AgrModel::type_log_likelihoods(const State& s, std::array<double, kMaxTypes>& logl) const {
   // L_t = α^hits_t · ((1−α)/(K−1))^(answers − hits_t); for two types this is the
-  // published (L_T, L_NT) pair.
+  // published (L_T, L_NT) pair. Returns the largest log-likelihood (−∞: all are 0).
   const double log_other = d_.accuracy < 1.0 ? std::log((1.0 - d_.accuracy) / (k_ - 1))
                                              : -std::numeric_limits<double>::infinity();
-  std::array<double, kMaxTypes> logl{};
   double top = -std::numeric_limits<double>::infinity();
   for (int t = 0; t < k_; ++t) {
     const int hits = s.type_hits[static_cast<size_t>(t)];
     logl[static_cast<size_t>(t)] = evidence_term(hits, log_alpha_) + evidence_term(s.type_answers - hits, log_other);
     top = std::max(top, logl[static_cast<size_t>(t)]);
   }
+  return top;
+}
+
+void AgrModel::refresh_type(State& s) const {
+  std::array<double, kMaxTypes> logl{};
+  const double top = type_log_likelihoods(s, logl);
   if (!std::isfinite(top)) {
     // Rule: contradictory answers under a perfect sensor leave every likelihood at 0;
     // the estimate is undefined, hence unreliable, and the believed type is the last
@@ -417,7 +422,9 @@ double AgrModel::shaping_delta(const Probe& before, const State& after, int acti
   double delta = 0.0;
   if (after.activity == Activity::None && after.result == WorkerResult::Done) delta += sh.done_bonus;
   const int part = bring_part(action);
-  if (part >= 0 && (before.needed & bit(part))) delta += sh.needed_bonus;
+  if (part >= 0 && (before.needed & bit(part)) &&
+      (d_.profile == Profile::Ecmr2025 || (before.informed & bit(part))))
+    delta += sh.needed_bonus;
   if (action == kInspectType)
     delta += sh.uncertain * (static_cast<int>(!after.type_reliable) - static_cast<int>(!before.type_reliable));
   if (action == kInspectInventory)
@@ -435,15 +442,8 @@ int AgrModel::pgs_actions(const State& s, uint32_t active_parts, int* out) const
 }
 
 double AgrModel::p_type(const State& s, int t) const {
-  const double log_other = d_.accuracy < 1.0 ? std::log((1.0 - d_.accuracy) / (k_ - 1))
-                                             : -std::numeric_limits<double>::infinity();
   std::array<double, kMaxTypes> logl{};
-  double top = -std::numeric_limits<double>::infinity();
-  for (int u = 0; u < k_; ++u) {
-    const int hits = s.type_hits[static_cast<size_t>(u)];
-    logl[static_cast<size_t>(u)] = evidence_term(hits, log_alpha_) + evidence_term(s.type_answers - hits, log_other);
-    top = std::max(top, logl[static_cast<size_t>(u)]);
-  }
+  const double top = type_log_likelihoods(s, logl);
   if (!std::isfinite(top)) return 1.0 / k_;  // undefined estimate: shown as uniform
   double total = 0.0;
   for (int u = 0; u < k_; ++u) total += std::exp(logl[static_cast<size_t>(u)] - top);

@@ -53,8 +53,14 @@ struct Shaping {
   double needed_bonus = 1.0;
 };
 
+// Behaviour profiles. ecmr2025 is the published model with its quirks; assist goes
+// beyond it where the published shaping rewards gambling: RAGE's Δ pays its bonus for
+// delivering a needed part only when the delivery is informed (not a −10 delivery).
+enum class Profile : uint8_t { Ecmr2025, Assist };
+
 // Everything that defines one hotel instance; built from a world file's hotel section.
 struct HotelDescription {
+  Profile profile = Profile::Ecmr2025;
   std::vector<std::string> part_names;
   std::vector<std::string> type_names;
   std::vector<std::vector<int>> types;  // part indices per type (order kept: the worker samples it)
@@ -98,6 +104,7 @@ struct AgrState {
 // shaping needs no copy of the state.
 struct ShapingProbe {
   uint32_t needed = 0;
+  uint32_t informed = 0;  // assist profile: parts whose delivery would be informed
   bool type_reliable = false;
   int inv_unreliable = 0;
 };
@@ -154,7 +161,14 @@ class AgrModel {
   double bring_reward(const State& s, int part) const;
   double potential(const State& s) const;
   Probe probe(const State& s) const {
-    return {s.needed, s.type_reliable, unreliable_containers(s)};
+    const uint32_t informed = d_.profile == Profile::Assist ? informed_parts(s) : 0u;
+    return {s.needed, informed, s.type_reliable, unreliable_containers(s)};
+  }
+  // Parts a delivery of which would not be judged uninformed (rules 1 and 2 of §6).
+  uint32_t informed_parts(const State& s) const {
+    const uint32_t specific_ok = s.type_assumed ? type_mask_[s.believed_type] : 0u;
+    return s.inv_reliable & s.asm_reliable & ~s.assembled & ~s.available &
+           (~specific_ | specific_ok) & all_;
   }
   double shaping_delta(const Probe& before, const State& after, int action) const;
   double shaping_weight() const { return d_.shaping.weight; }
@@ -177,6 +191,7 @@ class AgrModel {
   void deliver(State& s, int part) const;
   bool assembled_reliable(const State& s, int p) const;
   void refresh_type(State& s) const;
+  double type_log_likelihoods(const State& s, std::array<double, kMaxTypes>& logl) const;
   uint64_t noisy_bits(uint32_t mask, Rng& rng) const;
 
   HotelDescription d_;

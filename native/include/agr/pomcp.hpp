@@ -240,39 +240,17 @@ class Pomcp {
     return true;
   }
 
-  // UCB1; an untried action scores +∞; ties break uniformly at random.
-  int select_ucb(uint32_t v, bool at_root) {
+  // The action of node v with the highest score(q) among those allowed here; ties
+  // break uniformly at random (reservoir sampling, one pass).
+  template <class Score>
+  int best_action(uint32_t v, bool at_root, Score score) {
     const VNode& node = vnodes_[v];
-    const double log_n = node.visits > 0 ? std::log(static_cast<double>(node.visits)) : 0.0;
     double best = -std::numeric_limits<double>::infinity();
     int choice = -1;
     uint32_t ties = 0;
     for (int a = 0; a < num_actions_; ++a) {
       if (!((node.legal >> a) & 1u) || !allowed(a, at_root)) continue;
-      const QNode& q = qnodes_[node.first_q + static_cast<uint32_t>(a)];
-      const double score = q.visits == 0 ? std::numeric_limits<double>::infinity()
-                                         : q.value + p_.exploration * std::sqrt(log_n / q.visits);
-      if (score > best) {
-        best = score;
-        choice = a;
-        ties = 1;
-      } else if (score == best && rng_.below(++ties) == 0) {
-        choice = a;
-      }
-    }
-    return choice;
-  }
-
-  // The final choice: the best mean value (untried actions count as 0, the tree's
-  // prior); ties break uniformly at random.
-  int greedy(uint32_t v) {
-    const VNode& node = vnodes_[v];
-    double best = -std::numeric_limits<double>::infinity();
-    int choice = 0;
-    uint32_t ties = 0;
-    for (int a = 0; a < num_actions_; ++a) {
-      if (!((node.legal >> a) & 1u) || !allowed(a, true)) continue;
-      const double value = qnodes_[node.first_q + static_cast<uint32_t>(a)].value;
+      const double value = score(qnodes_[node.first_q + static_cast<uint32_t>(a)]);
       if (value > best) {
         best = value;
         choice = a;
@@ -282,6 +260,23 @@ class Pomcp {
       }
     }
     return choice;
+  }
+
+  // UCB1; an untried action scores +∞.
+  int select_ucb(uint32_t v, bool at_root) {
+    const uint32_t visits = vnodes_[v].visits;
+    const double log_n = visits > 0 ? std::log(static_cast<double>(visits)) : 0.0;
+    const double c = p_.exploration;
+    return best_action(v, at_root, [log_n, c](const QNode& q) {
+      return q.visits == 0 ? std::numeric_limits<double>::infinity()
+                           : q.value + c * std::sqrt(log_n / q.visits);
+    });
+  }
+
+  // The final choice: the best mean value (untried actions count as 0, the tree's prior).
+  int greedy(uint32_t v) {
+    const int a = best_action(v, true, [](const QNode& q) { return q.value; });
+    return a < 0 ? 0 : a;
   }
 
   // One transition, with RAGE's shaping term added when enabled.
