@@ -14,10 +14,9 @@ hotel:
     A: [bright_green, dark_green, magenta, purple, red, yellow]
     B: [bright_green, magenta, purple, yellow, black, orange]
   model:
-    # RAGE's shaping of the published model pays a bonus for delivering a part the
-    # worker needs even when the delivery is a guess; 'assist' pays it only for
-    # informed deliveries, so the assistant does not gamble on the other type's parts.
-    profile: assist
+    # 'assist' would pay RAGE's needed-part bonus only for informed deliveries; over 20
+    # archetypal runs it did not bring the other type's part less often (14 vs 12).
+    profile: ecmr2025
     accuracy: 0.95
     expertise: 0.9
     # One POMDP step is one robot decision (a perception takes ~2 s, a delivery ~40 s);
