@@ -15,8 +15,8 @@ test: $(STAMP)  ## set up, then run lint, type checks and the default test suite
 	$(MAKE) lint
 	$(BIN)/python -m pytest -n $(JOBS) -m "not slow" tests
 
-test-all: $(STAMP)  ## the default suite plus the slow end-to-end tests
-	$(BIN)/python -m pytest -n $(JOBS) tests
+test-all: test  ## the default suite plus the slow end-to-end tests
+	$(BIN)/python -m pytest -n $(JOBS) -m slow tests
 
 lint: $(STAMP)
 	$(BIN)/ruff check app plugins robot perception worlds tests
