@@ -187,14 +187,22 @@ class PickBox(SkillNode):
     skill_name = "pick_box"
 
     def make(self, robot: Any) -> Any:
-        return robot.pick_box(self.params["part"])
+        part = self.params["part"]
+        if part in robot.scene.box_parts():
+            grasp = robot.scene.box_grasp_pose(part)
+            self.publish(events.PLAN_PATH, points=[], arm_goal=[grasp.x, grasp.y, grasp.z])
+        return robot.pick_box(part)
 
 
 class PlaceBox(SkillNode):
     skill_name = "place_box"
 
     def make(self, robot: Any) -> Any:
-        return robot.place_box(self.params["part"])
+        part = self.params["part"]
+        if part in robot.scene.box_parts():
+            drop = robot.scene.inventory_drop_pose(part)
+            self.publish(events.PLAN_PATH, points=[], arm_goal=[drop.x, drop.y, drop.z])
+        return robot.place_box(part)
 
 
 class LookAt(SkillNode):

@@ -19,7 +19,12 @@ def test_archetypal_scenario_completes_with_the_oracle(tmp_path: Path) -> None:
     assert summary["completion_time"] < 1500
     brought = {b["part"] for b in summary["parts_brought"]}
     assert {"yellow", "dark_green"} <= brought  # the parts the worker misses
-    kinds = {e.kind for e in read_events(out / "events.jsonl")}
+    history = read_events(out / "events.jsonl")
+    kinds = {e.kind for e in history}
+    paths = [e.data for e in history if e.kind == "plan_path"]
+    assert any(len(p.get("points", [])) >= 2 for p in paths)  # planned base paths
+    assert any(p.get("arm_goal") for p in paths)  # and arm goals, for the dashboard
+    assert any(e.kind == "camera" and Path(e.data["path"]).exists() for e in history)
     assert {
         "run_started",
         "tree",
