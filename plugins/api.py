@@ -282,6 +282,8 @@ def __getattr__(name: str) -> Any:
 
     Lazy so that planners and the command line do not load the renderer.
     """
+    if name.startswith("__"):  # import machinery probing (__path__, ...): not ours
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     from agr.plugins.perception import api
 
     if name in api.__all__:
