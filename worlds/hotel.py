@@ -73,7 +73,8 @@ class ModelSpec:
 
     profile: Literal["ecmr2025", "assist"] = spec(
         "behaviour profile: 'ecmr2025' is the published model with its documented quirks; "
-        "'assist' also pays RAGE's needed-part bonus only for informed deliveries",
+        "'assist' pays RAGE's needed-part bonus only for informed deliveries and keeps "
+        "only reinvigorated particles that explain the last observation",
         default="ecmr2025",
     )
     accuracy: float = spec("sensor accuracy α, in [0.5, 1]", default=0.85, ge=0.5, le=1.0)

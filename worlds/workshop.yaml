@@ -14,9 +14,12 @@ hotel:
     A: [bright_green, dark_green, magenta, purple, red, yellow]
     B: [bright_green, magenta, purple, yellow, black, orange]
   model:
-    # 'assist' would pay RAGE's needed-part bonus only for informed deliveries; over 20
-    # archetypal runs it did not bring the other type's part less often (14 vs 12).
-    profile: ecmr2025
+    # 'assist' goes beyond the published rules: reinvigorated particles must explain
+    # the last observation (with 8 parts an inventory answer has 256 values, and the
+    # published moves left most of the belief unconditioned) and RAGE's needed-part
+    # bonus is paid only for informed deliveries. Over 20 archetypal runs it cut the
+    # mean completion from 419 s to 350 s and worker waiting from 73 s to 48 s.
+    profile: assist
     accuracy: 0.95
     expertise: 0.9
     # One POMDP step is one robot decision (a perception takes ~2 s, a delivery ~40 s);

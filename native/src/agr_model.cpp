@@ -383,6 +383,20 @@ StepResult AgrModel::step(State& s, int action, Rng& rng) const {
 }
 
 bool AgrModel::local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const {
+  if (!perturb(s, last_action, last_obs, rng)) return false;
+  if (d_.profile == Profile::Ecmr2025) return true;
+  // Assist profile: every transformed particle must explain the last observation,
+  // whichever fact the move changed (the published moves check only their own fact,
+  // so with 2^N observation values most transforms ignored what was just seen).
+  switch (last_action) {
+    case kPerceive: return observe_workspace(s, rng) == last_obs;
+    case kInspectInventory: return observe_inventory(s, rng) == last_obs;
+    case kInspectType: return observe_type(s, rng) == last_obs;
+    default: return true;
+  }
+}
+
+bool AgrModel::perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) const {
   const auto n = static_cast<uint32_t>(n_);
   switch (rng.below(3)) {
     case 0: {  // the inventory holds, or lacks, one more part than we thought

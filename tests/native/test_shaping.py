@@ -50,3 +50,25 @@ def test_potential_counts_needed_parts_and_uncertainty(small: Problem) -> None:
     assert model.potential(state) == -3.5
     state.needed = 0b11
     assert model.potential(state) == -5.5
+
+
+def test_assist_profile_keeps_only_particles_that_explain_the_observation() -> None:
+    from agr.app.pomdp import load_problem
+
+    published = load_problem("small_hotel", accuracy=1.0)
+    hotel = published.hotel
+    assist = make_problem(
+        dataclasses.replace(hotel, model=dataclasses.replace(hotel.model, profile="assist"))
+    )
+    seen = published.model.encode(0b00011)  # the inventory showed parts 0 and 1
+    accepted = {}
+    for name, problem in (("ecmr2025", published), ("assist", assist)):
+        rng = _native.Rng(4)
+        count = 0
+        for _ in range(300):
+            particle = problem.model.sample_initial(rng)
+            particle.available = 0b11000  # two bits away: no single move explains it
+            count += problem.model.local_move(particle, _native.INSPECT_INVENTORY, seen, rng)
+        accepted[name] = count
+    assert accepted["assist"] == 0
+    assert 150 < accepted["ecmr2025"] < 250  # moves on other facts go unchecked (2 of 3)

@@ -54,8 +54,9 @@ struct Shaping {
 };
 
 // Behaviour profiles. ecmr2025 is the published model with its quirks; assist goes
-// beyond it where the published shaping rewards gambling: RAGE's Δ pays its bonus for
-// delivering a needed part only when the delivery is informed (not a −10 delivery).
+// beyond it where the published rules mislead the planner: RAGE's Δ pays its bonus for
+// delivering a needed part only when the delivery is informed (not a −10 delivery),
+// and a reinvigorated particle must explain the last observation whatever it changed.
 enum class Profile : uint8_t { Ecmr2025, Assist };
 
 // Everything that defines one hotel instance; built from a world file's hotel section.
@@ -191,6 +192,7 @@ class AgrModel {
   void deliver(State& s, int part) const;
   bool assembled_reliable(const State& s, int p) const;
   void refresh_type(State& s) const;
+  bool perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) const;  // spec §7 moves
   double type_log_likelihoods(const State& s, std::array<double, kMaxTypes>& logl) const;
   uint64_t noisy_bits(uint32_t mask, Rng& rng) const;
 
