@@ -187,10 +187,13 @@ class AgrDecision(py_trees.behaviour.Behaviour):
         assert s.future is not None
         if s.wall_spent is None:
             waited = time.perf_counter() - s.wall_started
-            if now - s.sim_started < waited and not s.future.done():
+            ahead = (now - s.sim_started) - waited
+            if ahead < 0 and not s.future.done():
                 return Status.RUNNING  # the simulation has not caught up with planning
             try:
-                s.future.result(timeout=0.002)
+                # The simulation may not run ahead of the planner: block the tick until
+                # wall time catches up with it (or the plan is ready).
+                s.future.result(timeout=max(ahead, 0.0))
             except concurrent.futures.TimeoutError:
                 return Status.RUNNING
             except Exception:  # a failing third-party planner must not stop the robot

@@ -58,6 +58,22 @@ def test_plans_then_writes_a_task_and_waits_for_its_outcome(small: Problem, cloc
     assert py_trees.blackboard.Blackboard.get("task")["id"] == 2
 
 
+class Slow(RagePlanner):
+    def _plan(self, budget: Budget) -> Decision:
+        time.sleep(0.3)
+        return super()._plan(budget)
+
+
+def test_the_simulation_does_not_run_ahead_of_planning(small: Problem, clock: Any) -> None:
+    # Each tick advances the simulation by 0.1 s; left alone it would outrun a 0.3 s plan
+    # by far. The charge must match the planning time, not the simulation's speed.
+    node, _ = node_with(Slow(), small, clock)
+    run_until_decided(node, clock, step=0.1)
+    state = node.state
+    assert state.wall_spent is not None and state.wall_spent >= 0.3
+    assert state.wall_spent <= clock.t <= state.wall_spent + 0.25
+
+
 def test_an_outcome_without_observation_does_not_update_the_belief(
     small: Problem, clock: Any
 ) -> None:
