@@ -25,6 +25,8 @@ PART_MASS = 0.05
 """Mass of one hotel part in kg (a small wooden board)."""
 SLOT_RADIUS = 0.1
 """A part within this planar distance of its slot's centre counts as mounted."""
+STORAGE_TOLERANCE = 0.3
+"""How far (metres) a box may stand from its storage place and still count as stored."""
 ON_SURFACE = 0.35
 """A body whose frame is at most this far above a table top lies on that table."""
 _MARKER_COLOUR = (0.9, 0.9, 0.88)
@@ -222,6 +224,11 @@ class Scene:
     def storage_box_pose(self, part_name: str) -> Pose3D:
         """Where the box of ``part_name`` is now (centre of its bottom face)."""
         return self.body_pose(self._boxes[part_name])
+
+    def box_in_storage(self, part_name: str) -> bool:
+        """Whether the box of ``part_name`` is still near its storage place (not delivered)."""
+        now, home = self.storage_box_pose(part_name), self.storage_home_pose(part_name)
+        return math.dist(now.position[:2], home.position[:2]) < STORAGE_TOLERANCE
 
     def box_grasp_pose(self, part_name: str) -> Pose3D:
         """Centre of the box's handle bar now; a gripper closes along the pose's x axis."""

@@ -162,6 +162,9 @@ class Navigate(SkillNode):
                 self.feedback_message = f"no box of part '{part}'"
                 return None
             if to == "storage":
+                if not scene.box_in_storage(part):
+                    self.feedback_message = f"the box of part '{part}' is not in storage"
+                    return None
                 box = scene.storage_box_pose(part)
                 goal = robot.approach_pose((box.x, box.y))
             else:
@@ -212,10 +215,11 @@ class LookAt(SkillNode):
         scene = robot.scene
         target = self.params["target"]
         if target == "box":
-            if self.params["part"] not in scene.box_parts():
-                self.feedback_message = f"no box of part '{self.params['part']}'"
+            part = self.params["part"]
+            if part not in scene.box_parts() or not scene.box_in_storage(part):
+                self.feedback_message = f"no box of part '{part}' in storage"
                 return None
-            pose = scene.storage_box_pose(self.params["part"])
+            pose = scene.storage_box_pose(part)
             point = (pose.x, pose.y, pose.z + 0.05)
         else:
             table = scene.world.table(target)

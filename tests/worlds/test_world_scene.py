@@ -73,6 +73,7 @@ def test_a_delivered_box_makes_its_part_available(scene_of: MakeScene) -> None:
     clock.run_for(1.0)
     assert "yellow" in scene.available_parts()
     assert scene.storage_box_pose("yellow").z == pytest.approx(drop.z, abs=0.005)
+    assert not scene.box_in_storage("yellow") and scene.box_in_storage("black")
     assert all(o.name != "box_yellow" for o in scene.footprints())
     assert "box_black" in {o.name for o in scene.footprints()}
 
