@@ -7,6 +7,7 @@ all run on the same model.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -49,8 +50,14 @@ def action_name(hotel: HotelSpec, action: int) -> str:
     raise ValueError(f"action {action} is out of range [0, {len(hotel.parts) + 3})")
 
 
-def describe(hotel: HotelSpec, accuracy: float | None = None) -> _native.HotelDescription:
-    """The native description of ``hotel``; ``accuracy`` overrides the file's α."""
+def describe(
+    hotel: HotelSpec, accuracy: float | None = None, storage: Sequence[str] = ()
+) -> _native.HotelDescription:
+    """The native description of ``hotel``; ``accuracy`` overrides the file's α.
+
+    ``storage`` names the parts with one box each in storage (profile 'assist': a
+    delivery takes the box); empty, storage never runs out, as in the published model.
+    """
     m = hotel.model
     d = _native.HotelDescription()
     d.profile = getattr(_native.Profile, m.profile)
@@ -73,16 +80,27 @@ def describe(hotel: HotelSpec, accuracy: float | None = None) -> _native.HotelDe
     for name in vars(type(m.shaping))["__dataclass_fields__"]:
         setattr(shaping, name, getattr(m.shaping, name))
     d.shaping = shaping
+    if m.timing is not None:
+        timing = _native.Timing()
+        for name in vars(type(m.timing))["__dataclass_fields__"]:
+            setattr(timing, name, getattr(m.timing, name))
+        d.timing = timing
+    d.storage_parts = [hotel.index(part) for part in storage]
     return d
 
 
-def make_problem(hotel: HotelSpec, accuracy: float | None = None) -> Problem:
-    """A :class:`Problem` for ``hotel`` (optionally at another sensor accuracy)."""
+def make_problem(
+    hotel: HotelSpec, accuracy: float | None = None, storage: Sequence[str] = ()
+) -> Problem:
+    """A :class:`Problem` for ``hotel`` (optionally at another sensor accuracy).
+
+    ``storage``: the parts with one box each in storage (see :func:`describe`).
+    """
     if accuracy is not None and not 0.5 <= accuracy <= 1.0:
         raise ValueError(f"accuracy: must lie in [0.5, 1], got {accuracy}")
     if accuracy is not None:
         hotel = replace(hotel, model=replace(hotel.model, accuracy=accuracy))
-    return Problem(hotel, _native.AgrModel(describe(hotel)))
+    return Problem(hotel, _native.AgrModel(describe(hotel, storage=storage)))
 
 
 def load_problem(world: str | Path, accuracy: float | None = None) -> Problem:

@@ -128,7 +128,9 @@ class ScenarioRun:
                 hotel, model=dataclasses.replace(hotel.model, accuracy=accuracy)
             )
         self.perception.setup(hotel, s.seed)
-        self.problem = make_problem(hotel)
+        # Under 'assist' the model knows that a delivery takes the part's only box.
+        storage = [b.part for b in world.storage.boxes] if hotel.model.profile == "assist" else []
+        self.problem = make_problem(hotel, storage=storage)
         self.accuracy = hotel.model.accuracy
 
         def robot_camera(part: str) -> tuple[Any, str | None]:

@@ -5,7 +5,7 @@
     scenario: archetypal
     world: ../workshop.yaml            # a path (relative to this file) or a built-in name
     tree: assist                       # a path, or a tree shipped in trees/
-    planner: {name: rage, simulations: 4096, time_limit: 2.0}
+    planner: {name: rage, simulations: 65536, time_limit: 1.0}
     perception: {plugin: oracle}       # accuracy: calibrated α unless given
     hotel_type: A
     inventory: [red, purple, magenta, orange, bright_green]

@@ -9,7 +9,7 @@ root:
     name: assist
     memory: false
     children:
-      - agr_decision: {name: decide, planner: rage, simulations: 4096, time_limit: 2.0}
+      - agr_decision: {name: decide, planner: rage, simulations: 65536, time_limit: 1.0}
       - task_switch:
           name: do task
           observe_workspace: {include: tasks/observe_workspace.yaml}

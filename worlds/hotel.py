@@ -50,6 +50,11 @@ class RewardSpec:
     )
     bring_needed: float = spec("a delivery of a part the worker found missing", default=2.0)
     bring_anticipated: float = spec("a correct delivery before it was needed", default=-2.0)
+    bring_unused: float = spec(
+        "added to a delivery of a part the worker's true type does not use (beyond the "
+        "published model, where it is 0)",
+        default=0.0,
+    )
     assemble_ok: float = spec("the worker mounts a part", default=2.0)
     assemble_failed: float = spec("the worker finds a part missing", default=-2.0)
     complete: float = spec("the hotel is complete", default=5.0)
@@ -68,13 +73,29 @@ class ShapingSpec:
 
 
 @dataclass(frozen=True)
+class TimingSpec:
+    """How long robot actions take and how often the worker decides (profile 'assist').
+
+    With timing, one model step is one robot action of its real duration: during an
+    action of d seconds the worker makes d / pace decisions on average. Without it (the
+    published model) the worker takes one step of its chain per robot action.
+    """
+
+    pace: float = spec("seconds between two decisions of the worker", gt=0.0)
+    perceive: float = spec("seconds a PERCEIVE takes, planning included", ge=0.0)
+    inspect_type: float = spec("seconds an INSPECT_TYPE takes", ge=0.0)
+    inspect_inventory: float = spec("seconds an INSPECT_INVENTORY takes", ge=0.0)
+    bring: float = spec("seconds a delivery takes, from the decision to the box set down", ge=0.0)
+
+
+@dataclass(frozen=True)
 class ModelSpec:
     """Parameters of the worker and sensor models (spec §4–§6)."""
 
     profile: Literal["ecmr2025", "assist"] = spec(
         "behaviour profile: 'ecmr2025' is the published model with its documented quirks; "
-        "'assist' pays RAGE's needed-part bonus only for informed deliveries and keeps "
-        "only reinvigorated particles that explain the last observation",
+        "'assist' shapes RAGE with the exact potential difference, keeps only "
+        "reinvigorated particles that explain the last observation and allows 'timing'",
         default="ecmr2025",
     )
     accuracy: float = spec("sensor accuracy α, in [0.5, 1]", default=0.85, ge=0.5, le=1.0)
@@ -91,6 +112,11 @@ class ModelSpec:
     )
     rewards: RewardSpec = spec("reward values", default_factory=RewardSpec)
     shaping: ShapingSpec = spec("RAGE shaping parameters", default_factory=ShapingSpec)
+    timing: TimingSpec | None = spec(
+        "action durations and the worker's pace (profile 'assist' only); without it the "
+        "worker takes one step per robot action",
+        default=None,
+    )
 
 
 @dataclass(frozen=True)
@@ -138,6 +164,12 @@ class HotelSpec:
             if key in sets:
                 raise doc.error(where, f"hotel type '{name}' has the same parts as '{sets[key]}'")
             sets[key] = name
+        if self.model.timing is not None and self.model.profile != "assist":
+            raise doc.error(
+                (*path, "model", "timing"),
+                "timing goes beyond the published model",
+                "set 'profile: assist' or remove 'timing'",
+            )
         self._indices.update(seen)
 
     @property

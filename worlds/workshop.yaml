@@ -14,22 +14,33 @@ hotel:
     A: [bright_green, dark_green, magenta, purple, red, yellow]
     B: [bright_green, magenta, purple, yellow, black, orange]
   model:
-    # 'assist' goes beyond the published rules: reinvigorated particles must explain
-    # the last observation (with 8 parts an inventory answer has 256 values, and the
-    # published moves left most of the belief unconditioned) and RAGE's needed-part
-    # bonus is paid only for informed deliveries. Over 20 archetypal runs it cut the
-    # mean completion from 419 s to 350 s and worker waiting from 73 s to 48 s.
+    # 'assist' goes beyond the published rules (see README, "The assistance scenario"):
+    # RAGE shapes with the exact potential difference and its rollouts weigh rewards;
+    # belief moves respect the evidence each particle records; the model is timed and
+    # knows that storage holds one box per part.
     profile: assist
     accuracy: 0.95
     expertise: 0.9
-    # One POMDP step is one robot decision (a perception takes ~2 s, a delivery ~40 s);
-    # the worker takes a step every 30 s, so per decision it mostly does nothing: the
-    # model's pause is the chance that the worker does not act during one decision.
-    pause: 0.9
+    # One model step is one robot action of its real duration (measured in the
+    # archetypal scenario, decision to decision: a look 2.1 s, a delivery 39 s), and the
+    # worker decides every `pace` seconds as the simulated one does; the chain keeps
+    # its published pause of 0.25.
+    timing: {pace: 12.5, perceive: 2.1, inspect_type: 2.1, inspect_inventory: 2.1, bring: 39.0}
     bring_success: 1.0
-    # Beyond the published model: a correct delivery before the worker misses the
-    # part is as good as one after (the assistant should anticipate, not react).
-    rewards: {bring_anticipated: 2.0}
+    rewards:
+      # A look takes ~2 s here, a delivery ~39 s: at the published −0.5 per look,
+      # watching the worker for the length of one delivery would cost as much as a
+      # useless delivery. Looks cost −0.1, so that watching is cheaper than guessing.
+      perceive: -0.1
+      inspect_type: -0.1
+      inspect_type_ambiguous: -0.2
+      inspect_inventory: -0.1
+      # Beyond the published model: a correct delivery before the worker misses the
+      # part is as good as one after (the assistant should anticipate, not react) ...
+      bring_anticipated: 2.0
+      # ... and bringing a part the worker's type does not use is a cost wherever it
+      # is wrong, not only where the estimates say so.
+      bring_unused: -10.0
 
 # The workshop: a 10 × 6 m room. The worker stands at the south wall between the
 # workspace (the hotel) and the inventory table; the storage rack stands at the north
@@ -93,10 +104,12 @@ robot:
   base: {max_speed: 0.5, max_accel: 0.5, max_yaw_rate: 1.0, max_yaw_accel: 1.5}
 
 # Expertise comes from hotel.model; the simulated person pauses a quarter of their
-# steps (the published worker model), every `pace` seconds.
+# steps (the published worker model), every `pace` seconds. The pace is calibrated on
+# the paper's person: 344 s to complete minus 227 s of waiting leaves 117 s of work,
+# and this chain needs 9.4 decisions on average for the six parts (12.5 s each: 118 s).
 worker:
   pose: {x: -2.7, y: -2.75, yaw: 1.5708}
-  pace: 30.0
+  pace: 12.5
   carry_time: 2.0
   mistakes: remove
   pause: 0.25

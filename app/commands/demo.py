@@ -76,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
             decision = planner.plan(budget)
             observation, reward, terminal = problem.model.step(world, decision.action, env_rng)
             total += discount * reward
-            discount *= problem.model.discount
+            discount *= problem.model.discount(decision.action)
             planner.update(decision.action, observation, terminal)
             belief = "" if terminal else _belief_text(planner.belief().p_type)
             seen = describe_observation(problem, decision.action, observation)

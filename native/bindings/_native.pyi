@@ -24,6 +24,7 @@ class Rewards:
     bring_uninformed: float
     bring_needed: float
     bring_anticipated: float
+    bring_unused: float
     assemble_ok: float
     assemble_failed: float
     complete: float
@@ -36,6 +37,14 @@ class Shaping:
     uncertain: float
     done_bonus: float
     needed_bonus: float
+    def __init__(self) -> None: ...
+
+class Timing:
+    pace: float
+    perceive: float
+    inspect_type: float
+    inspect_inventory: float
+    bring: float
     def __init__(self) -> None: ...
 
 class Profile:
@@ -58,12 +67,15 @@ class HotelDescription:
     assembled_floor: float
     rewards: Rewards
     shaping: Shaping
+    timing: Timing
+    storage_parts: list[int]
     def __init__(self) -> None: ...
 
 class AgrState:
     assembled: int
     available: int
     needed: int
+    stocked: int
     type: int
     complete: bool
     type_assumed: bool
@@ -77,8 +89,8 @@ class AgrModel:
     num_parts: int
     num_types: int
     num_actions: int
-    discount: float
     specific_mask: int
+    def discount(self, action: int) -> float: ...
     def __init__(self, description: HotelDescription) -> None: ...
     def type_mask(self, type: int) -> int: ...
     def sample_initial(self, rng: Rng) -> AgrState: ...
@@ -125,7 +137,7 @@ class RockState:
 class RockSample:
     num_actions: int
     num_rocks: int
-    discount: float
+    def discount(self, action: int) -> float: ...
     def sample_initial(self, rng: Rng) -> RockState: ...
     def step(self, state: RockState, action: int, rng: Rng) -> tuple[int, float, bool]: ...
     def __init__(

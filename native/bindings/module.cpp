@@ -179,6 +179,7 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("bring_uninformed", &Rewards::bring_uninformed)
       .def_readwrite("bring_needed", &Rewards::bring_needed)
       .def_readwrite("bring_anticipated", &Rewards::bring_anticipated)
+      .def_readwrite("bring_unused", &Rewards::bring_unused)
       .def_readwrite("assemble_ok", &Rewards::assemble_ok)
       .def_readwrite("assemble_failed", &Rewards::assemble_failed)
       .def_readwrite("complete", &Rewards::complete);
@@ -191,6 +192,14 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("uncertain", &Shaping::uncertain)
       .def_readwrite("done_bonus", &Shaping::done_bonus)
       .def_readwrite("needed_bonus", &Shaping::needed_bonus);
+
+  py::class_<Timing>(m, "Timing", "Action durations and the worker's pace (assist profile).")
+      .def(py::init<>())
+      .def_readwrite("pace", &Timing::pace)
+      .def_readwrite("perceive", &Timing::perceive)
+      .def_readwrite("inspect_type", &Timing::inspect_type)
+      .def_readwrite("inspect_inventory", &Timing::inspect_inventory)
+      .def_readwrite("bring", &Timing::bring);
 
   py::enum_<Profile>(m, "Profile", "Behaviour profiles of the model.")
       .value("ecmr2025", Profile::Ecmr2025)
@@ -211,7 +220,9 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("entropy_threshold", &HotelDescription::entropy_threshold)
       .def_readwrite("assembled_floor", &HotelDescription::assembled_floor)
       .def_readwrite("rewards", &HotelDescription::rewards)
-      .def_readwrite("shaping", &HotelDescription::shaping);
+      .def_readwrite("shaping", &HotelDescription::shaping)
+      .def_readwrite("timing", &HotelDescription::timing)
+      .def_readwrite("storage_parts", &HotelDescription::storage_parts);
 
   py::class_<AgrState>(m, "AgrState", "One particle: the true world and the running estimates.")
       .def(py::init<>())
@@ -221,6 +232,7 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("assembled", &AgrState::assembled)
       .def_readwrite("available", &AgrState::available)
       .def_readwrite("needed", &AgrState::needed)
+      .def_readwrite("stocked", &AgrState::stocked)
       .def_readwrite("type", &AgrState::type)
       .def_readonly("complete", &AgrState::complete)
       .def_readonly("type_assumed", &AgrState::type_assumed)
@@ -233,7 +245,7 @@ PYBIND11_MODULE(_native, m) {
       .def_property_readonly("num_parts", &AgrModel::num_parts)
       .def_property_readonly("num_types", &AgrModel::num_types)
       .def_property_readonly("num_actions", &AgrModel::num_actions)
-      .def_property_readonly("discount", &AgrModel::discount)
+      .def("discount", &AgrModel::discount, py::arg("action"), "γ of a step with this action.")
       .def_property_readonly("specific_mask", &AgrModel::specific_mask)
       .def("type_mask", &AgrModel::type_mask, py::arg("type"))
       .def("sample_initial",
@@ -334,7 +346,7 @@ PYBIND11_MODULE(_native, m) {
            py::arg("state"), py::arg("action"), py::arg("rng"))
       .def_property_readonly("num_actions", &RockSample::num_actions)
       .def_property_readonly("num_rocks", &RockSample::num_rocks)
-      .def_property_readonly("discount", &RockSample::discount);
+      .def("discount", &RockSample::discount, py::arg("action"));
   bind_planner<RockSample>(m, "RockSamplePlanner", "POMCP over RockSample.");
 
   m.def("run_agr_episodes", &run_episodes<AgrModel>, py::arg("model"), py::arg("params"),

@@ -64,6 +64,16 @@ void validate(const HotelDescription& d) {
           "hotel.model.entropy_threshold", "must lie in (0, 1)");
   require(d.assembled_floor > 0.0 && d.assembled_floor < 1.0, "hotel.model.assembled_floor",
           "must lie in (0, 1)");
+  const Timing& tm = d.timing;
+  require(tm.pace >= 0.0, "hotel.model.timing.pace", "must not be negative");
+  require(tm.perceive >= 0.0 && tm.inspect_type >= 0.0 && tm.inspect_inventory >= 0.0 && tm.bring >= 0.0,
+          "hotel.model.timing", "action durations must not be negative");
+  require(tm.pace == 0.0 || d.profile == Profile::Assist, "hotel.model.timing",
+          "timing goes beyond the published model: it needs profile 'assist'");
+  require(d.storage_parts.empty() || d.profile == Profile::Assist, "storage",
+          "finite storage goes beyond the published model: it needs profile 'assist'");
+  for (int p : d.storage_parts)
+    require(p >= 0 && p < n, "storage", "part index " + std::to_string(p) + " is out of range");
 }
 
 }  // namespace
@@ -113,6 +123,22 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
     (binary_entropy(mid) > d_.entropy_threshold ? lo : hi) = mid;
   }
   logit_threshold_ = std::log(hi / (1.0 - hi));
+
+  finite_storage_ = !d_.storage_parts.empty();
+  storage_ = finite_storage_ ? 0u : all_;
+  for (int p : d_.storage_parts) storage_ |= bit(p);
+
+  const Timing& tm = d_.timing;
+  timed_ = tm.pace > 0.0;
+  if (timed_) {
+    const std::array<double, 4> seconds{tm.perceive, tm.inspect_type, tm.inspect_inventory, tm.bring};
+    for (size_t i = 0; i < seconds.size(); ++i) {
+      const double x = seconds[i] / tm.pace;
+      decisions_whole_[i] = static_cast<int>(std::floor(x));
+      decisions_frac_[i] = x - std::floor(x);
+      discount_[i] = std::pow(d_.discount, x);
+    }
+  }
 }
 
 bool AgrModel::entropy_reliable(double p) const {
@@ -133,6 +159,7 @@ void AgrModel::sample_initial(State& s, Rng& rng) const {
   s = State{};
   s.type = static_cast<uint8_t>(rng.below(static_cast<uint32_t>(k_)));
   s.available = static_cast<uint32_t>(rng.next()) & all_;  // each part a fair coin
+  s.stocked = storage_;
   refresh_type(s);
 }
 
@@ -261,11 +288,12 @@ double AgrModel::bring_reward(const State& s, int part) const {
   const uint32_t b = bit(part);
   const auto& r = d_.rewards;
   const bool informed = (s.inv_reliable & s.asm_reliable & b) != 0;
-  if (!informed || (s.assembled & b) || (s.available & b)) return r.bring_uninformed;
+  const double unused = (type_mask_[s.type] & b) ? 0.0 : r.bring_unused;
+  if (!informed || (s.assembled & b) || (s.available & b)) return r.bring_uninformed + unused;
   if ((specific_ & b) &&
       (!s.type_assumed || !(type_mask_[s.believed_type] & b)))
-    return r.bring_uninformed;
-  return (s.needed & b) ? r.bring_needed : r.bring_anticipated;
+    return r.bring_uninformed + unused;
+  return ((s.needed & b) ? r.bring_needed : r.bring_anticipated) + unused;
 }
 
 void AgrModel::deliver(State& s, int part) const {
@@ -278,6 +306,7 @@ void AgrModel::deliver(State& s, int part) const {
   s.inv_reliable &= ~b;
   s.available |= b;
   s.needed &= ~b;
+  if (finite_storage_) s.stocked &= ~b;
 }
 
 void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const {
@@ -351,40 +380,175 @@ void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const
   }
 }
 
-StepResult AgrModel::step(State& s, int action, Rng& rng) const {
-  StepResult out;
-  out.observation = 1;
+void AgrModel::sense(State& s, int action, Rng& rng, StepResult& out) const {
   const auto& r = d_.rewards;
-  if (action >= kFirstBring) {
-    const int part = action - kFirstBring;
-    if (rng.bernoulli(d_.bring_success)) {
-      out.reward += bring_reward(s, part);  // evaluated before the restock
-      deliver(s, part);
-    } else {
-      out.observation = 0;
-      out.reward += r.bring_failed;
-    }
-  } else if (action == kInspectInventory) {
-    out.reward = r.inspect_inventory;
+  if (action == kInspectInventory) {
+    out.reward += r.inspect_inventory;
     out.observation = observe_inventory(s, rng);
     update_inventory(s, out.observation);
   } else if (action == kInspectType) {
     out.observation = observe_type(s, rng);
-    out.reward = out.observation == 0 ? r.inspect_type_ambiguous : r.inspect_type;
+    out.reward += out.observation == 0 ? r.inspect_type_ambiguous : r.inspect_type;
     update_type(s, out.observation);
   } else {
-    out.reward = r.perceive;
+    out.reward += r.perceive;
     out.observation = observe_workspace(s, rng);
     update_assembled(s, out.observation);
+  }
+}
+
+void AgrModel::bring(State& s, int part, Rng& rng, StepResult& out) const {
+  if (rng.bernoulli(d_.bring_success)) {
+    out.observation = 1;
+    out.reward += bring_reward(s, part);  // evaluated before the restock
+    deliver(s, part);
+  } else {
+    out.observation = 0;
+    out.reward += d_.rewards.bring_failed;
+  }
+}
+
+StepResult AgrModel::step(State& s, int action, Rng& rng) const {
+  if (timed_) return timed_step(s, action, rng);
+  StepResult out;
+  out.observation = 1;
+  if (action >= kFirstBring) {
+    bring(s, action - kFirstBring, rng, out);
+  } else {
+    sense(s, action, rng, out);
   }
   worker_step(s, rng, out.reward, out.terminal);
   if (s.activity == Activity::Assemble && s.result == WorkerResult::Fail) s.needed |= bit(s.object);
   return out;
 }
 
+StepResult AgrModel::timed_step(State& s, int action, Rng& rng) const {
+  // A perception sees the state before the worker moves (spec §4); a delivery arrives
+  // at the end of its trip, after the worker's decisions during it.
+  StepResult out;
+  out.observation = 1;
+  if (action < kFirstBring) sense(s, action, rng, out);
+  if (s.complete) {
+    // The step after completion is terminal, whatever its duration (spec §5, with the
+    // quirk of the second completion reward).
+    s.activity = Activity::None;
+    s.object = kNoPart;
+    s.result = WorkerResult::Done;
+    out.reward += d_.rewards.complete;
+    out.terminal = true;
+  } else {
+    const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
+    int decisions = decisions_whole_[kind] + (rng.bernoulli(decisions_frac_[kind]) ? 1 : 0);
+    for (; decisions > 0 && !s.complete; --decisions) worker_decision(s, rng, out.reward);
+  }
+  if (action >= kFirstBring) bring(s, action - kFirstBring, rng, out);
+  return out;
+}
+
+void AgrModel::worker_decision(State& s, Rng& rng, double& reward) const {
+  const auto& r = d_.rewards;
+  const double e = d_.expertise;
+  const uint32_t required = type_mask_[s.type];
+  const uint32_t wrong = s.assembled & ~required;
+  // A worker waiting for a part that has arrived takes it at once.
+  const bool arrived = s.activity == Activity::Wait && (s.available & bit(s.object));
+  s.result = WorkerResult::Ok;
+  if (!arrived && (s.assembled & required) == required && wrong == 0) {
+    s.complete = true;
+    s.activity = Activity::None;
+    s.object = kNoPart;
+    s.result = WorkerResult::Done;
+    reward += r.complete;
+    return;
+  }
+  int target = arrived ? s.object : -1;
+  if (!arrived && wrong && rng.bernoulli(e)) {
+    const int p = __builtin_ctz(wrong);  // lowest index first; it is mounted, so this succeeds
+    s.assembled &= ~bit(p);
+    s.available |= bit(p);
+    s.activity = Activity::Remove;
+    s.object = static_cast<uint8_t>(p);
+    return;
+  }
+  s.activity = Activity::None;
+  s.object = kNoPart;
+  if (target < 0) {
+    if (rng.bernoulli(d_.pause)) return;
+    int t = s.type;
+    if (rng.bernoulli(1.0 - e)) {  // a mistake: work from another type's parts
+      const auto o = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
+      t = o >= t ? o + 1 : o;
+    }
+    const auto ti = static_cast<size_t>(t);
+    const uint32_t size = type_size_[ti];
+    for (uint32_t i = 0; i <= size; ++i) {  // sampling with replacement
+      const uint8_t p = type_parts_[ti][rng.below(size)];
+      if (!(s.assembled & bit(p))) {
+        target = p;
+        break;
+      }
+    }
+    if (target < 0) return;  // every draw hit a mounted part: idle
+  }
+  const uint32_t b = bit(target);
+  s.object = static_cast<uint8_t>(target);
+  if (s.available & b) {
+    s.available &= ~b;
+    s.assembled |= b;
+    s.activity = Activity::Assemble;
+    reward += r.assemble_ok;
+  } else {  // missing: the worker waits for it until its next decision
+    s.activity = Activity::Wait;
+    s.result = WorkerResult::Fail;
+    s.needed |= b;
+    reward += r.assemble_failed;
+  }
+}
+
+namespace {
+// Metropolis–Hastings acceptance of a move whose likelihood ratio is exp(log_ratio).
+bool metropolis(double log_ratio, Rng& rng) {
+  if (std::isnan(log_ratio) || log_ratio >= 0.0) return true;  // NaN: neither is possible
+  return std::isfinite(log_ratio) && rng.uniform() < std::exp(log_ratio);
+}
+}  // namespace
+
+bool AgrModel::assist_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const {
+  // Moves that respect what the particle's own evidence counts say, so that refilling
+  // the belief does not wash out what was seen many steps ago (the published moves
+  // propose any fact uniformly and check at most the last observation).
+  const int p = static_cast<int>(rng.below(static_cast<uint32_t>(n_)));
+  const uint32_t b = bit(p);
+  switch (rng.below(3)) {
+    case 0: {  // the inventory held, or lacked, this part from the start
+      s.available ^= b;
+      s.inv_flipped ^= b;
+      if (last_action == kFirstBring + p && last_obs == 1 && !(s.available & b)) return false;
+      // The inventory answers since the container's last reset: net e "present".
+      const double e = s.inv_evidence[static_cast<size_t>(p)];
+      const double log_odds = e * (log_alpha_ - log_miss_);  // log L(present) − log L(absent)
+      return metropolis((s.available & b) ? log_odds : -log_odds, rng);
+    }
+    case 1: {  // the worker mounted this part from the inventory, or put it back
+      if (!((s.available ^ s.assembled) & b)) return false;  // missing, or both: no such move
+      s.available ^= b;
+      s.assembled ^= b;
+      return true;
+    }
+    default: {  // the worker builds another type, weighed by the INSPECT_TYPE answers
+      const int before = s.type;
+      s.type = static_cast<uint8_t>(rng.below(static_cast<uint32_t>(k_)));
+      if (s.type == before) return true;
+      std::array<double, kMaxTypes> logl{};
+      type_log_likelihoods(s, logl);
+      return metropolis(logl[s.type] - logl[static_cast<size_t>(before)], rng);
+    }
+  }
+}
+
 bool AgrModel::local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const {
-  if (!perturb(s, last_action, last_obs, rng)) return false;
-  if (d_.profile == Profile::Ecmr2025) return true;
+  if (d_.profile == Profile::Ecmr2025) return perturb(s, last_action, last_obs, rng);
+  if (!assist_move(s, last_action, last_obs, rng)) return false;
   // Assist profile: every transformed particle must explain the last observation,
   // whichever fact the move changed (the published moves check only their own fact,
   // so with 2^N observation values most transforms ignored what was just seen).
@@ -431,14 +595,19 @@ double AgrModel::potential(const State& s) const {
 }
 
 double AgrModel::shaping_delta(const Probe& before, const State& after, int action) const {
+  // Assist profile: Δ is the exact potential difference Φ(s') − Φ(s), which is
+  // potential-based shaping proper and so cannot change which policy is optimal. The
+  // published Δ is not: it pays for delivering a needed part but never charges for the
+  // worker's failure that made it needed, so it rewards letting the worker fail, and it
+  // ignores the P(empty) reset of a delivery, so that delivering and re-inspecting
+  // earns the inventory bonus again and again.
+  if (d_.profile == Profile::Assist) return potential(after) - before.phi;
   // Quirk (spec §8): Δ ignores new `needed` flags and the P(empty) reset of a delivery.
   const auto& sh = d_.shaping;
   double delta = 0.0;
   if (after.activity == Activity::None && after.result == WorkerResult::Done) delta += sh.done_bonus;
   const int part = bring_part(action);
-  if (part >= 0 && (before.needed & bit(part)) &&
-      (d_.profile == Profile::Ecmr2025 || (before.informed & bit(part))))
-    delta += sh.needed_bonus;
+  if (part >= 0 && (before.needed & bit(part))) delta += sh.needed_bonus;
   if (action == kInspectType)
     delta += sh.uncertain * (static_cast<int>(!after.type_reliable) - static_cast<int>(!before.type_reliable));
   if (action == kInspectInventory)
@@ -451,7 +620,8 @@ int AgrModel::pgs_actions(const State& s, uint32_t active_parts, int* out) const
   out[count++] = kPerceive;
   if (!s.type_assumed) out[count++] = kInspectType;
   out[count++] = kInspectInventory;
-  for (uint32_t m = active_parts & all_; m; m &= m - 1) out[count++] = kFirstBring + __builtin_ctz(m);
+  for (uint32_t m = active_parts & s.stocked & all_; m; m &= m - 1)
+    out[count++] = kFirstBring + __builtin_ctz(m);
   return count;
 }
 

@@ -156,7 +156,7 @@ class PythonPomcpPlanner(PlannerBase):
                 delayed = self._simulate(state, child, depth + 1)
             else:
                 delayed = self._rollout(state, depth + 1)
-        total = reward + model.discount * delayed
+        total = reward + model.discount(action) * delayed
         q.visits += 1
         q.value += (total - q.value) / q.visits
         node.visits += 1
@@ -166,9 +166,10 @@ class PythonPomcpPlanner(PlannerBase):
         model = self.problem.model
         total, discount = 0.0, 1.0
         while depth < MAX_DEPTH:
-            _, reward, terminal = model.step(state, self._rng.below(model.num_actions), self._rng)
+            action = self._rng.below(model.num_actions)
+            _, reward, terminal = model.step(state, action, self._rng)
             total += discount * reward
-            discount *= model.discount
+            discount *= model.discount(action)
             depth += 1
             if terminal:
                 break

@@ -17,8 +17,9 @@ def test_archetypal_scenario_completes_with_the_oracle(tmp_path: Path) -> None:
     summary = json.loads((out / "summary.json").read_text())
     assert code == 0 and summary["completed"], summary
     assert summary["completion_time"] < 1500
-    brought = {b["part"] for b in summary["parts_brought"]}
-    assert {"yellow", "dark_green"} <= brought  # the parts the worker misses
+    brought = [b["part"] for b in summary["parts_brought"]]
+    assert {"yellow", "dark_green"} <= set(brought)  # the parts the worker misses
+    assert len(brought) == len(set(brought))  # one box per part: none is brought twice
     history = read_events(out / "events.jsonl")
     kinds = {e.kind for e in history}
     paths = [e.data for e in history if e.kind == "plan_path"]

@@ -1,4 +1,4 @@
-"""RAGE's potential and Δ (spec §8), and the assist profile's informed-only bonus."""
+"""RAGE's potential and Δ (spec §8), and the assist profile's exact potential difference."""
 
 from __future__ import annotations
 
@@ -27,20 +27,55 @@ def test_published_delta_rewards_a_needed_delivery_even_when_guessing(small: Pro
     assert small.model.shaping_delta(before, after, action) == 1.0
 
 
-def test_assist_profile_pays_the_bonus_only_for_informed_deliveries(small: Problem) -> None:
-    hotel = small.hotel
-    assist = make_problem(
+def assist_of(problem: Problem) -> Problem:
+    hotel = problem.hotel
+    return make_problem(
         dataclasses.replace(hotel, model=dataclasses.replace(hotel.model, profile="assist"))
     )
-    before, after, action = guessing_delivery(assist)
-    assert assist.model.shaping_delta(before, after, action) == 0.0
+
+
+def test_assist_delta_is_the_exact_potential_difference(small: Problem) -> None:
+    assist = assist_of(small)
     model = assist.model
-    for _ in range(2):  # make the delivery informed: reliable estimates, type B assumed
-        model.observe(before, _native.INSPECT_INVENTORY, model.encode(0))
-        model.observe(before, _native.PERCEIVE, model.encode(0))
-        model.observe(before, _native.INSPECT_TYPE, 2)
-    assert model.bring_reward(before, NEEDED_B_ONLY) == 2.0
-    assert model.shaping_delta(before, before.copy(), action) == 1.0
+    before, after, action = guessing_delivery(assist)
+    after.needed = 0  # the delivery cleared the need
+    assert model.shaping_delta(before, after, action) == 1.0
+    assert model.shaping_delta(before, after, action) == model.potential(after) - model.potential(
+        before
+    )
+
+
+def test_assist_delta_charges_the_failure_that_made_a_part_needed(small: Problem) -> None:
+    before, _, _ = guessing_delivery(small)
+    before.needed = 0
+    failed = before.copy()
+    failed.needed = 1 << NEEDED_B_ONLY  # the worker reached for a missing part
+    assert small.model.shaping_delta(before, failed, _native.PERCEIVE) == 0.0  # published quirk
+    assert assist_of(small).model.shaping_delta(before, failed, _native.PERCEIVE) == -1.0
+
+
+def test_assist_delta_charges_the_reset_of_a_delivered_container(small: Problem) -> None:
+    """Delivering and re-inspecting earns the inventory bonus only under the published Δ."""
+    totals = {}
+    for name, problem in (("ecmr2025", small), ("assist", assist_of(small))):
+        model = problem.model
+        state = model.sample_initial(_native.Rng(3))
+        state.available, state.assembled, state.needed = 0, 0, 0
+        for _ in range(2):  # all containers reliably empty
+            model.observe(state, _native.INSPECT_INVENTORY, model.encode(0))
+        bring = _native.FIRST_BRING + NEEDED_B_ONLY
+        delivered = state.copy()
+        model.step(delivered, bring, _native.Rng(5))  # resets that container's estimate
+        delivered.available, delivered.assembled, delivered.needed = 1 << NEEDED_B_ONLY, 0, 0
+        cycle = model.shaping_delta(state, delivered, bring)
+        inspected = delivered
+        for _ in range(2):  # until that container is reliable again
+            before, inspected = inspected, inspected.copy()
+            model.observe(inspected, _native.INSPECT_INVENTORY, model.encode(1 << NEEDED_B_ONLY))
+            cycle += model.shaping_delta(before, inspected, _native.INSPECT_INVENTORY)
+        totals[name] = cycle
+    assert totals["ecmr2025"] == 0.5
+    assert totals["assist"] == 0.0
 
 
 def test_potential_counts_needed_parts_and_uncertainty(small: Problem) -> None:

@@ -23,7 +23,7 @@ def python_returns(problem: Problem, sims: int, episodes: int) -> list[float]:
             d = planner.plan(Budget(simulations=sims))
             observation, reward, terminal = problem.model.step(world, d.action, rng)
             total += discount * reward
-            discount *= problem.model.discount
+            discount *= problem.model.discount(d.action)
             planner.update(d.action, observation, terminal)
             if terminal:
                 break

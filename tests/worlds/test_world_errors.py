@@ -83,10 +83,22 @@ CASES: list[tuple[str, list[tuple[str, str]], str, str]] = [
         "right_roof: {x: 0.9,",
     ),
     (
+        "timing-needs-assist",
+        [("    profile: assist\n", "    profile: ecmr2025\n")],
+        "timing goes beyond the published model",
+        "    timing: {pace: 12.5,",
+    ),
+    (
+        "timing-negative-duration",
+        [("bring: 39.0}", "bring: -1.0}")],
+        "must be at least 0",
+        "    timing: {pace: 12.5,",
+    ),
+    (
         "unknown-key",
-        [("  pace: 30.0", "  paec: 30.0")],
+        [("  pace: 12.5", "  paec: 12.5")],
         "unknown key 'paec'",
-        "  paec: 30.0",
+        "  paec: 12.5",
     ),
     (
         "speed-limit",

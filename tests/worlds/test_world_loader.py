@@ -48,11 +48,12 @@ def test_worker_model_defaults_come_from_the_hotel_model() -> None:
     assert small.worker_pause == small.hotel.model.pause == 0.25
     world = load_world(WORKSHOP)
     assert world.worker_expertise == world.hotel.model.expertise == 0.9
-    # The workshop's model pause is per robot decision; the person's own is per step.
-    assert (world.worker_pause, world.hotel.model.pause) == (0.25, 0.9)
-    assert world.worker.pace == 30.0
+    # The workshop's model is timed: it assumes the pace the simulated person has.
+    assert world.worker_pause == world.hotel.model.pause == 0.25
+    timing = world.hotel.model.timing
+    assert timing is not None and world.worker.pace == timing.pace == 12.5
     tuned = workshop_variant(
-        ("  pause: 0.25\n", "  pause: 0.0\n"), ("  pace: 30.0", "  pace: 30.0\n  expertise: 0.6")
+        ("  pause: 0.25\n", "  pause: 0.0\n"), ("  pace: 12.5", "  pace: 12.5\n  expertise: 0.6")
     )
     assert (tuned.worker_expertise, tuned.worker_pause) == (0.6, 0.0)
     assert tuned.hotel.model.expertise == 0.9

@@ -42,7 +42,7 @@ def world(
     """The workshop with a faster worker and a coarser time step, so tests run quickly."""
     return workshop_variant(
         (
-            "  pace: 30.0\n  carry_time: 2.0\n  mistakes: remove\n  pause: 0.25",
+            "  pace: 12.5\n  carry_time: 2.0\n  mistakes: remove\n  pause: 0.25",
             f"  pace: {PACE}\n  carry_time: {CARRY}\n  mistakes: {mistakes}\n"
             f"  expertise: {expertise}\n  pause: {pause}",
         ),

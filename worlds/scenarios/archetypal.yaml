@@ -4,7 +4,7 @@
 scenario: archetypal
 world: ../workshop.yaml
 tree: assist
-planner: {name: rage, simulations: 4096, time_limit: 2.0}
+planner: {name: rage, simulations: 65536, time_limit: 1.0}
 perception: {plugin: oracle}
 hotel_type: A
 inventory: [red, purple, magenta, orange, bright_green]

@@ -12,6 +12,7 @@
 // the spec's "quirk" notes); nothing depends on NaN arithmetic.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -39,6 +40,10 @@ struct Rewards {
   double bring_uninformed = -10.0;
   double bring_needed = 2.0;
   double bring_anticipated = -2.0;
+  // Beyond the published model (0 there): added to a delivery of a part the worker's
+  // true type does not use, so that bringing the wrong type's part costs in every
+  // particle where it is wrong, not only when the estimates say so.
+  double bring_unused = 0.0;
   double assemble_ok = 2.0;
   double assemble_failed = -2.0;
   double complete = 5.0;
@@ -54,10 +59,25 @@ struct Shaping {
 };
 
 // Behaviour profiles. ecmr2025 is the published model with its quirks; assist goes
-// beyond it where the published rules mislead the planner: RAGE's Δ pays its bonus for
-// delivering a needed part only when the delivery is informed (not a −10 delivery),
-// and a reinvigorated particle must explain the last observation whatever it changed.
+// beyond it where the published rules mislead the planner: RAGE's Δ is the exact
+// potential difference, a reinvigorated particle must explain the last observation
+// whatever it changed, and the model may be timed (Timing).
 enum class Profile : uint8_t { Ecmr2025, Assist };
+
+// Assist profile: how long each robot action takes and how often the worker makes a
+// decision, so that one model step is one robot action of its real duration (a
+// delivery lasts about ten perceptions). During an action of d seconds the worker makes
+// d / pace decisions on average (the whole part, plus one more with the fractional part
+// as probability); the chain's bookkeeping moves (back to idle after an assembly, a
+// removal or a wait) take no time, as for the simulated worker. pace 0 keeps the
+// published chain: one worker step per action.
+struct Timing {
+  double pace = 0.0;  // seconds between two decisions of the worker; 0: untimed
+  double perceive = 0.0;
+  double inspect_type = 0.0;
+  double inspect_inventory = 0.0;
+  double bring = 0.0;
+};
 
 // Everything that defines one hotel instance; built from a world file's hotel section.
 struct HotelDescription {
@@ -75,6 +95,10 @@ struct HotelDescription {
   double assembled_floor = 0.001;
   Rewards rewards;
   Shaping shaping;
+  Timing timing;
+  // Assist profile: the parts that have a box in storage, one delivery each (a delivery
+  // takes the box). Empty: storage never runs out (the published model).
+  std::vector<int> storage_parts;
 };
 
 // One particle. Plain data, trivially copyable.
@@ -86,6 +110,7 @@ struct AgrState {
   uint32_t asm_reliable = 0;  // cached: reliable(P(part p assembled))
   uint32_t inv_delivered = 0; // P(empty p) was set to exactly 0 by a delivery (spec §5)
   uint32_t inv_flipped = 0;   // P(empty p) was mirrored by a reinvigoration move (display only)
+  uint32_t stocked = 0;       // parts with a box left in storage (all, when storage is unlimited)
   std::array<int16_t, kMaxParts> inv_evidence{};  // #"present" − #"absent" since the last reset
   std::array<uint16_t, kMaxParts> asm_present{};  // PERCEIVE said "assembled"
   std::array<uint16_t, kMaxParts> asm_absent{};   // PERCEIVE said "not assembled"
@@ -105,9 +130,9 @@ struct AgrState {
 // shaping needs no copy of the state.
 struct ShapingProbe {
   uint32_t needed = 0;
-  uint32_t informed = 0;  // assist profile: parts whose delivery would be informed
   bool type_reliable = false;
   int inv_unreliable = 0;
+  double phi = 0.0;  // assist profile: Φ(s), for the exact potential difference
 };
 
 // Per-part and per-type probabilities of one state's running estimates.
@@ -130,7 +155,11 @@ class AgrModel {
   int num_parts() const { return n_; }
   int num_types() const { return k_; }
   int num_actions() const { return n_ + 3; }
-  double discount() const { return d_.discount; }
+  // γ of one step: per action, or with timing γ per worker decision (pace), so that a
+  // delivery is discounted as the ten perceptions that take as long.
+  double discount(int action) const {
+    return timed_ ? discount_[static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)))] : d_.discount;
+  }
   uint32_t part_mask() const { return all_; }
   uint32_t type_mask(int t) const { return type_mask_[static_cast<size_t>(t)]; }
   uint32_t specific_mask() const { return specific_; }
@@ -139,10 +168,15 @@ class AgrModel {
   void sample_initial(State& s, Rng& rng) const;
   StepResult step(State& s, int action, Rng& rng) const;
   bool local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
-  uint64_t legal_actions(const State&) const { return (1ull << num_actions()) - 1; }
-  int rollout_actions(const State&, int* out) const {
-    for (int a = 0; a < num_actions(); ++a) out[a] = a;
-    return num_actions();
+  // Every action is legal but a delivery from an empty storage place.
+  uint64_t legal_actions(const State& s) const {
+    return ((1ull << kFirstBring) - 1) | (static_cast<uint64_t>(s.stocked & all_) << kFirstBring);
+  }
+  int rollout_actions(const State& s, int* out) const {
+    int count = 0;
+    for (int a = 0; a < kFirstBring; ++a) out[count++] = a;
+    for (uint32_t m = s.stocked & all_; m; m &= m - 1) out[count++] = kFirstBring + __builtin_ctz(m);
+    return count;
   }
 
   // --- Observations (from the state before the worker moves) ---
@@ -162,17 +196,18 @@ class AgrModel {
   double bring_reward(const State& s, int part) const;
   double potential(const State& s) const;
   Probe probe(const State& s) const {
-    const uint32_t informed = d_.profile == Profile::Assist ? informed_parts(s) : 0u;
-    return {s.needed, informed, s.type_reliable, unreliable_containers(s)};
-  }
-  // Parts a delivery of which would not be judged uninformed (rules 1 and 2 of §6).
-  uint32_t informed_parts(const State& s) const {
-    const uint32_t specific_ok = s.type_assumed ? type_mask_[s.believed_type] : 0u;
-    return s.inv_reliable & s.asm_reliable & ~s.assembled & ~s.available &
-           (~specific_ | specific_ok) & all_;
+    const double phi = d_.profile == Profile::Assist ? potential(s) : 0.0;
+    return {s.needed, s.type_reliable, unreliable_containers(s), phi};
   }
   double shaping_delta(const Probe& before, const State& after, int action) const;
   double shaping_weight() const { return d_.shaping.weight; }
+  // What RAGE's rollout policy maximises over the one-step trials: Δ in the published
+  // model; under 'assist' the shaped reward r + α_PGS·Δ, so that rollouts do not make
+  // deliveries that the rewards call guesses (the published rollouts ignore rewards).
+  double pgs_score(const Probe& before, const State& after, int action, double reward) const {
+    const double delta = shaping_delta(before, after, action);
+    return d_.profile == Profile::Assist ? reward + d_.shaping.weight * delta : delta;
+  }
   // RAGE rollout's legal set: PERCEIVE, INSPECT_TYPE while the type is not assumed,
   // INSPECT_INVENTORY, and BRING p for every active part.
   int pgs_actions(const State& s, uint32_t active_parts, int* out) const;
@@ -189,10 +224,16 @@ class AgrModel {
 
  private:
   void worker_step(State& s, Rng& rng, double& reward, bool& done) const;
+  // Timing: one decision of the worker with the bookkeeping moves folded in.
+  void worker_decision(State& s, Rng& rng, double& reward) const;
+  StepResult timed_step(State& s, int action, Rng& rng) const;
+  void sense(State& s, int action, Rng& rng, StepResult& out) const;  // a perception action
+  void bring(State& s, int part, Rng& rng, StepResult& out) const;     // a delivery
   void deliver(State& s, int part) const;
   bool assembled_reliable(const State& s, int p) const;
   void refresh_type(State& s) const;
   bool perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) const;  // spec §7 moves
+  bool assist_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
   double type_log_likelihoods(const State& s, std::array<double, kMaxTypes>& logl) const;
   uint64_t noisy_bits(uint32_t mask, Rng& rng) const;
 
@@ -205,6 +246,13 @@ class AgrModel {
   std::array<uint32_t, kMaxTypes> unique_evidence_{};  // assembled parts that point to type t
   std::array<std::array<uint8_t, kMaxParts>, kMaxTypes> type_parts_{};
   std::array<uint8_t, kMaxTypes> type_size_{};
+  // Timing: worker decisions per action kind (perceive, type, inventory, bring).
+  bool timed_ = false;
+  std::array<int, 4> decisions_whole_{};
+  std::array<double, 4> decisions_frac_{};
+  std::array<double, 4> discount_{};
+  uint32_t storage_ = 0;         // parts with a box in storage at the start
+  bool finite_storage_ = false;  // a delivery takes the part's box
   // Reliability thresholds derived once from α and ε.
   int inv_threshold_ = 0;   // reliable iff |evidence| >= this (0: never reliable)
   double log_alpha_ = 0, log_miss_ = 0, log_floor_ = 0, logit_threshold_ = 0;

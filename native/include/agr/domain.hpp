@@ -3,7 +3,7 @@
 // A domain is a class with:
 //   using State = ...;                       // trivially copyable: a particle is a memcpy
 //   int num_actions() const;
-//   double discount() const;
+//   double discount(int action) const;      // γ for a step with this action
 //   void sample_initial(State&, Rng&) const;
 //   StepResult step(State&, int action, Rng&) const;
 //   // Reinvigoration: perturb a particle that has just been stepped with the real

@@ -47,7 +47,7 @@ EpisodeResult run_planner_episode(const D& domain, const SearchParams& params, l
     const StepResult r = domain.step(world, action, env_rng);
     out.discounted_return += discount * r.reward;
     out.undiscounted_return += r.reward;
-    discount *= domain.discount();
+    discount *= domain.discount(action);
     ++out.steps;
     if (r.terminal) {
       out.terminated = true;
@@ -120,7 +120,7 @@ inline PolicyStats evaluate_fixed_policy(const AgrModel& model, FixedPolicy poli
       double reward = r.reward;
       if (shaped) reward += weight * model.shaping_delta(before, s, action);
       total += discount * reward;
-      discount *= model.discount();
+      discount *= model.discount(action);
       done = r.terminal;
     }
     sum += total;

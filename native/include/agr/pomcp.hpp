@@ -311,7 +311,7 @@ class Pomcp {
     double delayed = 0.0, child_feature = 0.0;
     if (!r.terminal)
       delayed = child != kNone ? simulate_v(s, child, depth + 1, child_feature) : rollout(s, depth + 1);
-    const double total = r.reward + d_.discount() * delayed;
+    const double total = r.reward + d_.discount(action) * delayed;
     QNode& node = qnodes_[q];
     ++node.visits;
     node.value += (total - node.value) / node.visits;
@@ -344,17 +344,18 @@ class Pomcp {
   double rollout(State& s, int depth) {
     double total = 0.0, discount = 1.0;
     for (; depth < p_.max_depth; ++depth) {
-      const StepResult r = shaped_step(s, rollout_action(s));
+      const int action = rollout_action(s);
+      const StepResult r = shaped_step(s, action);
       total += discount * r.reward;
-      discount *= d_.discount();
+      discount *= d_.discount(action);
       if (r.terminal) break;
     }
     return total;
   }
 
   // RAGE rollout policy (spec §8): try each legal action once on a copy and keep the
-  // maximisers of Φ(s) + Δ(s, s', a). Φ(s) is the same for every candidate, so the
-  // comparison is on Δ alone.
+  // maximisers of the domain's score (Φ(s) + Δ(s, s', a) in the published model; Φ(s)
+  // is the same for every candidate, so the comparison is on Δ alone).
   int pgs_action(const State& s) {
     if constexpr (D::kHasShaping) {
       int* out = buffer_.data();
@@ -366,8 +367,8 @@ class Pomcp {
       uint32_t ties = 0;
       for (int i = 0; i < count; ++i) {
         State trial = s;
-        d_.step(trial, out[i], rng_);
-        const double score = d_.shaping_delta(before, trial, out[i]);
+        const StepResult r = d_.step(trial, out[i], rng_);
+        const double score = d_.pgs_score(before, trial, out[i], r.reward);
         if (score > best) {
           best = score;
           choice = out[i];

@@ -38,7 +38,7 @@ class RockSample {
   int size() const { return size_; }
   int num_rocks() const { return static_cast<int>(rocks_.size()); }
   int num_actions() const { return kFirstCheck + num_rocks(); }
-  double discount() const { return 0.95; }
+  double discount(int /*action*/) const { return 0.95; }
   int rock_at(int x, int y) const;
   std::pair<int, int> rock_position(int r) const { return rocks_[static_cast<size_t>(r)]; }
 
