@@ -14,9 +14,12 @@ import multiprocessing
 import statistics
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from agr.app.bench._table import render_table
+
+if TYPE_CHECKING:
+    from agr.app.scenario import Scenario
 
 NAME = "scenario"
 HELP = "the assistance scenario over many seeds: completion, waiting, wrong deliveries"
@@ -28,17 +31,45 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=1, help="seed of the first run")
     parser.add_argument("--jobs", type=int, default=2, help="runs in parallel")
     parser.add_argument("--perception", help="override the perception plugin")
+    parser.add_argument(
+        "--model",
+        choices=("world", "published"),
+        default="world",
+        help="the robot's model: the world file's, or the published one (profile ecmr2025, "
+        "untimed, published rewards) at the world's accuracy and expertise",
+    )
     parser.add_argument("--out", help="keep the run folders here (default: a temporary folder)")
 
 
-def _one(job: tuple[str, int, str | None, str]) -> dict[str, Any]:
+def with_model(scenario: Scenario, model: str) -> Scenario:
+    """``scenario`` with the robot's model the world file gives, or the published one.
+
+    "published" keeps the world's sensor accuracy and worker expertise and takes every
+    other model parameter at its published value (profile ecmr2025, untimed).
+    """
+    if model == "world":
+        return scenario
+    if model != "published":
+        raise ValueError(f"model: expected 'world' or 'published', got {model!r}")
+    from agr.worlds.hotel import ModelSpec
+
+    world = scenario.world
+    own = world.hotel.model
+    hotel = dataclasses.replace(
+        world.hotel, model=ModelSpec(accuracy=own.accuracy, expertise=own.expertise)
+    )
+    return dataclasses.replace(scenario, world=dataclasses.replace(world, hotel=hotel))
+
+
+def _one(job: tuple[str, int, str | None, str, str]) -> dict[str, Any]:
     from agr.app.commands.run import resolve
     from agr.app.runner import ScenarioRun
     from agr.app.scenario import load_scenario
 
-    scenario_ref, seed, perception, out = job
+    scenario_ref, seed, perception, out, model = job
     scenario = load_scenario(resolve(scenario_ref))
     scenario = dataclasses.replace(scenario, spec=dataclasses.replace(scenario.spec, seed=seed))
+    scenario = with_model(scenario, model)
     result = ScenarioRun(scenario, Path(out) / f"seed-{seed}", perception_override=perception).run()
     return result.summary
 
@@ -48,7 +79,10 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         raise SystemExit("error: --runs and --jobs must be positive")
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or tmp
-        jobs = [(args.scenario, args.seed + i, args.perception, out) for i in range(args.runs)]
+        jobs = [
+            (args.scenario, args.seed + i, args.perception, out, args.model)
+            for i in range(args.runs)
+        ]
         with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
             summaries = pool.map(_one, jobs, chunksize=1)
     done = [s for s in summaries if s["completed"]]
@@ -59,6 +93,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
 
     return {
         "scenario": args.scenario,
+        "model": args.model,
         "runs": len(summaries),
         "completed": len(done),
         "mean_completion_time": mean("completion_time", done),
