@@ -164,6 +164,7 @@ class ScenarioRun:
             "planner": s.planner.name,
             "simulations": s.planner.simulations,
             "time_limit": s.planner.time_limit,
+            "charge": s.planner.charge,
         }
         self.ctx = BuildContext(
             now=lambda: self.clock.now,

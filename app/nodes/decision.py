@@ -10,7 +10,9 @@ Each tick it does one of three things:
 Planning runs on a worker thread (the native search releases the GIL), so the tree
 keeps ticking. Its wall-clock time is charged to the simulation clock: the node holds
 the decision back until as much simulation time has passed as planning took, so slow
-planning shows up as worker waiting time, as on the real robot.
+planning shows up as worker waiting time, as on the real robot. A fixed ``charge``
+instead makes a run independent of the machine (with a budget in simulations only,
+the same seed then gives the same run).
 
 The planner and belief live in a :class:`DecisionState` kept by the run, not in the
 behaviour, so a hot-reloaded tree carries on with the same belief.
@@ -53,6 +55,12 @@ class DecisionParams:
     simulations: int = spec("simulations per decision", default=4096, ge=1)
     time_limit: float = spec("seconds per decision (0: no limit)", default=0.0, ge=0.0)
     particles: int = spec("particles of the initial belief (0: = simulations)", default=0, ge=0)
+    charge: float = spec(
+        "simulated seconds each decision takes instead of the measured planning time "
+        "(0: measured); with no time_limit this makes runs reproducible",
+        default=0.0,
+        ge=0.0,
+    )
 
 
 def task_of(problem: Problem, task_id: int, action: int) -> dict[str, Any]:
@@ -75,8 +83,10 @@ class DecisionState:
         seed: int,
         particles: int,
         bus: events.EventBus | None = None,
+        charge: float = 0.0,
     ) -> None:
         self.problem = problem
+        self.charge = charge
         self.planner = planner
         self.budget = budget
         self.seed = seed
@@ -151,7 +161,8 @@ def make_state_factory(
         time_limit = float(merged["time_limit"]) or None
         budget = Budget(simulations=int(merged["simulations"]), time_limit=time_limit)
         particles = int(merged["particles"]) or int(merged["simulations"])
-        return DecisionState(problem, planner, budget, seed, particles, bus)
+        charge = float(merged["charge"])
+        return DecisionState(problem, planner, budget, seed, particles, bus, charge)
 
     return factory
 
@@ -185,6 +196,12 @@ class AgrDecision(py_trees.behaviour.Behaviour):
     def _await_plan(self, now: float) -> Status:
         s = self.state
         assert s.future is not None
+        if s.charge > 0:
+            if now - s.sim_started < s.charge:
+                return Status.RUNNING  # a fixed charge: the plan is due after it
+            if s.wall_spent is None:
+                concurrent.futures.wait([s.future])  # however long the plan takes
+                s.wall_spent = time.perf_counter() - s.wall_started
         if s.wall_spent is None:
             waited = time.perf_counter() - s.wall_started
             ahead = (now - s.sim_started) - waited
@@ -199,7 +216,7 @@ class AgrDecision(py_trees.behaviour.Behaviour):
             except Exception:  # a failing third-party planner must not stop the robot
                 pass
             s.wall_spent = time.perf_counter() - s.wall_started
-        if now - s.sim_started < s.wall_spent:
+        if now - s.sim_started < (s.charge or s.wall_spent):
             return Status.RUNNING  # charge the planning time to the simulation clock
         future, s.future = s.future, None
         decision = self._decision(future, now)
