@@ -368,6 +368,8 @@ class ScenarioRun:
                 self.scene.box_body(part), physicsClientId=client
             )
             bodies[f"box/{part}"] = [*pos, *orn]
+        pos, orn = p.getBasePositionAndOrientation(self.scene.worker_body, physicsClientId=client)
+        bodies["worker"] = [pos[0], pos[1], 0.0, *orn]  # the dashboard's worker stands at z 0
         model = self.robot.model
         pos, orn = p.getBasePositionAndOrientation(model.body, physicsClientId=client)
         bodies["robot"] = [*pos, *orn]

@@ -120,7 +120,8 @@ def open_box(
 
 
 def worker(client: int, pose: Pose3D, height: float) -> int:
-    """A standing person of simple shapes facing along the pose's heading (static).
+    """A standing person of simple shapes facing along the pose's heading (massless: it
+    stays where it is put; the simulated worker turns it toward the part in hand).
 
     Legs, torso, arms and head are links of one body so each keeps its own colour;
     a single cylinder is what the robot can bump into.

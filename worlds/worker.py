@@ -255,6 +255,7 @@ class SimWorker:
             self.scene.set_body_pose(c.body, c.end)
             self.scene.release(c.body)
             self._carry = None
+            self._face(None)
             self._emit(Assembled(t, c.part) if c.action == "assemble" else Removed(t, c.part))
             return
         s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau)  # minimum-jerk profile
@@ -263,6 +264,15 @@ class SimWorker:
         dyaw = math.remainder(c.end.yaw - c.start.yaw, 2 * math.pi)
         pose = Pose3D.from_yaw(x0 + (x1 - x0) * s, y0 + (y1 - y0) * s, z, c.start.yaw + dyaw * s)
         self.scene.set_body_pose(c.body, pose)
+        self._face((pose.x, pose.y))
+
+    def _face(self, point: tuple[float, float] | None) -> None:
+        """Turn the body toward the part in hand (None: back to facing the workspace)."""
+        home = self.scene.world.worker.pose
+        yaw = home.yaw if point is None else math.atan2(point[1] - home.y, point[0] - home.x)
+        body = self.scene.worker_body
+        z = self.scene.body_pose(body).z
+        self.scene.set_body_pose(body, Pose3D.from_yaw(home.x, home.y, z, yaw))
 
     def _emit(self, event: WorkerEvent) -> None:
         self.events.append(event)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import TypeVar
 
@@ -203,6 +204,27 @@ def test_a_carried_part_is_neither_available_nor_assembled(scene_of: MakeScene) 
     clock.run_for(CARRY)
     assert worker.holding is None
     assert part in scene.assembled_parts()
+
+
+def test_the_worker_turns_toward_the_part_in_hand(scene_of: MakeScene) -> None:
+    scene = scene_of(world())
+    clock = SimClock.for_scene(scene)
+    worker = SimWorker(scene, "A")
+    clock.add(worker)
+    home = scene.world.worker.pose
+    standing = scene.body_pose(scene.worker_body)
+    clock.run_for(CARRY / 2)
+    part = worker.holding
+    assert part is not None
+    carried = next(b for b in scene.part_bodies(part) if scene.is_held(b))
+    at = scene.body_pose(carried)
+    facing = scene.body_pose(scene.worker_body)
+    bearing = math.atan2(at.y - home.y, at.x - home.x)
+    assert abs(math.remainder(facing.yaw - bearing, 2 * math.pi)) < 0.05
+    assert facing.position == pytest.approx(standing.position)  # turns on the spot
+    clock.run_for(CARRY)
+    assert worker.holding is None
+    assert scene.body_pose(scene.worker_body).yaw == pytest.approx(home.yaw, abs=1e-6)
 
 
 def test_unknown_hotel_type_is_refused(scene_of: MakeScene) -> None:
