@@ -8,8 +8,9 @@ all run on the same model.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
+from typing import TypeVar
 
 from agr import _native
 from agr.worlds.hotel import HotelSpec, builtin_world, load_hotel
@@ -50,6 +51,16 @@ def action_name(hotel: HotelSpec, action: int) -> str:
     raise ValueError(f"action {action} is out of range [0, {len(hotel.parts) + 3})")
 
 
+_T = TypeVar("_T")
+
+
+def _copied(spec: object, native: _T) -> _T:
+    """``native`` with every field of the dataclass ``spec`` copied onto it."""
+    for field in fields(spec):  # type: ignore[arg-type]
+        setattr(native, field.name, getattr(spec, field.name))
+    return native
+
+
 def describe(
     hotel: HotelSpec, accuracy: float | None = None, storage: Sequence[str] = ()
 ) -> _native.HotelDescription:
@@ -72,19 +83,10 @@ def describe(
     d.horizon = m.horizon
     d.entropy_threshold = m.entropy_threshold
     d.assembled_floor = m.assembled_floor
-    rewards = _native.Rewards()
-    for name in vars(type(m.rewards))["__dataclass_fields__"]:
-        setattr(rewards, name, getattr(m.rewards, name))
-    d.rewards = rewards
-    shaping = _native.Shaping()
-    for name in vars(type(m.shaping))["__dataclass_fields__"]:
-        setattr(shaping, name, getattr(m.shaping, name))
-    d.shaping = shaping
+    d.rewards = _copied(m.rewards, _native.Rewards())
+    d.shaping = _copied(m.shaping, _native.Shaping())
     if m.timing is not None:
-        timing = _native.Timing()
-        for name in vars(type(m.timing))["__dataclass_fields__"]:
-            setattr(timing, name, getattr(m.timing, name))
-        d.timing = timing
+        d.timing = _copied(m.timing, _native.Timing())
     d.storage_parts = [hotel.index(part) for part in storage]
     return d
 

@@ -309,6 +309,21 @@ void AgrModel::deliver(State& s, int part) const {
   if (finite_storage_) s.stocked &= ~b;
 }
 
+int AgrModel::draw_part(const State& s, Rng& rng) const {
+  int t = s.type;
+  if (rng.bernoulli(1.0 - d_.expertise)) {  // a mistake: work from another type's parts
+    const auto o = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
+    t = o >= t ? o + 1 : o;
+  }
+  const auto ti = static_cast<size_t>(t);
+  const uint32_t size = type_size_[ti];
+  for (uint32_t i = 0; i <= size; ++i) {  // sampling with replacement
+    const uint8_t p = type_parts_[ti][rng.below(size)];
+    if (!(s.assembled & bit(p))) return p;
+  }
+  return -1;
+}
+
 void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const {
   const double e = d_.expertise;
   if (s.complete) {
@@ -330,20 +345,10 @@ void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const
       } else {
         s.object = kNoPart;
         if (!rng.bernoulli(d_.pause)) {
-          int t = s.type;
-          if (rng.bernoulli(1.0 - e)) {  // a mistake: work from another type's parts
-            const auto r = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
-            t = r >= t ? r + 1 : r;
-          }
-          const auto ti = static_cast<size_t>(t);
-          const uint32_t size = type_size_[ti];
-          for (uint32_t i = 0; i <= size; ++i) {  // sampling with replacement
-            const uint8_t p = type_parts_[ti][rng.below(size)];
-            if (!(s.assembled & bit(p))) {
-              s.activity = Activity::Assemble;
-              s.object = p;
-              break;
-            }
+          const int p = draw_part(s, rng);
+          if (p >= 0) {
+            s.activity = Activity::Assemble;
+            s.object = static_cast<uint8_t>(p);
           }
         }
       }
@@ -474,20 +479,7 @@ void AgrModel::worker_decision(State& s, Rng& rng, double& reward) const {
   s.object = kNoPart;
   if (target < 0) {
     if (rng.bernoulli(d_.pause)) return;
-    int t = s.type;
-    if (rng.bernoulli(1.0 - e)) {  // a mistake: work from another type's parts
-      const auto o = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
-      t = o >= t ? o + 1 : o;
-    }
-    const auto ti = static_cast<size_t>(t);
-    const uint32_t size = type_size_[ti];
-    for (uint32_t i = 0; i <= size; ++i) {  // sampling with replacement
-      const uint8_t p = type_parts_[ti][rng.below(size)];
-      if (!(s.assembled & bit(p))) {
-        target = p;
-        break;
-      }
-    }
+    target = draw_part(s, rng);
     if (target < 0) return;  // every draw hit a mounted part: idle
   }
   const uint32_t b = bit(target);

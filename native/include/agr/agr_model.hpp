@@ -224,6 +224,9 @@ class AgrModel {
 
  private:
   void worker_step(State& s, Rng& rng, double& reward, bool& done) const;
+  // The part an idle worker reaches for (spec §5: the type, a mistake, up to
+  // len(type) + 1 draws with replacement); -1 when every draw hit a mounted part.
+  int draw_part(const State& s, Rng& rng) const;
   // Timing: one decision of the worker with the bookkeeping moves folded in.
   void worker_decision(State& s, Rng& rng, double& reward) const;
   StepResult timed_step(State& s, int action, Rng& rng) const;
