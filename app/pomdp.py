@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import TypeVar
 
 from agr import _native
-from agr.worlds.hotel import HotelSpec, builtin_world, load_hotel
+from agr.worlds.hotel import HotelSpec, ModelSpec, builtin_world, load_hotel
 
 
 @dataclass(frozen=True)
@@ -61,6 +61,14 @@ def _copied(spec: object, native: _T) -> _T:
     return native
 
 
+def rules_of(model: ModelSpec) -> _native.Rules:
+    """The rule switches of a world's model: its profile's preset and the file's overrides."""
+    rules = _native.Rules.preset(getattr(_native.Profile, model.profile))
+    for rule, value in model.rules.overrides().items():
+        setattr(rules, rule, value)
+    return rules
+
+
 def describe(
     hotel: HotelSpec, accuracy: float | None = None, storage: Sequence[str] = ()
 ) -> _native.HotelDescription:
@@ -72,6 +80,7 @@ def describe(
     m = hotel.model
     d = _native.HotelDescription()
     d.profile = getattr(_native.Profile, m.profile)
+    d.rules = rules_of(m)
     d.part_names = hotel.part_names
     d.type_names = hotel.type_names
     d.types = [hotel.type_parts(t) for t in hotel.type_names]

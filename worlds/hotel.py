@@ -89,6 +89,55 @@ class TimingSpec:
 
 
 @dataclass(frozen=True)
+class RulesSpec:
+    """Single rule switches on top of the profile's preset (None: as the profile says).
+
+    The names and meanings are the native core's (``agr._native.RULES``); a test keeps
+    this list and the core's equal.
+    """
+
+    certain_unreliable: bool | None = spec(
+        "a probability of exactly 0 or 1 fails the entropy test (published quirk)", default=None
+    )
+    clamp_assembled: bool | None = spec(
+        "PERCEIVE likelihoods are clamped at assembled_floor after every update (published quirk)",
+        default=None,
+    )
+    delivery_zeroes_empty: bool | None = spec(
+        "a delivery sets P(empty) of its container to exactly 0 (published quirk)", default=None
+    )
+    completion_paid_twice: bool | None = spec(
+        "the completion reward is paid on the completion and the terminal step (published quirk)",
+        default=None,
+    )
+    published_delta: bool | None = spec(
+        "RAGE's Δ ignores new needed flags and the P(empty) reset (published; off: the exact "
+        "potential difference)",
+        default=None,
+    )
+    reward_aware_rollouts: bool | None = spec(
+        "RAGE's rollouts maximise r + α_PGS·Δ instead of Δ alone (assist)", default=None
+    )
+    evidence_moves: bool | None = spec(
+        "reinvigoration moves weigh a changed fact by the particle's evidence (assist)",
+        default=None,
+    )
+    explain_last_observation: bool | None = spec(
+        "a reinvigorated particle must explain the last observation (assist)", default=None
+    )
+    timed_steps: bool | None = spec(
+        "the world may time the model with 'timing' (assist)", default=None
+    )
+    finite_storage: bool | None = spec(
+        "storage holds one box per part and a delivery takes it (assist)", default=None
+    )
+
+    def overrides(self) -> dict[str, bool]:
+        """The switches this file sets, by name."""
+        return {k: v for k, v in vars(self).items() if v is not None}
+
+
+@dataclass(frozen=True)
 class ModelSpec:
     """Parameters of the worker and sensor models (spec §4–§6)."""
 
@@ -117,6 +166,15 @@ class ModelSpec:
         "worker takes one step per robot action",
         default=None,
     )
+    rules: RulesSpec = spec(
+        "single rule switches on top of the profile's preset, e.g. {reward_aware_rollouts: false}",
+        default_factory=RulesSpec,
+    )
+
+    def timed_allowed(self) -> bool:
+        """Whether this model may be timed: its profile's preset or rule timed_steps."""
+        own = self.rules.timed_steps
+        return own if own is not None else self.profile == "assist"
 
 
 @dataclass(frozen=True)
@@ -164,11 +222,11 @@ class HotelSpec:
             if key in sets:
                 raise doc.error(where, f"hotel type '{name}' has the same parts as '{sets[key]}'")
             sets[key] = name
-        if self.model.timing is not None and self.model.profile != "assist":
+        if self.model.timing is not None and not self.model.timed_allowed():
             raise doc.error(
                 (*path, "model", "timing"),
                 "timing goes beyond the published model",
-                "set 'profile: assist' or remove 'timing'",
+                "set 'profile: assist' (or rules: {timed_steps: true}) or remove 'timing'",
             )
         self._indices.update(seen)
 

@@ -52,8 +52,30 @@ class Profile:
     assist: Profile
     name: str
 
+RULES: dict[str, str]
+
+class Rules:
+    """The model's named rule switches; a profile is a preset of them."""
+
+    certain_unreliable: bool
+    clamp_assembled: bool
+    delivery_zeroes_empty: bool
+    completion_paid_twice: bool
+    published_delta: bool
+    reward_aware_rollouts: bool
+    evidence_moves: bool
+    explain_last_observation: bool
+    timed_steps: bool
+    finite_storage: bool
+    def __init__(self) -> None: ...
+    @staticmethod
+    def preset(profile: Profile) -> Rules: ...
+    def copy(self) -> Rules: ...
+    def as_dict(self) -> dict[str, bool]: ...
+
 class HotelDescription:
     profile: Profile
+    rules: Rules
     part_names: list[str]
     type_names: list[str]
     types: list[list[int]]
@@ -104,6 +126,11 @@ class AgrModel:
     def bring_reward(self, state: AgrState, part: int) -> float: ...
     def potential(self, state: AgrState) -> float: ...
     def shaping_delta(self, before: AgrState, after: AgrState, action: int) -> float: ...
+    def rollout_score(
+        self, before: AgrState, after: AgrState, action: int, reward: float
+    ) -> float: ...
+    @property
+    def rules(self) -> Rules: ...
     def entropy_reliable(self, p: float) -> bool: ...
     def estimates(self, state: AgrState) -> dict[str, Any]: ...
 

@@ -205,9 +205,33 @@ PYBIND11_MODULE(_native, m) {
       .value("ecmr2025", Profile::Ecmr2025)
       .value("assist", Profile::Assist);
 
+  auto rules = py::class_<Rules>(m, "Rules", "The model's named rule switches (a profile is a preset).");
+  rules.def(py::init<>())
+      .def_static("preset", &rules_for, py::arg("profile"), "The preset rules of a profile.")
+      .def("copy", [](const Rules& r) { return Rules(r); })
+      .def("as_dict", [](const Rules& r) {
+        py::dict out;
+        for (const auto& info : kRuleTable) out[info.name] = r.*(info.field);
+        return out;
+      });
+  for (const auto& info : kRuleTable) {
+    const auto field = info.field;
+    rules.def_property(
+        info.name, [field](const Rules& r) { return r.*field; },
+        [field](Rules& r, bool value) { r.*field = value; }, info.description);
+  }
+  {
+    py::dict described;
+    for (const auto& info : kRuleTable) described[info.name] = info.description;
+    m.attr("RULES") = described;
+  }
+
   py::class_<HotelDescription>(m, "HotelDescription", "Everything that defines one hotel instance.")
       .def(py::init<>())
-      .def_readwrite("profile", &HotelDescription::profile)
+      .def_property(
+          "profile", [](const HotelDescription& d) { return d.profile; },
+          &HotelDescription::set_profile, "Setting a profile also presets its rules.")
+      .def_readwrite("rules", &HotelDescription::rules)
       .def_readwrite("part_names", &HotelDescription::part_names)
       .def_readwrite("type_names", &HotelDescription::type_names)
       .def_readwrite("types", &HotelDescription::types)
@@ -288,6 +312,15 @@ PYBIND11_MODULE(_native, m) {
            },
            py::arg("before"), py::arg("after"), py::arg("action"),
            "RAGE's Δ(s, s', a) of spec §8 (before the weight α_PGS).")
+      .def(
+          "rollout_score",
+          [](const AgrModel& self, const AgrState& before, const AgrState& after, int action,
+             double reward) { return self.pgs_score(self.probe(before), after, action, reward); },
+          py::arg("before"), py::arg("after"), py::arg("action"), py::arg("reward"),
+          "What RAGE's rollout policy maximises over its one-step trials.")
+      .def_property_readonly(
+          "rules", [](const AgrModel& self) { return self.description().rules; },
+          "The rule switches this model was built with (a copy).")
       .def("entropy_reliable", &AgrModel::entropy_reliable, py::arg("p"))
       .def("estimates",
            [](const AgrModel& self, const AgrState& s) {

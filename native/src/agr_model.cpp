@@ -68,10 +68,11 @@ void validate(const HotelDescription& d) {
   require(tm.pace >= 0.0, "hotel.model.timing.pace", "must not be negative");
   require(tm.perceive >= 0.0 && tm.inspect_type >= 0.0 && tm.inspect_inventory >= 0.0 && tm.bring >= 0.0,
           "hotel.model.timing", "action durations must not be negative");
-  require(tm.pace == 0.0 || d.profile == Profile::Assist, "hotel.model.timing",
-          "timing goes beyond the published model: it needs profile 'assist'");
-  require(d.storage_parts.empty() || d.profile == Profile::Assist, "storage",
-          "finite storage goes beyond the published model: it needs profile 'assist'");
+  require(tm.pace == 0.0 || d.rules.timed_steps, "hotel.model.timing",
+          "timing goes beyond the published model: it needs profile 'assist' (rule timed_steps)");
+  require(d.storage_parts.empty() || d.rules.finite_storage, "storage",
+          "finite storage goes beyond the published model: it needs profile 'assist' "
+          "(rule finite_storage)");
   for (int p : d.storage_parts)
     require(p >= 0 && p < n, "storage", "part index " + std::to_string(p) + " is out of range");
 }
@@ -106,6 +107,7 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
   log_floor_ = std::log(d_.assembled_floor);
   // Containers: P(empty) after k net "present" answers is (1-α)^k / ((1-α)^k + α^k).
   inv_threshold_ = 0;
+  if (a >= 1.0 && !d_.rules.certain_unreliable) inv_threshold_ = 1;  // one answer is certain
   if (a > 0.5 && a < 1.0) {
     for (int k = 1; k < 4096; ++k) {
       const double le = std::pow(1.0 - a, k), lne = std::pow(a, k);
@@ -142,8 +144,9 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
 }
 
 bool AgrModel::entropy_reliable(double p) const {
-  // Quirk (spec §4): p exactly 0 or 1 is not reliable; an undefined p is not either.
-  if (!(p > 0.0 && p < 1.0)) return false;
+  if (std::isnan(p)) return false;  // an undefined estimate is never reliable
+  // Rule certain_unreliable (quirk, spec §4): p exactly 0 or 1 is not reliable.
+  if (p <= 0.0 || p >= 1.0) return !d_.rules.certain_unreliable;
   return binary_entropy(p) <= d_.entropy_threshold;
 }
 
@@ -190,13 +193,22 @@ uint64_t AgrModel::observe_type(const State& s, Rng& rng) const {
   return static_cast<uint64_t>(1 + t);
 }
 
-bool AgrModel::assembled_reliable(const State& s, int p) const {
+void AgrModel::assembled_log_likelihoods(const State& s, int p, double& la, double& lna) const {
   const auto i = static_cast<size_t>(p);
   const int yes = s.asm_present[i], no = s.asm_absent[i];
-  // Quirk (spec §4): both likelihoods are clamped at the floor after every update;
-  // clamping is absorbing, so the clamped value is max(floor, product).
-  const double la = std::max(log_floor_, evidence_term(yes, log_alpha_) + evidence_term(no, log_miss_));
-  const double lna = std::max(log_floor_, evidence_term(no, log_alpha_) + evidence_term(yes, log_miss_));
+  la = evidence_term(yes, log_alpha_) + evidence_term(no, log_miss_);
+  lna = evidence_term(no, log_alpha_) + evidence_term(yes, log_miss_);
+  // Rule clamp_assembled (quirk, spec §4): both likelihoods are clamped at the floor
+  // after every update; clamping is absorbing, so the clamped value is max(floor, product).
+  if (d_.rules.clamp_assembled) {
+    la = std::max(log_floor_, la);
+    lna = std::max(log_floor_, lna);
+  }
+}
+
+bool AgrModel::assembled_reliable(const State& s, int p) const {
+  double la, lna;
+  assembled_log_likelihoods(s, p, la, lna);
   return std::fabs(la - lna) >= logit_threshold_;
 }
 
@@ -270,8 +282,8 @@ void AgrModel::refresh_type(State& s) const {
     }
   }
   entropy /= std::log2(static_cast<double>(k_));
-  // Quirk (spec §4): a probability of exactly 1 is not reliable.
-  s.type_reliable = !certain && entropy <= d_.entropy_threshold;
+  // Rule certain_unreliable (quirk, spec §4): a probability of exactly 1 is not reliable.
+  s.type_reliable = certain ? !d_.rules.certain_unreliable : entropy <= d_.entropy_threshold;
   s.believed_type = static_cast<uint8_t>(believed);
 }
 
@@ -298,12 +310,19 @@ double AgrModel::bring_reward(const State& s, int part) const {
 
 void AgrModel::deliver(State& s, int part) const {
   const uint32_t b = bit(part);
-  // Quirk (spec §5): the container's likelihoods reset to 1 but P(empty) is set to
-  // exactly 0, which the entropy test judges unreliable until the next inspection.
+  // Rule delivery_zeroes_empty (quirk, spec §5): the container's likelihoods reset to
+  // 1 but P(empty) is set to exactly 0, which the entropy test judges unreliable until
+  // the next inspection (unless rule certain_unreliable is off); without the rule
+  // P(empty) is the 0.5 of reset likelihoods, never reliable.
   s.inv_evidence[static_cast<size_t>(part)] = 0;
-  s.inv_delivered |= b;
   s.inv_flipped &= ~b;
   s.inv_reliable &= ~b;
+  if (d_.rules.delivery_zeroes_empty) {
+    s.inv_delivered |= b;
+    if (!d_.rules.certain_unreliable) s.inv_reliable |= b;
+  } else {
+    s.inv_delivered &= ~b;
+  }
   s.available |= b;
   s.needed &= ~b;
   if (finite_storage_) s.stocked &= ~b;
@@ -361,9 +380,10 @@ void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const
   const auto& r = d_.rewards;
   s.result = WorkerResult::Ok;
   if (s.activity == Activity::None && s.complete) {
-    // Quirk (spec §5): paid on the completion step and again on the terminal step.
+    // Rule completion_paid_twice (quirk, spec §5): paid on the completion step and
+    // again on the terminal step.
     s.result = WorkerResult::Done;
-    reward += r.complete;
+    if (!done || d_.rules.completion_paid_twice) reward += r.complete;
   } else if (s.activity == Activity::Assemble) {
     const uint32_t b = bit(s.object);
     if (s.available & b) {
@@ -435,11 +455,11 @@ StepResult AgrModel::timed_step(State& s, int action, Rng& rng) const {
   if (action < kFirstBring) sense(s, action, rng, out);
   if (s.complete) {
     // The step after completion is terminal, whatever its duration (spec §5, with the
-    // quirk of the second completion reward).
+    // second completion reward of rule completion_paid_twice).
     s.activity = Activity::None;
     s.object = kNoPart;
     s.result = WorkerResult::Done;
-    out.reward += d_.rewards.complete;
+    if (d_.rules.completion_paid_twice) out.reward += d_.rewards.complete;
     out.terminal = true;
   } else {
     const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
@@ -539,11 +559,13 @@ bool AgrModel::assist_move(State& s, int last_action, uint64_t last_obs, Rng& rn
 }
 
 bool AgrModel::local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const {
-  if (d_.profile == Profile::Ecmr2025) return perturb(s, last_action, last_obs, rng);
-  if (!assist_move(s, last_action, last_obs, rng)) return false;
-  // Assist profile: every transformed particle must explain the last observation,
-  // whichever fact the move changed (the published moves check only their own fact,
-  // so with 2^N observation values most transforms ignored what was just seen).
+  const bool moved = d_.rules.evidence_moves ? assist_move(s, last_action, last_obs, rng)
+                                             : perturb(s, last_action, last_obs, rng);
+  if (!moved) return false;
+  if (!d_.rules.explain_last_observation) return true;
+  // Rule explain_last_observation: every transformed particle must explain the last
+  // observation, whichever fact the move changed (the published moves check only their
+  // own fact, so with 2^N observation values most transforms ignored what was just seen).
   switch (last_action) {
     case kPerceive: return observe_workspace(s, rng) == last_obs;
     case kInspectInventory: return observe_inventory(s, rng) == last_obs;
@@ -587,14 +609,15 @@ double AgrModel::potential(const State& s) const {
 }
 
 double AgrModel::shaping_delta(const Probe& before, const State& after, int action) const {
-  // Assist profile: Δ is the exact potential difference Φ(s') − Φ(s), which is
+  // Without rule published_delta, Δ is the exact potential difference Φ(s') − Φ(s), which is
   // potential-based shaping proper and so cannot change which policy is optimal. The
   // published Δ is not: it pays for delivering a needed part but never charges for the
   // worker's failure that made it needed, so it rewards letting the worker fail, and it
   // ignores the P(empty) reset of a delivery, so that delivering and re-inspecting
   // earns the inventory bonus again and again.
-  if (d_.profile == Profile::Assist) return potential(after) - before.phi;
-  // Quirk (spec §8): Δ ignores new `needed` flags and the P(empty) reset of a delivery.
+  if (!d_.rules.published_delta) return potential(after) - before.phi;
+  // Rule published_delta (quirk, spec §8): Δ ignores new `needed` flags and the
+  // P(empty) reset of a delivery.
   const auto& sh = d_.shaping;
   double delta = 0.0;
   if (after.activity == Activity::None && after.result == WorkerResult::Done) delta += sh.done_bonus;
@@ -627,10 +650,8 @@ double AgrModel::p_type(const State& s, int t) const {
 }
 
 double AgrModel::p_assembled(const State& s, int p) const {
-  const auto i = static_cast<size_t>(p);
-  const int yes = s.asm_present[i], no = s.asm_absent[i];
-  const double la = std::max(log_floor_, evidence_term(yes, log_alpha_) + evidence_term(no, log_miss_));
-  const double lna = std::max(log_floor_, evidence_term(no, log_alpha_) + evidence_term(yes, log_miss_));
+  double la, lna;
+  assembled_log_likelihoods(s, p, la, lna);
   return 1.0 / (1.0 + std::exp(lna - la));
 }
 

@@ -61,8 +61,86 @@ struct Shaping {
 // Behaviour profiles. ecmr2025 is the published model with its quirks; assist goes
 // beyond it where the published rules mislead the planner: RAGE's Δ is the exact
 // potential difference, a reinvigorated particle must explain the last observation
-// whatever it changed, and the model may be timed (Timing).
+// whatever it changed, and the model may be timed (Timing). A profile is nothing but a
+// preset of Rules (rules_for); the model reads the rules, never the profile.
 enum class Profile : uint8_t { Ecmr2025, Assist };
+
+// The model's named rule switches. Each published quirk (spec "quirk" notes) and each
+// change of the assist profile is one switch, so that a world file can turn a single
+// rule on or off (hotel.model.rules) on top of its profile's preset.
+struct Rules {
+  // --- Quirks of the published model; on in both presets. ---
+  // §4: a probability of exactly 0 or 1 fails the entropy test (so a delivery's
+  // P(empty) = 0 is "not enough information" until the next inventory inspection).
+  bool certain_unreliable = true;
+  // §4: PERCEIVE likelihoods are clamped at assembled_floor after every update, which
+  // makes old evidence drift back towards 0.5.
+  bool clamp_assembled = true;
+  // §5: a delivery sets P(empty) of its container to exactly 0 (off: the likelihoods
+  // reset to 1, P(empty) = 0.5).
+  bool delivery_zeroes_empty = true;
+  // §5: the completion reward is paid on the completion step and again on the
+  // terminal step (off: once).
+  bool completion_paid_twice = true;
+  // --- The published rules that the assist profile replaces. ---
+  // §8: RAGE's Δ is the published incremental term, which ignores new `needed` flags
+  // and the P(empty) reset of a delivery (off: the exact Φ(s') − Φ(s)).
+  bool published_delta = true;
+  // RAGE's rollout policy maximises the shaped reward r + α_PGS·Δ instead of Δ alone.
+  bool reward_aware_rollouts = false;
+  // Reinvigoration moves weigh a changed fact by the particle's own evidence counts
+  // (Metropolis–Hastings) instead of proposing any fact uniformly (spec §7 moves).
+  bool evidence_moves = false;
+  // A reinvigorated particle must explain the last observation whatever the move
+  // changed (the published moves check only their own fact).
+  bool explain_last_observation = false;
+  // A world may time the model (Timing): one step is one robot action of its duration.
+  bool timed_steps = false;
+  // A world may give storage one box per part (HotelDescription::storage_parts).
+  bool finite_storage = false;
+};
+
+// Every rule with its name and a one-line description, for bindings and error messages.
+struct RuleInfo {
+  const char* name;
+  bool Rules::*field;
+  const char* description;
+};
+inline constexpr RuleInfo kRuleTable[] = {
+    {"certain_unreliable", &Rules::certain_unreliable,
+     "a probability of exactly 0 or 1 fails the entropy test (published quirk)"},
+    {"clamp_assembled", &Rules::clamp_assembled,
+     "PERCEIVE likelihoods are clamped at assembled_floor after every update (published quirk)"},
+    {"delivery_zeroes_empty", &Rules::delivery_zeroes_empty,
+     "a delivery sets P(empty) of its container to exactly 0 (published quirk)"},
+    {"completion_paid_twice", &Rules::completion_paid_twice,
+     "the completion reward is paid on the completion and the terminal step (published quirk)"},
+    {"published_delta", &Rules::published_delta,
+     "RAGE's delta ignores new needed flags and the P(empty) reset (published; off: exact potential difference)"},
+    {"reward_aware_rollouts", &Rules::reward_aware_rollouts,
+     "RAGE's rollouts maximise r + weight * delta instead of delta alone (assist)"},
+    {"evidence_moves", &Rules::evidence_moves,
+     "reinvigoration moves weigh a changed fact by the particle's evidence (assist)"},
+    {"explain_last_observation", &Rules::explain_last_observation,
+     "a reinvigorated particle must explain the last observation (assist)"},
+    {"timed_steps", &Rules::timed_steps, "the world may time the model with 'timing' (assist)"},
+    {"finite_storage", &Rules::finite_storage,
+     "storage holds one box per part and a delivery takes it (assist)"},
+};
+
+// The preset rules of a profile.
+inline Rules rules_for(Profile profile) {
+  Rules r;
+  if (profile == Profile::Assist) {
+    r.published_delta = false;
+    r.reward_aware_rollouts = true;
+    r.evidence_moves = true;
+    r.explain_last_observation = true;
+    r.timed_steps = true;
+    r.finite_storage = true;
+  }
+  return r;
+}
 
 // Assist profile: how long each robot action takes and how often the worker makes a
 // decision, so that one model step is one robot action of its real duration (a
@@ -81,7 +159,13 @@ struct Timing {
 
 // Everything that defines one hotel instance; built from a world file's hotel section.
 struct HotelDescription {
+  // The profile the rules were preset from (set both with set_profile).
   Profile profile = Profile::Ecmr2025;
+  Rules rules;
+  void set_profile(Profile p) {
+    profile = p;
+    rules = rules_for(p);
+  }
   std::vector<std::string> part_names;
   std::vector<std::string> type_names;
   std::vector<std::vector<int>> types;  // part indices per type (order kept: the worker samples it)
@@ -132,7 +216,7 @@ struct ShapingProbe {
   uint32_t needed = 0;
   bool type_reliable = false;
   int inv_unreliable = 0;
-  double phi = 0.0;  // assist profile: Φ(s), for the exact potential difference
+  double phi = 0.0;  // Φ(s), for the exact potential difference (rule published_delta off)
 };
 
 // Per-part and per-type probabilities of one state's running estimates.
@@ -196,17 +280,17 @@ class AgrModel {
   double bring_reward(const State& s, int part) const;
   double potential(const State& s) const;
   Probe probe(const State& s) const {
-    const double phi = d_.profile == Profile::Assist ? potential(s) : 0.0;
+    const double phi = d_.rules.published_delta ? 0.0 : potential(s);
     return {s.needed, s.type_reliable, unreliable_containers(s), phi};
   }
   double shaping_delta(const Probe& before, const State& after, int action) const;
   double shaping_weight() const { return d_.shaping.weight; }
   // What RAGE's rollout policy maximises over the one-step trials: Δ in the published
-  // model; under 'assist' the shaped reward r + α_PGS·Δ, so that rollouts do not make
-  // deliveries that the rewards call guesses (the published rollouts ignore rewards).
+  // model; with rule reward_aware_rollouts the shaped reward r + α_PGS·Δ, so that
+  // rollouts do not make deliveries that the rewards call guesses.
   double pgs_score(const Probe& before, const State& after, int action, double reward) const {
     const double delta = shaping_delta(before, after, action);
-    return d_.profile == Profile::Assist ? reward + d_.shaping.weight * delta : delta;
+    return d_.rules.reward_aware_rollouts ? reward + d_.shaping.weight * delta : delta;
   }
   // RAGE rollout's legal set: PERCEIVE, INSPECT_TYPE while the type is not assumed,
   // INSPECT_INVENTORY, and BRING p for every active part.
@@ -234,6 +318,7 @@ class AgrModel {
   void bring(State& s, int part, Rng& rng, StepResult& out) const;     // a delivery
   void deliver(State& s, int part) const;
   bool assembled_reliable(const State& s, int p) const;
+  void assembled_log_likelihoods(const State& s, int p, double& la, double& lna) const;
   void refresh_type(State& s) const;
   bool perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) const;  // spec §7 moves
   bool assist_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
