@@ -10,10 +10,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import TypeVar
+from typing import TYPE_CHECKING, TypeVar
 
 from agr import _native
 from agr.worlds.hotel import HotelSpec, ModelSpec, builtin_world, load_hotel
+
+if TYPE_CHECKING:
+    from agr.worlds.world import World
 
 
 @dataclass(frozen=True)
@@ -112,6 +115,27 @@ def make_problem(
     if accuracy is not None:
         hotel = replace(hotel, model=replace(hotel.model, accuracy=accuracy))
     return Problem(hotel, _native.AgrModel(describe(hotel, storage=storage)))
+
+
+def world_storage(world: World) -> list[str]:
+    """The parts the model knows to have one box each in storage (rule finite_storage).
+
+    Empty when the world's rules keep storage unlimited (the published model).
+    """
+    if not rules_of(world.hotel.model).finite_storage:
+        return []
+    return [box.part for box in world.storage.boxes]
+
+
+def deployed_problem(world: str | Path, accuracy: float | None = None) -> Problem:
+    """The model a scenario run on this world file plans with: its hotel and its storage."""
+    from agr.worlds.loader import load_world
+
+    path = Path(world)
+    if not path.suffix and not path.exists():
+        path = builtin_world(str(world))
+    loaded = load_world(path)
+    return make_problem(loaded.hotel, accuracy, storage=world_storage(loaded))
 
 
 def load_problem(world: str | Path, accuracy: float | None = None) -> Problem:

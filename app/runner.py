@@ -30,7 +30,7 @@ from py_trees.common import Status
 from agr.app import events
 from agr.app.control import RunControl
 from agr.app.nodes.decision import DecisionState, make_state_factory
-from agr.app.pomdp import make_problem, rules_of
+from agr.app.pomdp import make_problem, world_storage
 from agr.app.scenario import Scenario, load_scenario
 from agr.app.summary import summarise
 from agr.app.timeline import draw_timeline
@@ -129,9 +129,7 @@ class ScenarioRun:
             )
         self.perception.setup(hotel, s.seed)
         # Under 'assist' the model knows that a delivery takes the part's only box.
-        finite = rules_of(hotel.model).finite_storage
-        storage = [b.part for b in world.storage.boxes] if finite else []
-        self.problem = make_problem(hotel, storage=storage)
+        self.problem = make_problem(hotel, storage=world_storage(world))
         self.accuracy = hotel.model.accuracy
 
         def robot_camera(part: str) -> tuple[Any, str | None]:

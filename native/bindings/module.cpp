@@ -305,7 +305,31 @@ PYBIND11_MODULE(_native, m) {
       .def("encode", &AgrModel::encode, py::arg("mask"))
       .def("decode", &AgrModel::decode, py::arg("observation"))
       .def("bring_reward", &AgrModel::bring_reward, py::arg("state"), py::arg("part"))
-      .def("potential", &AgrModel::potential, py::arg("state"))
+      .def(
+          "potential", [](const AgrModel& self, const AgrState& s) { return self.potential(s); },
+          py::arg("state"), "RAGE's potential Φ(s) (spec §8).")
+      .def(
+          "rollout_trials",
+          [](const AgrModel& self, const AgrState& s, Rng& rng) {
+            std::vector<RolloutTrial> trials(static_cast<size_t>(kMaxParts + kFirstBring));
+            const int count = self.rollout_trials(s, self.part_mask(), rng, trials.data());
+            py::list out;
+            for (int i = 0; i < count; ++i)
+              out.append(py::make_tuple(trials[static_cast<size_t>(i)].action,
+                                        trials[static_cast<size_t>(i)].score));
+            return out;
+          },
+          py::arg("state"), py::arg("rng"),
+          "RAGE's rollout trials from this state: [(action, score)], every part active.")
+      .def(
+          "worker_choice",
+          [](const AgrModel& self, const AgrState& s, Rng& rng) {
+            static const char* names[] = {"complete", "remove", "pause", "idle", "fetch"};
+            const WorkerChoice c = self.worker_choice(s, rng);
+            return py::make_tuple(names[static_cast<int>(c.move)], c.part);
+          },
+          py::arg("state"), py::arg("rng"),
+          "The idle worker's next move (spec §5): (move, part), part -1 when none.")
       .def("shaping_delta",
            [](const AgrModel& self, const AgrState& before, const AgrState& after, int action) {
              return self.shaping_delta(self.probe(before), after, action);

@@ -98,6 +98,11 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
     some |= m;
   }
   specific_ = some & ~every;
+  for (int t = 0; t < k_; ++t) {
+    const double size = type_size_[static_cast<size_t>(t)];
+    for (int u = 0; u <= type_size_[static_cast<size_t>(t)]; ++u)
+      draw_miss_[static_cast<size_t>(t)][static_cast<size_t>(u)] = std::pow((size - u) / size, size + 1.0);
+  }
   for (int t = 0; t < k_; ++t)
     unique_evidence_[static_cast<size_t>(t)] = type_mask_[static_cast<size_t>(t)] & specific_;
 
@@ -224,46 +229,68 @@ void AgrModel::update_assembled(State& s, uint64_t obs) const {
   s.asm_reliable = reliable;
 }
 
-void AgrModel::update_inventory(State& s, uint64_t obs) const {
-  const uint32_t seen = decode(obs);
+namespace {
+// One inventory answer's change of a container's net "present" count, saturating.
+int16_t counted(int16_t e, bool present) {
+  if (present) return e < std::numeric_limits<int16_t>::max() ? static_cast<int16_t>(e + 1) : e;
+  return e > std::numeric_limits<int16_t>::min() ? static_cast<int16_t>(e - 1) : e;
+}
+}  // namespace
+
+uint32_t AgrModel::inventory_reliable_after(const State& s, uint32_t seen) const {
+  if (inv_threshold_ <= 0) return 0;
   uint32_t reliable = 0;
   for (int p = 0; p < n_; ++p) {
-    auto& e = s.inv_evidence[static_cast<size_t>(p)];
-    if (seen & bit(p)) {
-      if (e < std::numeric_limits<int16_t>::max()) ++e;
-    } else if (e > std::numeric_limits<int16_t>::min()) {
-      --e;
-    }
-    if (inv_threshold_ > 0 && std::abs(static_cast<int>(e)) >= inv_threshold_) reliable |= bit(p);
+    const int e = counted(s.inv_evidence[static_cast<size_t>(p)], (seen & bit(p)) != 0);
+    if (std::abs(e) >= inv_threshold_) reliable |= bit(p);
   }
-  s.inv_reliable = reliable;
+  return reliable;
+}
+
+void AgrModel::update_inventory(State& s, uint64_t obs) const {
+  const uint32_t seen = decode(obs);
+  s.inv_reliable = inventory_reliable_after(s, seen);
+  for (int p = 0; p < n_; ++p) {
+    auto& e = s.inv_evidence[static_cast<size_t>(p)];
+    e = counted(e, (seen & bit(p)) != 0);
+  }
   s.inv_delivered = 0;  // P(empty) is recomputed from the likelihoods again
   s.inv_flipped = 0;
 }
 
 double AgrModel::type_log_likelihoods(const State& s, std::array<double, kMaxTypes>& logl) const {
+  return type_log_likelihoods(s.type_hits, s.type_answers, logl);
+}
+
+double AgrModel::type_log_likelihoods(const std::array<uint16_t, kMaxTypes>& type_hits, int answers,
+                                      std::array<double, kMaxTypes>& logl) const {
   // L_t = α^hits_t · ((1−α)/(K−1))^(answers − hits_t); for two types this is the
   // published (L_T, L_NT) pair. Returns the largest log-likelihood (−∞: all are 0).
   const double log_other = d_.accuracy < 1.0 ? std::log((1.0 - d_.accuracy) / (k_ - 1))
                                              : -std::numeric_limits<double>::infinity();
   double top = -std::numeric_limits<double>::infinity();
   for (int t = 0; t < k_; ++t) {
-    const int hits = s.type_hits[static_cast<size_t>(t)];
-    logl[static_cast<size_t>(t)] = evidence_term(hits, log_alpha_) + evidence_term(s.type_answers - hits, log_other);
+    const int hits = type_hits[static_cast<size_t>(t)];
+    logl[static_cast<size_t>(t)] = evidence_term(hits, log_alpha_) + evidence_term(answers - hits, log_other);
     top = std::max(top, logl[static_cast<size_t>(t)]);
   }
   return top;
 }
 
 void AgrModel::refresh_type(State& s) const {
+  type_estimate(s.type_hits, s.type_answers, s.type_reliable, s.believed_type);
+}
+
+void AgrModel::type_estimate(const std::array<uint16_t, kMaxTypes>& hits, int answers,
+                             bool& reliable, uint8_t& believed_type) const {
   std::array<double, kMaxTypes> logl{};
-  const double top = type_log_likelihoods(s, logl);
+  const double top = type_log_likelihoods(hits, answers, logl);
   if (!std::isfinite(top)) {
     // Rule: contradictory answers under a perfect sensor leave every likelihood at 0;
     // the estimate is undefined, hence unreliable, and the believed type is the last
     // one (what "P(A) > 0.5" gives for two types).
-    s.type_reliable = false;
-    s.believed_type = static_cast<uint8_t>(k_ - 1);
+    reliable = false;
+    believed_type = static_cast<uint8_t>(k_ - 1);
     return;
   }
   std::array<double, kMaxTypes> prob{};
@@ -283,8 +310,8 @@ void AgrModel::refresh_type(State& s) const {
   }
   entropy /= std::log2(static_cast<double>(k_));
   // Rule certain_unreliable (quirk, spec §4): a probability of exactly 1 is not reliable.
-  s.type_reliable = certain ? !d_.rules.certain_unreliable : entropy <= d_.entropy_threshold;
-  s.believed_type = static_cast<uint8_t>(believed);
+  reliable = certain ? !d_.rules.certain_unreliable : entropy <= d_.entropy_threshold;
+  believed_type = static_cast<uint8_t>(believed);
 }
 
 void AgrModel::update_type(State& s, uint64_t obs) const {
@@ -316,10 +343,9 @@ void AgrModel::deliver(State& s, int part) const {
   // P(empty) is the 0.5 of reset likelihoods, never reliable.
   s.inv_evidence[static_cast<size_t>(part)] = 0;
   s.inv_flipped &= ~b;
-  s.inv_reliable &= ~b;
+  s.inv_reliable = delivered_reliable(s.inv_reliable, part);
   if (d_.rules.delivery_zeroes_empty) {
     s.inv_delivered |= b;
-    if (!d_.rules.certain_unreliable) s.inv_reliable |= b;
   } else {
     s.inv_delivered &= ~b;
   }
@@ -328,23 +354,42 @@ void AgrModel::deliver(State& s, int part) const {
   if (finite_storage_) s.stocked &= ~b;
 }
 
+uint32_t AgrModel::delivered_reliable(uint32_t inv_reliable, int part) const {
+  const uint32_t b = bit(part);
+  const bool zero_is_reliable = d_.rules.delivery_zeroes_empty && !d_.rules.certain_unreliable;
+  return zero_is_reliable ? (inv_reliable | b) : (inv_reliable & ~b);
+}
+
 int AgrModel::draw_part(const State& s, Rng& rng) const {
   int t = s.type;
   if (rng.bernoulli(1.0 - d_.expertise)) {  // a mistake: work from another type's parts
     const auto o = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
     t = o >= t ? o + 1 : o;
   }
+  // The spec's len(type) + 1 draws with replacement, in closed form: with u of the
+  // type's `size` parts not mounted, every draw hits a mounted part with probability
+  // ((size − u) / size)^(size + 1), and the first draw that does not is uniform over
+  // the u open parts. Two random numbers instead of up to size + 1.
   const auto ti = static_cast<size_t>(t);
-  const uint32_t size = type_size_[ti];
-  for (uint32_t i = 0; i <= size; ++i) {  // sampling with replacement
-    const uint8_t p = type_parts_[ti][rng.below(size)];
-    if (!(s.assembled & bit(p))) return p;
-  }
-  return -1;
+  const uint32_t open = type_mask_[ti] & ~s.assembled;
+  const int u = __builtin_popcount(open);
+  if (u == 0) return -1;
+  if (rng.uniform() < draw_miss_[ti][static_cast<size_t>(u)]) return -1;
+  return nth_bit(open, rng.below(static_cast<uint32_t>(u)));
+}
+
+WorkerChoice AgrModel::worker_choice(const State& s, Rng& rng) const {
+  const uint32_t required = type_mask_[s.type];
+  const uint32_t wrong = s.assembled & ~required;
+  if ((s.assembled & required) == required && wrong == 0) return {WorkerMove::Complete, -1};
+  if (wrong && rng.bernoulli(d_.expertise))  // lowest index first
+    return {WorkerMove::Remove, __builtin_ctz(wrong)};
+  if (rng.bernoulli(d_.pause)) return {WorkerMove::Pause, -1};
+  const int p = draw_part(s, rng);
+  return p < 0 ? WorkerChoice{WorkerMove::Idle, -1} : WorkerChoice{WorkerMove::Fetch, p};
 }
 
 void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const {
-  const double e = d_.expertise;
   if (s.complete) {
     s.activity = Activity::None;
     s.object = kNoPart;
@@ -358,18 +403,11 @@ void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const
       s.activity = Activity::None;
       s.object = kNoPart;
     } else if (s.activity == Activity::None) {
-      if (wrong && rng.bernoulli(e)) {
-        s.activity = Activity::Remove;
-        s.object = static_cast<uint8_t>(__builtin_ctz(wrong));  // lowest index first
-      } else {
-        s.object = kNoPart;
-        if (!rng.bernoulli(d_.pause)) {
-          const int p = draw_part(s, rng);
-          if (p >= 0) {
-            s.activity = Activity::Assemble;
-            s.object = static_cast<uint8_t>(p);
-          }
-        }
+      const WorkerChoice c = worker_choice(s, rng);
+      s.object = kNoPart;
+      if (c.move == WorkerMove::Remove || c.move == WorkerMove::Fetch) {
+        s.activity = c.move == WorkerMove::Remove ? Activity::Remove : Activity::Assemble;
+        s.object = static_cast<uint8_t>(c.part);
       }
     } else if (s.activity == Activity::Assemble) {
       s.activity = s.result == WorkerResult::Ok ? Activity::None : Activity::Wait;
@@ -453,6 +491,22 @@ StepResult AgrModel::timed_step(State& s, int action, Rng& rng) const {
   StepResult out;
   out.observation = 1;
   if (action < kFirstBring) sense(s, action, rng, out);
+  advance_worker(s, action, rng, out);
+  if (action >= kFirstBring) bring(s, action - kFirstBring, rng, out);
+  return out;
+}
+
+int AgrModel::worker_decisions(int action, Rng& rng) const {
+  const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
+  return decisions_whole_[kind] + (rng.bernoulli(decisions_frac_[kind]) ? 1 : 0);
+}
+
+void AgrModel::advance_worker(State& s, int action, Rng& rng, StepResult& out) const {
+  const int decisions = s.complete ? 0 : worker_decisions(action, rng);
+  advance_worker_by(s, decisions, out, rng);
+}
+
+void AgrModel::advance_worker_by(State& s, int decisions, StepResult& out, Rng& rng) const {
   if (s.complete) {
     // The step after completion is terminal, whatever its duration (spec §5, with the
     // second completion reward of rule completion_paid_twice).
@@ -462,45 +516,39 @@ StepResult AgrModel::timed_step(State& s, int action, Rng& rng) const {
     if (d_.rules.completion_paid_twice) out.reward += d_.rewards.complete;
     out.terminal = true;
   } else {
-    const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
-    int decisions = decisions_whole_[kind] + (rng.bernoulli(decisions_frac_[kind]) ? 1 : 0);
     for (; decisions > 0 && !s.complete; --decisions) worker_decision(s, rng, out.reward);
   }
-  if (action >= kFirstBring) bring(s, action - kFirstBring, rng, out);
-  return out;
 }
 
 void AgrModel::worker_decision(State& s, Rng& rng, double& reward) const {
   const auto& r = d_.rewards;
-  const double e = d_.expertise;
-  const uint32_t required = type_mask_[s.type];
-  const uint32_t wrong = s.assembled & ~required;
   // A worker waiting for a part that has arrived takes it at once.
   const bool arrived = s.activity == Activity::Wait && (s.available & bit(s.object));
   s.result = WorkerResult::Ok;
-  if (!arrived && (s.assembled & required) == required && wrong == 0) {
-    s.complete = true;
+  int target = s.object;
+  if (!arrived) {
+    const WorkerChoice c = worker_choice(s, rng);
     s.activity = Activity::None;
     s.object = kNoPart;
-    s.result = WorkerResult::Done;
-    reward += r.complete;
-    return;
-  }
-  int target = arrived ? s.object : -1;
-  if (!arrived && wrong && rng.bernoulli(e)) {
-    const int p = __builtin_ctz(wrong);  // lowest index first; it is mounted, so this succeeds
-    s.assembled &= ~bit(p);
-    s.available |= bit(p);
-    s.activity = Activity::Remove;
-    s.object = static_cast<uint8_t>(p);
-    return;
-  }
-  s.activity = Activity::None;
-  s.object = kNoPart;
-  if (target < 0) {
-    if (rng.bernoulli(d_.pause)) return;
-    target = draw_part(s, rng);
-    if (target < 0) return;  // every draw hit a mounted part: idle
+    switch (c.move) {
+      case WorkerMove::Complete:
+        s.complete = true;
+        s.result = WorkerResult::Done;
+        reward += r.complete;
+        return;
+      case WorkerMove::Remove:  // it is mounted, so this succeeds
+        s.assembled &= ~bit(c.part);
+        s.available |= bit(c.part);
+        s.activity = Activity::Remove;
+        s.object = static_cast<uint8_t>(c.part);
+        return;
+      case WorkerMove::Pause:
+      case WorkerMove::Idle:  // every draw hit a mounted part
+        return;
+      case WorkerMove::Fetch:
+        target = c.part;
+        break;
+    }
   }
   const uint32_t b = bit(target);
   s.object = static_cast<uint8_t>(target);
@@ -599,16 +647,16 @@ bool AgrModel::perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) c
   }
 }
 
-double AgrModel::potential(const State& s) const {
+double AgrModel::potential(const Outcome& s) const {
   const auto& sh = d_.shaping;
   double phi = s.complete ? sh.goal : sh.uncertain;
   phi += sh.not_goal * __builtin_popcount(s.needed & all_);
   phi += s.type_reliable ? 0.0 : sh.uncertain;
-  phi += sh.uncertain * unreliable_containers(s);
+  phi += sh.uncertain * unreliable_containers(s.inv_reliable);
   return phi;
 }
 
-double AgrModel::shaping_delta(const Probe& before, const State& after, int action) const {
+double AgrModel::shaping_delta(const Probe& before, const Outcome& after, int action) const {
   // Without rule published_delta, Δ is the exact potential difference Φ(s') − Φ(s), which is
   // potential-based shaping proper and so cannot change which policy is optimal. The
   // published Δ is not: it pays for delivering a needed part but never charges for the
@@ -626,7 +674,7 @@ double AgrModel::shaping_delta(const Probe& before, const State& after, int acti
   if (action == kInspectType)
     delta += sh.uncertain * (static_cast<int>(!after.type_reliable) - static_cast<int>(!before.type_reliable));
   if (action == kInspectInventory)
-    delta += sh.uncertain * (unreliable_containers(after) - before.inv_unreliable);
+    delta += sh.uncertain * (unreliable_containers(after.inv_reliable) - before.inv_unreliable);
   return delta;
 }
 
@@ -637,6 +685,123 @@ int AgrModel::pgs_actions(const State& s, uint32_t active_parts, int* out) const
   out[count++] = kInspectInventory;
   for (uint32_t m = active_parts & s.stocked & all_; m; m &= m - 1)
     out[count++] = kFirstBring + __builtin_ctz(m);
+  return count;
+}
+
+int AgrModel::rollout_policy(const State& s, uint32_t active_parts, Rng& rng) const {
+  std::array<RolloutTrial, kMaxParts + kFirstBring> trials{};
+  const int count = rollout_trials(s, active_parts, rng, trials.data());
+  double best = -std::numeric_limits<double>::infinity();
+  int choice = trials[0].action;
+  uint32_t ties = 0;
+  for (int i = 0; i < count; ++i) {
+    const RolloutTrial& t = trials[static_cast<size_t>(i)];
+    if (t.score > best) {
+      best = t.score;
+      choice = t.action;
+      ties = 1;
+    } else if (t.score == best && rng.below(++ties) == 0) {
+      choice = t.action;
+    }
+  }
+  return choice;
+}
+
+int AgrModel::rollout_trials(const State& s, uint32_t active_parts, Rng& rng, RolloutTrial* out) const {
+  std::array<int, kMaxParts + kFirstBring> actions{};
+  const int count = pgs_actions(s, active_parts, actions.data());
+  if (timed_) return timed_trials(s, actions.data(), count, rng, out);
+  // The published chain: the worker moves after the robot, so a delivery changes what
+  // the worker does in the same step; every trial is a step of a copy of its own.
+  const Probe before = probe(s);
+  for (int i = 0; i < count; ++i) {
+    const int a = actions[static_cast<size_t>(i)];
+    State trial = s;
+    const StepResult r = step(trial, a, rng);
+    out[i] = {a, pgs_score(before, trial, a, r.reward)};
+  }
+  return count;
+}
+
+int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& rng,
+                           RolloutTrial* out) const {
+  // In the timed model a look observes the state before the worker moves and changes
+  // only the estimates, which the worker never reads; a delivery arrives after the
+  // worker's decisions during the trip. So the worker's decisions do not depend on
+  // which look or which part it is: one sample of them per duration serves every
+  // trial of that duration (common random numbers; each trial's score keeps the
+  // distribution of a trial stepped on a copy of its own). The trials then add their
+  // own effect on the few bits the score reads (Outcome), without copying the state.
+  // tests/native/test_rollout_trials.py checks the scores against stepped copies.
+  const Probe before = probe(s);
+  const auto& rw = d_.rewards;
+  struct WorkerSample {
+    int decisions = -1;  // -1: not drawn yet
+    Outcome outcome;
+    double reward = 0.0;
+  };
+  std::array<WorkerSample, 4> samples{};  // by action kind: perceive, type, inventory, bring
+  State trip;                             // the state at the delivery's arrival
+  auto sample_for = [&](int action) -> const WorkerSample& {
+    const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
+    // A look shares the sample of an earlier look of the same duration.
+    for (size_t k = 0; k < kind && kind < kFirstBring; ++k) {
+      if (samples[k].decisions >= 0 && decisions_whole_[k] == decisions_whole_[kind] &&
+          decisions_frac_[k] == decisions_frac_[kind])
+        return samples[k];
+    }
+    WorkerSample& w = samples[kind];
+    if (w.decisions >= 0) return w;
+    w.decisions = s.complete ? 0 : worker_decisions(action, rng);
+    if (w.decisions == 0 && !s.complete) {
+      w.outcome = outcome(s);
+      return w;
+    }
+    State moved = s;
+    StepResult r;
+    advance_worker_by(moved, w.decisions, r, rng);
+    w.outcome = outcome(moved);
+    w.reward = r.reward;
+    if (kind == kFirstBring) trip = moved;
+    return w;
+  };
+  for (int i = 0; i < count; ++i) {
+    const int a = actions[i];
+    const WorkerSample& w = sample_for(a);
+    Outcome o = w.outcome;
+    double reward = w.reward;
+    if (a == kPerceive) {
+      // Φ and Δ do not read the PERCEIVE estimates (Outcome has none), so the look's
+      // observation and update change nothing the score sees.
+      reward += rw.perceive;
+    } else if (a == kInspectInventory) {
+      reward += rw.inspect_inventory;
+      const uint64_t obs = observe_inventory(s, rng);
+      o.inv_reliable = inventory_reliable_after(s, decode(obs));
+    } else if (a == kInspectType) {
+      const uint64_t obs = observe_type(s, rng);
+      reward += obs == 0 ? rw.inspect_type_ambiguous : rw.inspect_type;
+      if (obs != 0) {
+        auto hits = s.type_hits;
+        const auto t = static_cast<size_t>(obs - 1);
+        if (hits[t] < std::numeric_limits<uint16_t>::max()) ++hits[t];
+        const int answers = std::min<int>(s.type_answers + 1, std::numeric_limits<uint16_t>::max());
+        uint8_t believed = 0;
+        type_estimate(hits, answers, o.type_reliable, believed);
+      }
+    } else {
+      const int part = a - kFirstBring;
+      const State& arrival = (w.decisions == 0 && !s.complete) ? s : trip;
+      if (rng.bernoulli(d_.bring_success)) {
+        reward += bring_reward(arrival, part);
+        o.needed &= ~bit(part);
+        o.inv_reliable = delivered_reliable(o.inv_reliable, part);
+      } else {
+        reward += rw.bring_failed;
+      }
+    }
+    out[i] = {a, pgs_score(before, o, a, reward)};
+  }
   return count;
 }
 

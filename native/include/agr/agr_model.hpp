@@ -31,6 +31,21 @@ enum Action : int { kPerceive = 0, kInspectType = 1, kInspectInventory = 2, kFir
 enum class Activity : uint8_t { None, Wait, Assemble, Remove };
 enum class WorkerResult : uint8_t { Ok, Fail, Done };
 
+// What an idle worker decides to do next (spec §5): the one decision function of the
+// worker's chain, shared by the published chain, the timed chain and (cross-checked
+// step by step in tests/worlds) the simulated worker of worlds/worker.py.
+enum class WorkerMove : uint8_t { Complete, Remove, Pause, Idle, Fetch };
+struct WorkerChoice {
+  WorkerMove move = WorkerMove::Pause;
+  int part = -1;  // Remove, Fetch: the part
+};
+
+// The index of the k-th set bit of m (k < popcount(m)), counting from bit 0.
+inline int nth_bit(uint32_t m, uint32_t k) {
+  for (; k > 0; --k) m &= m - 1;
+  return __builtin_ctz(m);
+}
+
 struct Rewards {
   double perceive = -0.5;
   double inspect_type = -0.5;
@@ -219,6 +234,23 @@ struct ShapingProbe {
   double phi = 0.0;  // Φ(s), for the exact potential difference (rule published_delta off)
 };
 
+// What the potential Φ and RAGE's Δ read of a state after a step: a few bits, so a
+// rollout trial can be scored without a copy of the whole state.
+struct Outcome {
+  uint32_t needed = 0;
+  uint32_t inv_reliable = 0;
+  bool complete = false;
+  bool type_reliable = false;
+  Activity activity = Activity::None;
+  WorkerResult result = WorkerResult::Ok;
+};
+
+// One candidate of RAGE's rollout policy and the score of its one-step trial.
+struct RolloutTrial {
+  int action = 0;
+  double score = 0.0;
+};
+
 // Per-part and per-type probabilities of one state's running estimates.
 struct EstimateSummary {
   std::vector<double> p_type;
@@ -278,23 +310,40 @@ class AgrModel {
 
   // --- Rewards and shaping (spec §6, §8) ---
   double bring_reward(const State& s, int part) const;
-  double potential(const State& s) const;
+  static Outcome outcome(const State& s) {
+    return {s.needed, s.inv_reliable, s.complete, s.type_reliable, s.activity, s.result};
+  }
+  double potential(const Outcome& o) const;
+  double potential(const State& s) const { return potential(outcome(s)); }
   Probe probe(const State& s) const {
     const double phi = d_.rules.published_delta ? 0.0 : potential(s);
     return {s.needed, s.type_reliable, unreliable_containers(s), phi};
   }
-  double shaping_delta(const Probe& before, const State& after, int action) const;
+  double shaping_delta(const Probe& before, const Outcome& after, int action) const;
+  double shaping_delta(const Probe& before, const State& after, int action) const {
+    return shaping_delta(before, outcome(after), action);
+  }
   double shaping_weight() const { return d_.shaping.weight; }
   // What RAGE's rollout policy maximises over the one-step trials: Δ in the published
   // model; with rule reward_aware_rollouts the shaped reward r + α_PGS·Δ, so that
   // rollouts do not make deliveries that the rewards call guesses.
   double pgs_score(const Probe& before, const State& after, int action, double reward) const {
+    return pgs_score(before, outcome(after), action, reward);
+  }
+  double pgs_score(const Probe& before, const Outcome& after, int action, double reward) const {
     const double delta = shaping_delta(before, after, action);
     return d_.rules.reward_aware_rollouts ? reward + d_.shaping.weight * delta : delta;
   }
   // RAGE rollout's legal set: PERCEIVE, INSPECT_TYPE while the type is not assumed,
   // INSPECT_INVENTORY, and BRING p for every active part.
   int pgs_actions(const State& s, uint32_t active_parts, int* out) const;
+  // RAGE's rollout policy (spec §8): one trial of each pgs_actions action on a copy of
+  // s, the maximiser of pgs_score (ties uniformly at random). The search then steps its
+  // rollout state with the chosen action afresh.
+  int rollout_policy(const State& s, uint32_t active_parts, Rng& rng) const;
+  // The one-step trials of the rollout policy: one per candidate, in pgs_actions order
+  // (`out` holds kFirstBring + kMaxParts); returns their count.
+  int rollout_trials(const State& s, uint32_t active_parts, Rng& rng, RolloutTrial* out) const;
 
   // --- Reading the estimates ---
   double p_type(const State& s, int t) const;
@@ -302,9 +351,14 @@ class AgrModel {
   double p_empty(const State& s, int p) const;
   EstimateSummary estimates(const State& s) const;
   bool entropy_reliable(double p) const;  // the published binary entropy test
-  int unreliable_containers(const State& s) const {
-    return __builtin_popcount(~s.inv_reliable & all_);
+  int unreliable_containers(const State& s) const { return unreliable_containers(s.inv_reliable); }
+  int unreliable_containers(uint32_t inv_reliable) const {
+    return __builtin_popcount(~inv_reliable & all_);
   }
+
+  // The worker's next move from idle, drawing its random numbers in the spec's order
+  // (a removal, a pause, a mistaken type, the part).
+  WorkerChoice worker_choice(const State& s, Rng& rng) const;
 
  private:
   void worker_step(State& s, Rng& rng, double& reward, bool& done) const;
@@ -314,15 +368,31 @@ class AgrModel {
   // Timing: one decision of the worker with the bookkeeping moves folded in.
   void worker_decision(State& s, Rng& rng, double& reward) const;
   StepResult timed_step(State& s, int action, Rng& rng) const;
+  // Timing: the worker's decisions during an action (or the terminal step after completion).
+  void advance_worker(State& s, int action, Rng& rng, StepResult& out) const;
   void sense(State& s, int action, Rng& rng, StepResult& out) const;  // a perception action
   void bring(State& s, int part, Rng& rng, StepResult& out) const;     // a delivery
   void deliver(State& s, int part) const;
+  // inv_reliable after a delivery of `part` (rule delivery_zeroes_empty).
+  uint32_t delivered_reliable(uint32_t inv_reliable, int part) const;
+  // inv_reliable after an INSPECT_INVENTORY that saw the parts of `seen`.
+  uint32_t inventory_reliable_after(const State& s, uint32_t seen) const;
+  // The timed trials of rollout_trials (timing on): looks share one sample of the
+  // worker's decisions per duration, deliveries one sample of the trip.
+  int timed_trials(const State& s, const int* actions, int count, Rng& rng, RolloutTrial* out) const;
+  int worker_decisions(int action, Rng& rng) const;
+  void advance_worker_by(State& s, int decisions, StepResult& out, Rng& rng) const;
   bool assembled_reliable(const State& s, int p) const;
   void assembled_log_likelihoods(const State& s, int p, double& la, double& lna) const;
   void refresh_type(State& s) const;
+  // The type estimate's reliability and believed type from evidence counts.
+  void type_estimate(const std::array<uint16_t, kMaxTypes>& hits, int answers, bool& reliable,
+                     uint8_t& believed) const;
   bool perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) const;  // spec §7 moves
   bool assist_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
   double type_log_likelihoods(const State& s, std::array<double, kMaxTypes>& logl) const;
+  double type_log_likelihoods(const std::array<uint16_t, kMaxTypes>& hits, int answers,
+                              std::array<double, kMaxTypes>& logl) const;
   uint64_t noisy_bits(uint32_t mask, Rng& rng) const;
 
   HotelDescription d_;
@@ -334,6 +404,8 @@ class AgrModel {
   std::array<uint32_t, kMaxTypes> unique_evidence_{};  // assembled parts that point to type t
   std::array<std::array<uint8_t, kMaxParts>, kMaxTypes> type_parts_{};
   std::array<uint8_t, kMaxTypes> type_size_{};
+  // P(all len + 1 draws of the worker hit a mounted part) by type and open parts.
+  std::array<std::array<double, kMaxParts + 1>, kMaxTypes> draw_miss_{};
   // Timing: worker decisions per action kind (perceive, type, inventory, bring).
   bool timed_ = false;
   std::array<int, 4> decisions_whole_{};

@@ -353,31 +353,12 @@ class Pomcp {
     return total;
   }
 
-  // RAGE rollout policy (spec §8): try each legal action once on a copy and keep the
-  // maximisers of the domain's score (Φ(s) + Δ(s, s', a) in the published model; Φ(s)
-  // is the same for every candidate, so the comparison is on Δ alone).
+  // RAGE's rollout policy is the domain's (spec §8: a one-step trial of each
+  // candidate action, the best score wins): only the domain knows which parts of a
+  // trial the candidates may share.
   int pgs_action(const State& s) {
     if constexpr (D::kHasShaping) {
-      int* out = buffer_.data();
-      const uint32_t active = p_.ire ? active_parts_ : d_.part_mask();
-      const int count = d_.pgs_actions(s, active, out);
-      const auto before = d_.probe(s);
-      double best = -std::numeric_limits<double>::infinity();
-      int choice = out[0];
-      uint32_t ties = 0;
-      for (int i = 0; i < count; ++i) {
-        State trial = s;
-        const StepResult r = d_.step(trial, out[i], rng_);
-        const double score = d_.pgs_score(before, trial, out[i], r.reward);
-        if (score > best) {
-          best = score;
-          choice = out[i];
-          ties = 1;
-        } else if (score == best && rng_.below(++ties) == 0) {
-          choice = out[i];
-        }
-      }
-      return choice;
+      return d_.rollout_policy(s, p_.ire ? active_parts_ : d_.part_mask(), rng_);
     } else {
       (void)s;
       return 0;
