@@ -1,12 +1,94 @@
-"""The summary of a run, computed from its event stream (so a replay gives the same)."""
+"""The summary of a run, computed from its event stream (so a replay gives the same).
+
+It also holds the one definition of a delivery's verdict that the summary, the
+dashboard and the benchmarks all use (:func:`classify_deliveries`), judged by the
+truth (the worker's real hotel type), not by the robot's belief:
+
+- **wrong**: a part that the true type does not use;
+- **redundant**: a part of the true type that was already on the inventory table or in
+  the hotel when the delivery was decided (in the starting inventory, or brought by an
+  earlier successful delivery: a part once on the table stays on the table or in the
+  hotel — the worker only moves it between the two);
+- **needed**: the rest (a part of the true type that was missing).
+"""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Collection, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any, Literal
 
 from agr.app import events
 from agr.app.scenario import Scenario
+
+Verdict = Literal["needed", "redundant", "wrong"]
+VERDICTS: tuple[Verdict, ...] = ("needed", "redundant", "wrong")
+
+
+@dataclass(frozen=True)
+class Delivery:
+    """One successful bring task and its verdict.
+
+    ``decided_at`` is the simulated time of the decision that chose it, ``t`` the time
+    the box was on the inventory table; ``in_type`` and ``needed`` are kept for readers
+    of older summaries (``needed`` is ``verdict == "needed"``).
+    """
+
+    part: str
+    t: float
+    decided_at: float
+    verdict: Verdict
+    in_type: bool
+    needed: bool
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def verdict_of(part: str, true_parts: Collection[str], present: Collection[str]) -> Verdict:
+    """The verdict of delivering ``part`` when ``present`` were on the table or the hotel."""
+    if part not in true_parts:
+        return "wrong"
+    if part in present:
+        return "redundant"
+    return "needed"
+
+
+def classify_deliveries(
+    history: Sequence[events.Event], true_parts: Collection[str], initial: Collection[str]
+) -> list[Delivery]:
+    """Every successful delivery of a run's events, in order, with its verdict.
+
+    A delivery is decided by the ``decision`` event whose task it carries out (matched by
+    task id; a log without one falls back to the task's start).
+    """
+    decided: dict[Any, tuple[float, frozenset[str]]] = {}
+    present = set(initial)
+    out: list[Delivery] = []
+    for e in history:
+        d = e.data
+        task_id: Any = None
+        if e.kind == events.DECISION and isinstance(d.get("task"), dict):
+            task_id = d["task"].get("id")
+        elif e.kind == events.TASK_STARTED and isinstance(d.get("params"), dict):
+            task_id = d["params"].get("id")
+        if task_id is not None:
+            decided.setdefault(task_id, (e.t, frozenset(present)))
+        elif e.kind == events.TASK_FINISHED and d.get("task") == "bring":
+            if d.get("outcome") != "succeeded":
+                continue
+            part = str(d.get("label", "")).removeprefix("bring:")
+            fallback = (e.t - float(d.get("duration") or 0.0), frozenset(present))
+            at, seen = decided.get(d.get("id"), fallback)
+            verdict = verdict_of(part, true_parts, seen)
+            out.append(Delivery(part, e.t, at, verdict, part in true_parts, verdict == "needed"))
+            present.add(part)
+    return out
+
+
+def count_verdicts(deliveries: Sequence[Delivery]) -> dict[str, int]:
+    """``{needed, redundant, wrong}`` counts (every key present, zero included)."""
+    return {v: sum(1 for d in deliveries if d.verdict == v) for v in VERDICTS}
 
 
 def summarise(
@@ -38,26 +120,15 @@ def summarise(
     if since is not None:
         waiting += end - since
     busy = {"perception": 0.0, "bring": 0.0}
-    brought: list[dict[str, Any]] = []
     failed_deliveries = 0
     for e in history:
         if e.kind != events.TASK_FINISHED:
             continue
         kind = "bring" if e.data.get("task") == "bring" else "perception"
         busy[kind] += float(e.data.get("duration") or 0.0)
-        if kind == "bring":
-            part = str(e.data.get("label", "")).removeprefix("bring:")
-            if e.data.get("outcome") == "succeeded":
-                brought.append(
-                    {
-                        "part": part,
-                        "t": e.t,
-                        "in_type": part in wanted,
-                        "needed": part in wanted and part not in initial,
-                    }
-                )
-            else:
-                failed_deliveries += 1
+        if kind == "bring" and e.data.get("outcome") != "succeeded":
+            failed_deliveries += 1
+    deliveries = classify_deliveries(history, wanted, initial)
     decisions = [e for e in history if e.kind == events.DECISION]
     latencies = [float(e.data.get("seconds") or 0.0) for e in decisions]
     fallbacks = sum(
@@ -79,10 +150,11 @@ def summarise(
         "robot_busy_time": busy["perception"] + busy["bring"],
         "robot_perception_time": busy["perception"],
         "robot_bring_time": busy["bring"],
-        "parts_brought": brought,
+        "parts_brought": [d.as_dict() for d in deliveries],
+        "deliveries": count_verdicts(deliveries),
         "failed_deliveries": failed_deliveries,
         "needed_parts": sorted(wanted - initial),
-        "wrong_parts_brought": sorted({b["part"] for b in brought if not b["in_type"]}),
+        "wrong_parts_brought": sorted({d.part for d in deliveries if d.verdict == "wrong"}),
         "decisions": len(decisions),
         "mean_decision_latency": sum(latencies) / len(latencies) if latencies else None,
         "fallbacks": fallbacks,

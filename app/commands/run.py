@@ -71,11 +71,17 @@ def print_summary(result: RunResult) -> None:
     )
     brought = (
         ", ".join(
-            f"{b['part']}{'' if b['needed'] else ' (not needed)'}" for b in s["parts_brought"]
+            f"{b['part']}{'' if b['verdict'] == 'needed' else ' (' + b['verdict'] + ')'}"
+            for b in s["parts_brought"]
         )
         or "none"
     )
     print(f"  parts brought        {brought}")
+    counts = s["deliveries"]
+    print(
+        f"  deliveries           {counts['needed']} needed, {counts['redundant']} redundant, "
+        f"{counts['wrong']} wrong"
+    )
     latency = s["mean_decision_latency"]
     print(f"  decisions            {s['decisions']} (mean planning {1000 * (latency or 0):.0f} ms)")
     print(f"  real-time factor     {s['real_time_factor']:.1f}x")
