@@ -30,13 +30,13 @@ from py_trees.common import Status
 from agr.app import events
 from agr.app.control import RunControl
 from agr.app.nodes.decision import DecisionState, make_state_factory
-from agr.app.pomdp import make_problem
 from agr.app.scenario import Scenario, load_scenario
 from agr.app.summary import summarise
 from agr.app.timeline import draw_timeline
 from agr.app.tree.context import BuildContext
 from agr.app.tree.loader import LoadedTree, build_tree, load_tree
 from agr.app.tree.render import describe_nodes
+from agr.plugins.pomdp import make_problem
 from agr.worlds.yamlio import ConfigError
 
 Progress = Callable[[str], None]

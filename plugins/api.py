@@ -14,19 +14,44 @@ updating* (``update`` with the action taken and the observation received). Subcl
 :class:`PlannerBase` and implement ``_reset``, ``_plan``, ``_update`` and ``_belief``;
 the base class enforces the lifecycle (reset before planning, no update after the
 episode ended, actions in range) so every plugin behaves the same to its callers.
+The problem a planner plans on, its typed actions and observations and the belief
+summary live one layer down, in :mod:`agr.plugins.pomdp` (re-exported here).
 """
 
 from __future__ import annotations
 
 import math
+import threading
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from importlib import metadata
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
-from agr.app.pomdp import Problem
+from agr.plugins.pomdp import Action, BeliefSummary, Observation, Problem, TrueState
 from agr.worlds.yamlio import ConfigError, Location, did_you_mean
+
+__all__ = [
+    "Action",
+    "ActionValue",
+    "BeliefSummary",
+    "Budget",
+    "Decision",
+    "Observation",
+    "Planner",
+    "PlannerBase",
+    "PlannerError",
+    "PluginError",
+    "Problem",
+    "TrueState",
+    "available",
+    "check_belief_summary",
+    "check_decision",
+    "is_reference",
+    "load_planner",
+    "load_plugin",
+    "planner_name",
+]
 
 PLANNER_GROUP = "agr.planners"
 PERCEPTION_GROUP = "agr.perception"
@@ -97,25 +122,15 @@ class Decision:
         return self.simulations / self.seconds if self.seconds > 0 else 0.0
 
 
-@dataclass(frozen=True)
-class BeliefSummary:
-    """What the planner believes about the world, by name (for the dashboard and logs)."""
-
-    p_type: dict[str, float]
-    p_assembled: dict[str, float]
-    p_empty: dict[str, float]
-    particles: int
-    type_assumed: bool = False
-
-    @property
-    def entropy(self) -> float:
-        """Entropy of the hotel-type distribution in bits."""
-        return -sum(p * math.log2(p) for p in self.p_type.values() if p > 0)
-
-
 @runtime_checkable
 class Planner(Protocol):
-    """What the decision node needs from a planner plugin."""
+    """What the decision node needs from a planner plugin.
+
+    Optional capabilities, found by attribute: ``reference: ClassVar[bool]`` with
+    ``set_truth(TrueState)`` (a reference planner that is shown the true world before
+    every plan), and ``stop()`` (asked from another thread to end a late ``plan``).
+    :class:`PlannerBase` provides both.
+    """
 
     name: ClassVar[str]
 
@@ -130,21 +145,106 @@ class Planner(Protocol):
     def diagnostics(self) -> Mapping[str, Any]: ...
 
 
+def planner_name(planner: object) -> str:
+    """The registered name of a planner (its class name if it has none)."""
+    name = getattr(type(planner), "name", None)
+    return name if isinstance(name, str) and name else type(planner).__name__
+
+
+def is_reference(planner: object) -> bool:
+    """Whether ``planner`` declares itself a reference planner (needs the true world)."""
+    return getattr(type(planner), "reference", False) is True
+
+
+def check_decision(problem: Problem, decision: object, planner: str) -> Decision:
+    """``decision`` if it is a well-formed :class:`Decision` of ``problem``.
+
+    Raises :class:`PlannerError` with a sentence naming the planner and what to fix:
+    a wrong return type, an action id that is no int or out of range, a name that is
+    not the action's.
+    """
+    if not isinstance(decision, Decision):
+        raise PlannerError(
+            f"planner '{planner}': plan() returned {type(decision).__name__}, "
+            "expected agr.plugins.api.Decision"
+        )
+    action = decision.action
+    if isinstance(action, bool) or not isinstance(action, int):
+        raise PlannerError(
+            f"planner '{planner}': Decision.action is {type(action).__name__} {action!r}, "
+            "expected an int action id (problem.actions[i].id)"
+        )
+    if not 0 <= action < problem.num_actions:
+        raise PlannerError(
+            f"planner '{planner}': Decision.action {action} is out of range "
+            f"[0, {problem.num_actions}); use an id of problem.actions"
+        )
+    if decision.name != problem.action_name(action):
+        raise PlannerError(
+            f"planner '{planner}': Decision.name {decision.name!r} is not the name of action "
+            f"{action} ({problem.action_name(action)!r}); use problem.action_name(action)"
+        )
+    return decision
+
+
+def check_belief_summary(problem: Problem, belief: object, planner: str) -> BeliefSummary:
+    """``belief`` if it is a :class:`BeliefSummary` naming every type and part of ``problem``
+    with probabilities in [0, 1] and P(type) summing to 1; else :class:`PlannerError`."""
+    if not isinstance(belief, BeliefSummary):
+        raise PlannerError(
+            f"planner '{planner}': belief() returned {type(belief).__name__}, expected "
+            "agr.plugins.api.BeliefSummary (problem.prior() when it knows nothing)"
+        )
+    hotel = problem.hotel
+    for label, table, names in (
+        ("p_type", belief.p_type, hotel.type_names),
+        ("p_assembled", belief.p_assembled, hotel.part_names),
+        ("p_empty", belief.p_empty, hotel.part_names),
+    ):
+        if not isinstance(table, Mapping) or set(table) != set(names):
+            keys = sorted(table) if isinstance(table, Mapping) else table
+            raise PlannerError(
+                f"planner '{planner}': BeliefSummary.{label} has keys {keys}, "
+                f"expected {sorted(names)}"
+            )
+        for key, value in table.items():
+            if not (isinstance(value, int | float) and 0.0 <= value <= 1.0):
+                raise PlannerError(
+                    f"planner '{planner}': BeliefSummary.{label}[{key!r}] = {value!r} "
+                    "is not a probability in [0, 1]"
+                )
+    total = sum(belief.p_type.values())
+    if not math.isclose(total, 1.0, abs_tol=1e-6):
+        raise PlannerError(f"planner '{planner}': BeliefSummary.p_type sums to {total}, expected 1")
+    return belief
+
+
 class PlannerBase(ABC):
     """Lifecycle checks shared by every planner; subclasses implement the ``_`` hooks.
 
-    ``reset`` starts an episode; ``plan`` and ``update`` alternate; an ``update`` with
-    ``terminal=True`` (or the model's horizon) ends it, after which both raise
-    :class:`PlannerError` until the next ``reset``.
+    ``reset`` starts an episode; ``plan`` and ``update`` alternate for as long as the
+    caller goes on (a live run has no horizon: episode caps belong to the benchmarks'
+    loops); an ``update`` with ``terminal=True`` ends it, after which both raise
+    :class:`PlannerError` until the next ``reset``. ``plan`` returns a checked
+    :class:`Decision` (an action of the problem, named by it).
+
+    A plan that runs late may be asked to end from another thread with :meth:`stop`;
+    a ``_plan`` that searches in a loop should end early when :attr:`stop_requested`
+    (the caller then discards the plan). A reference planner sets ``reference = True``
+    and is shown the true world with :meth:`set_truth` before every plan.
     """
 
     name: ClassVar[str] = "planner"
+    reference: ClassVar[bool] = False
+    """True for a planner that needs the true world (an upper bound, not a robot)."""
 
     def __init__(self) -> None:
         self._problem: Problem | None = None
         self._ended = False
         self._steps = 0
         self._last: Decision | None = None
+        self._stop = threading.Event()
+        self._truth: TrueState | None = None
 
     @property
     def problem(self) -> Problem:
@@ -159,23 +259,43 @@ class PlannerBase(ABC):
         self._ended = False
         self._steps = 0
         self._last = None
+        self._truth = None
         self._reset(problem, seed, particles)
 
     def plan(self, budget: Budget) -> Decision:
         self._check_running("plan")
-        decision = self._plan(budget)
+        self._stop.clear()
+        decision = check_decision(self.problem, self._plan(budget), self.name)
         self._last = decision
         return decision
+
+    def stop(self) -> None:
+        """Ask a ``plan`` running on another thread to end soon (thread-safe)."""
+        self._stop.set()
+
+    @property
+    def stop_requested(self) -> bool:
+        """Whether the caller asked the plan in progress to end (check it in loops)."""
+        return self._stop.is_set()
+
+    def set_truth(self, truth: TrueState) -> None:
+        """The true world before a plan (called only for reference planners)."""
+        self._truth = truth
+
+    @property
+    def truth(self) -> TrueState | None:
+        """The last true world shown by :meth:`set_truth` (None for other planners)."""
+        return self._truth
 
     def update(self, action: int, observation: int, terminal: bool = False) -> None:
         self._check_running("update")
         n = self.problem.num_actions
-        if not 0 <= action < n:
-            raise ValueError(f"action: {action} is out of range [0, {n})")
-        if observation < 0:
-            raise ValueError(f"observation: must be >= 0, got {observation}")
+        if isinstance(action, bool) or not isinstance(action, int) or not 0 <= action < n:
+            raise ValueError(f"action: {action!r} is out of range [0, {n})")
+        if isinstance(observation, bool) or not isinstance(observation, int) or observation < 0:
+            raise ValueError(f"observation: must be an int >= 0, got {observation!r}")
         self._steps += 1
-        if terminal or self._steps >= self.problem.hotel.model.horizon:
+        if terminal:
             self._ended = True
             return
         self._update(action, observation)
@@ -205,6 +325,11 @@ class PlannerBase(ABC):
     @property
     def ended(self) -> bool:
         return self._ended
+
+    @property
+    def steps(self) -> int:
+        """Updates since the last reset."""
+        return self._steps
 
     def _check_running(self, what: str) -> None:
         self.problem  # noqa: B018 - raises before reset

@@ -16,8 +16,8 @@ import math
 from collections.abc import Callable
 
 from agr import _native
-from agr.app.pomdp import Problem, load_problem
 from agr.plugins.api import Budget, Planner, PlannerError
+from agr.plugins.pomdp import Problem, load_problem
 
 PlannerFactory = Callable[[], Planner]
 

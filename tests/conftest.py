@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from agr.app.pomdp import Problem, load_problem
+from agr.plugins.pomdp import Problem, load_problem
 
 
 @pytest.fixture(scope="session")

@@ -1,7 +1,7 @@
 """The ``hotel`` section of a world file: the parts, the hotel types and the model.
 
 This is the one place a hotel is defined. The planning core is built from it (see
-``agr.app.pomdp``) and the simulated workshop reads the same parts for its bodies,
+``agr.plugins.pomdp``) and the simulated workshop reads the same parts for its bodies,
 so a part's name, colour and role are written once, in the world file.
 """
 

@@ -27,7 +27,7 @@ from typing import Any
 
 from agr import _native
 from agr.app.bench._table import render_table
-from agr.app.pomdp import load_problem
+from agr.plugins.pomdp import load_problem
 
 NAME = "figure"
 HELP = "the published experiment: return vs. simulations per planner and accuracy"

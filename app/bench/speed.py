@@ -19,7 +19,7 @@ from typing import Any
 
 from agr import _native
 from agr.app.bench._table import render_table
-from agr.app.pomdp import load_problem
+from agr.plugins.pomdp import load_problem
 
 NAME = "speed"
 HELP = "planner simulations/s, decision latency and peak memory"

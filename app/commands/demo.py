@@ -14,8 +14,8 @@ import argparse
 from typing import Any
 
 from agr import _native
-from agr.app.pomdp import Problem, load_problem
 from agr.plugins.api import Budget, load_planner
+from agr.plugins.pomdp import Problem, load_problem
 
 
 def register(sub: Any) -> None:

@@ -31,18 +31,14 @@ from py_trees.common import Access, Status
 
 from agr import _native
 from agr.app import events
-from agr.app.pomdp import Problem
+from agr.app.tasks import Task, TaskOutcome
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
 from agr.plugins.api import BeliefSummary, Budget, Decision, Planner, load_planner
+from agr.plugins.pomdp import Problem
 from agr.worlds.schema import spec
 from agr.worlds.yamlio import Location
 
-TASK_OF_ACTION = {
-    _native.PERCEIVE: "observe_workspace",
-    _native.INSPECT_INVENTORY: "observe_inventory",
-    _native.INSPECT_TYPE: "inspect_type",
-}
 SAFE_ACTION = _native.PERCEIVE
 """Looking at the workspace changes nothing in the world: the fallback decision."""
 
@@ -61,15 +57,6 @@ class DecisionParams:
         default=0.0,
         ge=0.0,
     )
-
-
-def task_of(problem: Problem, task_id: int, action: int) -> dict[str, Any]:
-    """The blackboard task for a POMDP action."""
-    name = problem.action_name(action)
-    if action in TASK_OF_ACTION:
-        return {"id": task_id, "name": TASK_OF_ACTION[action], "action": action, "label": name}
-    part = problem.hotel.parts[action - _native.FIRST_BRING].name
-    return {"id": task_id, "name": "bring", "action": action, "part": part, "label": name}
 
 
 class DecisionState:
@@ -94,7 +81,7 @@ class DecisionState:
         self.bus = bus
         self.planner.reset(problem, seed, particles)
         self.next_id = 1
-        self.current: dict[str, Any] | None = None
+        self.current: Task | None = None
         self.future: concurrent.futures.Future[Decision] | None = None
         self.sim_started = 0.0
         self.wall_started = 0.0
@@ -182,8 +169,10 @@ class AgrDecision(py_trees.behaviour.Behaviour):
         s = self.state
         now = self.now()
         if s.current is not None and s.future is None:
-            outcome = self.bb.task_outcome if self.bb.exists("task_outcome") else None
-            if outcome is None or outcome.get("id") != s.current["id"]:
+            outcome: TaskOutcome | None = (
+                self.bb.task_outcome if self.bb.exists("task_outcome") else None
+            )
+            if outcome is None or outcome.task_id != s.current.id:
                 return Status.SUCCESS  # the task is still running
             self._consume(outcome, now)
             s.start_planning(now)
@@ -220,13 +209,13 @@ class AgrDecision(py_trees.behaviour.Behaviour):
             return Status.RUNNING  # charge the planning time to the simulation clock
         future, s.future = s.future, None
         decision = self._decision(future, now)
-        task = task_of(s.problem, s.next_id, decision.action)
+        task = Task.of(s.problem.action(decision.action), s.next_id)
         s.next_id += 1
         s.current = task
         self.bb.task = task
-        s.publish(events.DECISION, now, **decision_data(decision), task=task)
-        s.publish(events.TASK_STARTED, now, task=task["name"], params=task)
-        self.feedback_message = f"task {task['label']}"
+        s.publish(events.DECISION, now, **decision_data(decision), task=task.as_dict())
+        s.publish(events.TASK_STARTED, now, task=task.kind, params=task.as_dict())
+        self.feedback_message = f"task {task.label}"
         return Status.SUCCESS
 
     def _decision(self, future: concurrent.futures.Future[Decision], now: float) -> Decision:
@@ -254,24 +243,24 @@ class AgrDecision(py_trees.behaviour.Behaviour):
         s.planner.reset(s.problem, s.seed + len(s.fallbacks), s.particles)
         return Decision(SAFE_ACTION, s.problem.action_name(SAFE_ACTION), 0, 0.0, 0, fallback=why)
 
-    def _consume(self, outcome: dict[str, Any], now: float) -> None:
+    def _consume(self, outcome: TaskOutcome, now: float) -> None:
         """Feed the finished task's action and observation to the planner."""
         s = self.state
         task = s.current
         assert task is not None
         s.current = None
-        observation = outcome.get("observation")
+        observation = outcome.observation
         if observation is None:
             s.publish(
                 events.LOG,
                 now,
                 level="info",
-                message=f"{task['label']} gave no observation ({outcome.get('reason')}); "
+                message=f"{task.label} gave no observation ({outcome.reason}); "
                 "the belief is not updated",
             )
             return
         try:
-            s.planner.update(int(task["action"]), int(observation))
+            s.planner.update(task.action.id, int(observation))
         except Exception as exc:
             s.publish(events.LOG, now, level="warning", message=f"belief update failed: {exc!r}")
             return

@@ -13,6 +13,7 @@ from typing import Literal
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
+from agr.app.tasks import Task, TaskOutcome
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
 from agr.worlds.schema import spec
@@ -33,7 +34,7 @@ class ReportOutcome(AgrLeaf):
     """Writes ``task_outcome`` for the current task; fails on a failed observation."""
 
     def update(self) -> Status:
-        task = self.read("task")
+        task: Task | None = self.read("task")
         if task is None:
             self.feedback_message = "no task to report on"
             return Status.FAILURE
@@ -47,9 +48,12 @@ class ReportOutcome(AgrLeaf):
             ok = result == "delivered"
             value = 1 if ok else 0
             reason = None if ok else self.read("failure") or "delivery failed"
-        self.write(
-            "task_outcome", {"id": task["id"], "ok": ok, "observation": value, "reason": reason}
+        outcome = (
+            TaskOutcome.succeeded(task, value)
+            if ok and value is not None
+            else TaskOutcome.failed(task, reason or "failed", value)
         )
+        self.write("task_outcome", outcome)
         self.feedback_message = f"reported {result}" + ("" if ok else f" ({reason})")
         return Status.SUCCESS if ok or result != "observation" else Status.FAILURE
 

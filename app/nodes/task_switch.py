@@ -9,13 +9,13 @@ failure without observation), so the decision node never waits for nothing.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
 
 import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import Access, Status
 
 from agr.app import events
+from agr.app.tasks import Task, TaskOutcome
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
 
@@ -36,22 +36,22 @@ class TaskSwitch(py_trees.composites.Composite):
         self.started = 0.0
 
     def tick(self) -> Iterator[Behaviour]:
-        task: dict[str, Any] | None = self.bb.task if self.bb.exists("task") else None
+        task: Task | None = self.bb.task if self.bb.exists("task") else None
         if task is None:
             self.status = Status.FAILURE
             self.feedback_message = "no task"
             yield self
             return
-        child = self.by_label.get(str(task["name"]))
+        child = self.by_label.get(task.kind)
         if child is None:
-            self._report(task, Status.FAILURE, f"no subtree for task '{task['name']}'")
+            self._report(task, Status.FAILURE, f"no subtree for task '{task.kind}'")
             self.status = Status.FAILURE
             yield self
             return
-        if self.active_id != task["id"] or self.current_child is not child:
+        if self.active_id != task.id or self.current_child is not child:
             if self.current_child is not None and self.current_child is not child:
                 self.current_child.stop(Status.INVALID)
-            self.active_id = task["id"]
+            self.active_id = task.id
             self.current_child = child
             self.started = self.ctx.now()
             if self.status != Status.RUNNING:
@@ -66,15 +66,12 @@ class TaskSwitch(py_trees.composites.Composite):
             self._report(task, child.status, child.feedback_message)
         yield self
 
-    def _report(self, task: dict[str, Any], status: Status, message: str) -> None:
-        outcome = self.bb.task_outcome if self.bb.exists("task_outcome") else None
-        if outcome is None or outcome.get("id") != task["id"]:
-            outcome = {
-                "id": task["id"],
-                "ok": False,
-                "observation": None,
-                "reason": message or "the task's subtree failed",
-            }
+    def _report(self, task: Task, status: Status, message: str) -> None:
+        outcome: TaskOutcome | None = (
+            self.bb.task_outcome if self.bb.exists("task_outcome") else None
+        )
+        if outcome is None or outcome.task_id != task.id:
+            outcome = TaskOutcome.failed(task, message or "the task's subtree failed")
             self.bb.task_outcome = outcome
         bus: events.EventBus | None = self.ctx.services.get("bus")
         if bus is not None:
@@ -82,12 +79,12 @@ class TaskSwitch(py_trees.composites.Composite):
             bus.publish(
                 events.TASK_FINISHED,
                 now,
-                task=task["name"],
-                id=task["id"],
-                label=task.get("label"),
-                outcome="succeeded" if outcome["ok"] else "failed",
-                reason=outcome.get("reason"),
-                observation=outcome.get("observation"),
+                task=task.kind,
+                id=task.id,
+                label=task.label,
+                outcome=outcome.status,
+                reason=outcome.reason,
+                observation=outcome.observation,
                 duration=now - self.started,
             )
 

@@ -9,6 +9,7 @@
 
 #include "agr/agr_model.hpp"
 #include "agr/episodes.hpp"
+#include "agr/particle_filter.hpp"
 #include "agr/pomcp.hpp"
 #include "agr/rocksample.hpp"
 
@@ -48,6 +49,7 @@ py::dict diagnostics_dict(const Diagnostics& d) {
   py::dict out;
   out["action"] = d.action;
   out["random_fallback"] = d.random_fallback;
+  out["stopped"] = d.stopped;
   out["actions"] = actions;
   out["simulations"] = d.simulations;
   out["seconds"] = d.seconds;
@@ -133,6 +135,8 @@ void bind_planner(py::module_& m, const char* name, const char* doc) {
           },
           py::arg("action"), py::arg("observation"),
           "Move the belief to h·a·o; False when no particle is left.")
+      .def("stop", &P::stop,
+           "Ask a plan() running on another thread to end after its current simulation.")
       .def_property_readonly("out_of_particles", &P::out_of_particles)
       .def_property_readonly("particle_count", [](const P& self) { return self.particles().size(); });
 }
@@ -278,6 +282,9 @@ PYBIND11_MODULE(_native, m) {
            "Apply a perception observation to the state's running estimates (spec §4).")
       .def("local_move", &AgrModel::local_move, py::arg("state"), py::arg("last_action"),
            py::arg("last_observation"), py::arg("rng"))
+      .def("legal_actions", &AgrModel::legal_actions, py::arg("state"),
+           "Bit mask of the actions legal in this state (bit a: action a); a delivery "
+           "needs a box left in storage.")
       .def("encode", &AgrModel::encode, py::arg("mask"))
       .def("decode", &AgrModel::decode, py::arg("observation"))
       .def("bring_reward", &AgrModel::bring_reward, py::arg("state"), py::arg("part"))
@@ -313,6 +320,29 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("transform_attempts", &SearchParams::transform_attempts);
 
   bind_planner<AgrModel>(m, "AgrPlanner", "POMCP / RAGE over the AGR-POMDP.");
+  m.def(
+      "summarise_particles",
+      [](const AgrModel& model, const std::vector<AgrState>& particles) {
+        return agr_belief(model, particles);
+      },
+      py::arg("model"), py::arg("particles"),
+      "Belief summary of any particle set (the same fractions agr_belief reports).");
+  m.def(
+      "filter_particles",
+      [](const AgrModel& model, const std::vector<AgrState>& particles, int action,
+         uint64_t observation, long wanted, int attempts, Rng& rng) {
+        if (action < 0 || action >= model.num_actions())
+          throw py::value_error("action: " + std::to_string(action) + " is out of range");
+        std::vector<AgrState> next;
+        {
+          py::gil_scoped_release release;
+          next = filter_particles(model, particles, action, observation, wanted, attempts, rng);
+        }
+        return next;
+      },
+      py::arg("model"), py::arg("particles"), py::arg("action"), py::arg("observation"),
+      py::arg("wanted"), py::arg("attempts"), py::arg("rng"),
+      "One step of the particle filter: `wanted` particles of h·a·o by rejection.");
   m.def(
       "agr_belief",
       [](const Pomcp<AgrModel>& planner) { return agr_belief(planner.domain(), planner.particles()); },

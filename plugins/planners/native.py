@@ -6,13 +6,12 @@ caller may plan on a worker thread while the behaviour tree keeps ticking.
 
 from __future__ import annotations
 
+import threading
 from typing import Any, ClassVar
 
 from agr import _native
-from agr.app.pomdp import Problem
 from agr.plugins.api import ActionValue, BeliefSummary, Budget, Decision, PlannerBase
-
-from ._belief import summary_from_native
+from agr.plugins.pomdp import Problem
 
 
 class NativePlanner(PlannerBase):
@@ -29,6 +28,8 @@ class NativePlanner(PlannerBase):
         self.params.pgs_rollouts = self.shaping
         self.params.ire = ire
         self._native: _native.AgrPlanner | None = None
+        self._guard = threading.Lock()
+        self._planning = False
 
     @property
     def native(self) -> _native.AgrPlanner:
@@ -41,8 +42,22 @@ class NativePlanner(PlannerBase):
         self._native.reset(particles)
 
     def _plan(self, budget: Budget) -> Decision:
-        raw = self.native.plan(budget.simulations or 0, budget.time_limit or 0.0)
+        native = self.native
+        with self._guard:
+            self._planning = True
+        try:
+            raw = native.plan(budget.simulations or 0, budget.time_limit or 0.0)
+        finally:
+            with self._guard:
+                self._planning = False
         return self._decision(raw)
+
+    def stop(self) -> None:
+        """End a plan in progress after its current simulation (the belief is untouched)."""
+        super().stop()
+        with self._guard:
+            if self._planning and self._native is not None:
+                self._native.stop()
 
     def _decision(self, raw: dict[str, Any]) -> Decision:
         problem = self.problem
@@ -57,6 +72,8 @@ class NativePlanner(PlannerBase):
             for a in raw["actions"]
         )
         extra: dict[str, Any] = {}
+        if raw.get("stopped"):
+            extra["stopped"] = True
         if self.params.ire:
             extra["relevance"] = dict(zip(problem.hotel.part_names, raw["relevance"], strict=True))
         return Decision(
@@ -76,7 +93,7 @@ class NativePlanner(PlannerBase):
         self.native.update(action, observation)
 
     def _belief(self) -> BeliefSummary:
-        return summary_from_native(self.problem, _native.agr_belief(self.native))
+        return self.problem.summary_from_native(_native.agr_belief(self.native))
 
     @property
     def out_of_particles(self) -> bool:

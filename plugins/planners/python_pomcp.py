@@ -15,10 +15,8 @@ from dataclasses import dataclass, field
 from typing import ClassVar
 
 from agr import _native
-from agr.app.pomdp import Problem
 from agr.plugins.api import ActionValue, BeliefSummary, Budget, Decision, PlannerBase
-
-from ._belief import prior_summary
+from agr.plugins.pomdp import Problem
 
 EXPLORATION = 30.0
 MAX_DEPTH = 458
@@ -124,7 +122,7 @@ class PythonPomcpPlanner(PlannerBase):
     def _belief(self) -> BeliefSummary:
         hotel = self.problem.hotel
         if not self._particles:
-            return prior_summary(self.problem)
+            return self.problem.prior()
         n = len(self._particles)
         p_type = dict.fromkeys(hotel.type_names, 0.0)
         p_assembled = dict.fromkeys(hotel.part_names, 0.0)

@@ -6,10 +6,8 @@ import random
 import time
 from typing import ClassVar
 
-from agr.app.pomdp import Problem
 from agr.plugins.api import BeliefSummary, Budget, Decision, PlannerBase
-
-from ._belief import prior_summary
+from agr.plugins.pomdp import Problem
 
 
 class RandomPlanner(PlannerBase):
@@ -39,4 +37,4 @@ class RandomPlanner(PlannerBase):
         pass  # a random policy ignores what it sees
 
     def _belief(self) -> BeliefSummary:
-        return prior_summary(self.problem)
+        return self.problem.prior()

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from agr.app.pomdp import Problem
+from agr.plugins.pomdp import Problem
 
 
 def test_part_zero_is_the_most_significant_bit(small: Problem) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from agr import _native
-from agr.app.pomdp import Problem, load_problem
+from agr.plugins.pomdp import Problem, load_problem
 
 ALL_PRESENT = 0b11111
 

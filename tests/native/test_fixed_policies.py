@@ -12,7 +12,7 @@ import math
 import pytest
 
 from agr import _native
-from agr.app.pomdp import load_problem
+from agr.plugins.pomdp import load_problem
 
 ROWS = [
     # α, policy, shaped, mean, standard error

@@ -6,7 +6,7 @@ import math
 import statistics
 
 from agr import _native
-from agr.app.pomdp import Problem
+from agr.plugins.pomdp import Problem
 
 
 def params(planner: str) -> _native.SearchParams:
@@ -74,7 +74,7 @@ def test_diagnostics_describe_the_search(small: Problem) -> None:
 
 
 def test_running_out_of_particles_falls_back_to_random(small: Problem) -> None:
-    from agr.app.pomdp import load_problem
+    from agr.plugins.pomdp import load_problem
 
     perfect = load_problem("small_hotel", accuracy=1.0)
     no_transforms = params("pomcp")

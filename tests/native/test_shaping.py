@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 from agr import _native
-from agr.app.pomdp import Problem, make_problem
+from agr.plugins.pomdp import Problem, make_problem
 
 NEEDED_B_ONLY = 4
 
@@ -88,7 +88,7 @@ def test_potential_counts_needed_parts_and_uncertainty(small: Problem) -> None:
 
 
 def test_assist_profile_keeps_only_particles_that_explain_the_observation() -> None:
-    from agr.app.pomdp import load_problem
+    from agr.plugins.pomdp import load_problem
 
     published = load_problem("small_hotel", accuracy=1.0)
     hotel = published.hotel

@@ -8,7 +8,7 @@ import math
 import pytest
 
 from agr import _native
-from agr.app.pomdp import Problem, make_problem
+from agr.plugins.pomdp import Problem, make_problem
 from agr.worlds.hotel import TimingSpec
 
 PACE = 10.0

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from agr import _native
-from agr.app.pomdp import Problem
+from agr.plugins.pomdp import Problem
 
 A = 0
 

@@ -6,9 +6,9 @@ import math
 import statistics
 
 from agr import _native
-from agr.app.pomdp import Problem
 from agr.plugins.api import Budget
 from agr.plugins.planners.python_pomcp import PythonPomcpPlanner
+from agr.plugins.pomdp import Problem
 
 
 def python_returns(problem: Problem, sims: int, episodes: int) -> list[float]:

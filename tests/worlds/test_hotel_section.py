@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from agr.app.pomdp import make_problem
+from agr.plugins.pomdp import make_problem
 from agr.worlds.hotel import HotelSpec, hotel_from_document, load_hotel
 from agr.worlds.yamlio import ConfigError, parse_yaml
 

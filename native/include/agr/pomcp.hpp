@@ -10,6 +10,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -42,6 +43,7 @@ struct ActionStats {
 struct Diagnostics {
   int action = -1;
   bool random_fallback = false;  // out of particles: acted uniformly at random
+  bool stopped = false;          // the search ended early on a stop request
   std::vector<ActionStats> actions;
   long simulations = 0;
   double seconds = 0.0;
@@ -94,6 +96,7 @@ class Pomcp {
     out.particles = particles_.size();
     if (particles_.empty()) {
       out.random_fallback = true;
+      stop_.store(false, std::memory_order_relaxed);
       out.action = static_cast<int>(rng_.below(static_cast<uint32_t>(num_actions_)));
       return out.action;
     }
@@ -102,6 +105,10 @@ class Pomcp {
     max_tree_depth_ = 0;
     for (;;) {
       if (simulations > 0 && done >= simulations) break;
+      if (stop_.load(std::memory_order_relaxed) && done > 0) {
+        out.stopped = true;
+        break;
+      }
       if (time_limit > 0 && (done & 15) == 0 &&
           seconds_since(start) >= time_limit && done > 0)
         break;
@@ -110,6 +117,7 @@ class Pomcp {
       simulate_v(s, 0, 0, feature);
       ++done;
     }
+    stop_.store(false, std::memory_order_relaxed);
     last_simulations_ = done;
     out.action = greedy(0);
     out.simulations = done;
@@ -158,6 +166,10 @@ class Pomcp {
     clear_tree();
     return !particles_.empty();
   }
+
+  // Ask a running plan() (on another thread) to end after the simulation in progress;
+  // plan() clears the request when it returns. The belief is never touched by plan().
+  void stop() { stop_.store(true, std::memory_order_relaxed); }
 
   const std::vector<State>& particles() const { return particles_; }
   bool out_of_particles() const { return out_of_particles_; }
@@ -448,6 +460,7 @@ class Pomcp {
   std::vector<Feature> features_;
   std::vector<double> relevance_;
   uint32_t active_parts_ = 0;
+  std::atomic<bool> stop_{false};
 };
 
 }  // namespace agr

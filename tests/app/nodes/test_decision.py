@@ -11,9 +11,10 @@ from py_trees.common import Status
 from agr import _native
 from agr.app import events
 from agr.app.nodes.decision import AgrDecision, DecisionState
-from agr.app.pomdp import Problem
+from agr.app.tasks import TaskOutcome
 from agr.plugins.api import Budget, Decision
 from agr.plugins.planners.native import RagePlanner
+from agr.plugins.pomdp import Problem
 
 
 def node_with(planner: Any, small: Problem, clock: Any) -> tuple[AgrDecision, events.EventBus]:
@@ -46,16 +47,16 @@ def test_plans_then_writes_a_task_and_waits_for_its_outcome(small: Problem, cloc
     state = node.state
     assert state.wall_spent is not None and clock.t >= state.wall_spent  # time was charged
     task = py_trees.blackboard.Blackboard.get("task")
-    assert task["id"] == 1 and 0 <= task["action"] < small.num_actions
+    assert task.id == 1 and 0 <= task.action.id < small.num_actions
     kinds = [e.kind for e in bus.history]
     assert kinds[-2:] == [events.DECISION, events.TASK_STARTED]
     assert tick(node) == Status.SUCCESS  # the task runs; nothing to do
-    observation = 1 if task["action"] >= _native.FIRST_BRING else 0
-    py_trees.blackboard.Blackboard.set("task_outcome", {"id": 1, "observation": observation})
+    observation = 1 if task.action.is_bring else 0
+    py_trees.blackboard.Blackboard.set("task_outcome", TaskOutcome.succeeded(task, observation))
     assert tick(node) == Status.RUNNING  # outcome consumed, next plan under way
     assert state.updates == 1 and bus.history[-1].kind == events.BELIEF
     run_until_decided(node, clock)
-    assert py_trees.blackboard.Blackboard.get("task")["id"] == 2
+    assert py_trees.blackboard.Blackboard.get("task").id == 2
 
 
 class Slow(RagePlanner):
@@ -79,9 +80,8 @@ def test_an_outcome_without_observation_does_not_update_the_belief(
 ) -> None:
     node, bus = node_with(RagePlanner(), small, clock)
     run_until_decided(node, clock)
-    py_trees.blackboard.Blackboard.set(
-        "task_outcome", {"id": 1, "observation": None, "reason": "black frame"}
-    )
+    task = py_trees.blackboard.Blackboard.get("task")
+    py_trees.blackboard.Blackboard.set("task_outcome", TaskOutcome.failed(task, "black frame"))
     tick(node)
     assert node.state.updates == 0
     assert any("black frame" in str(e.data.get("message")) for e in bus.history)
@@ -96,7 +96,7 @@ def test_a_failing_planner_falls_back_to_the_safe_action(small: Problem, clock: 
     node, bus = node_with(Failing(), small, clock)
     run_until_decided(node, clock)
     task = py_trees.blackboard.Blackboard.get("task")
-    assert task["action"] == _native.PERCEIVE and task["name"] == "observe_workspace"
+    assert task.action.id == _native.PERCEIVE and task.kind == "observe_workspace"
     warnings = [e for e in bus.history if e.kind == events.LOG and e.data["level"] == "warning"]
     assert warnings and "solver exploded" in warnings[0].data["message"]
 
