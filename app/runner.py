@@ -36,7 +36,7 @@ from agr.app.timeline import draw_timeline
 from agr.app.tree.context import BuildContext
 from agr.app.tree.loader import LoadedTree, build_tree, load_tree
 from agr.app.tree.render import describe_nodes
-from agr.plugins.pomdp import make_problem
+from agr.plugins.pomdp import make_problem, rules_of
 from agr.worlds.yamlio import ConfigError
 
 Progress = Callable[[str], None]
@@ -129,7 +129,8 @@ class ScenarioRun:
             )
         self.perception.setup(hotel, s.seed)
         # Under 'assist' the model knows that a delivery takes the part's only box.
-        storage = [b.part for b in world.storage.boxes] if hotel.model.profile == "assist" else []
+        finite = rules_of(hotel.model).finite_storage
+        storage = [b.part for b in world.storage.boxes] if finite else []
         self.problem = make_problem(hotel, storage=storage)
         self.accuracy = hotel.model.accuracy
 
