@@ -4,11 +4,22 @@ Every configuration file of agr-assist (worlds, trees, scenarios) is read throug
 :func:`load_yaml`. The result, a :class:`Document`, holds plain Python data plus the
 file, line and column of every mapping key and sequence item, so that a validator
 deep inside a loader can still say *where* a bad value is and how to fix it.
+
+The reader is hardened against hostile files (:class:`ReadLimits`): only regular
+files of at most 1 MiB of UTF-8 text are read (a folder, ``/dev/zero``, a FIFO or a
+binary file is refused before or while reading, never waited on); the document is
+composed from the parser's events with bounded nesting, alias uses and alias
+expansion (an alias bomb is refused at the alias that overflows, in milliseconds,
+without expanding it), recursive anchors are refused, values are bounded in length,
+and only the plain-data tags are accepted. Each refusal is a :class:`ConfigError`
+naming the file and line.
 """
 
 from __future__ import annotations
 
 import difflib
+import os
+import stat
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -118,6 +129,12 @@ def _mark(file: str, node: yaml.Node) -> Location:
     return Location(file, node.start_mark.line + 1, node.start_mark.column + 1)
 
 
+def _event_location(file: str, mark: Any) -> Location:
+    return (
+        Location(file, mark.line + 1, mark.column + 1) if mark is not None else Location(file, 1, 1)
+    )
+
+
 class _Converter:
     """Turns a composed YAML node tree into plain data, recording marks on the way."""
 
@@ -141,7 +158,7 @@ class _Converter:
                 key = str(key) if not isinstance(key, str) else key
                 if key in out:
                     raise ConfigError(
-                        f"duplicate key '{key}'",
+                        f"duplicate key '{_clip(key)}'",
                         location=_mark(file, key_node),
                         field=format_path((*path, key)),
                         hint="each key may appear once in a mapping; remove or rename one",
@@ -153,26 +170,224 @@ class _Converter:
             return [self(item, (*path, i), marks) for i, item in enumerate(node.value)]
         try:
             return self.scalars.construct_object(node)
-        except yaml.YAMLError as exc:
+        except (yaml.YAMLError, ValueError, OverflowError) as exc:
+            # ValueError: e.g. an integer of more digits than Python converts.
             raise ConfigError(
-                f"bad value: {exc}", location=_mark(file, node), field=format_path(path)
+                f"bad value: {_clip(str(exc), 200)}",
+                location=_mark(file, node),
+                field=format_path(path),
             ) from None
 
 
-def parse_yaml(text: str, file: str = "<string>") -> Document:
-    """Parse YAML text into a :class:`Document`; syntax errors become :class:`ConfigError`."""
+def _clip(text: str, n: int = 60) -> str:
+    """``text`` cut to ``n`` characters for an error message (a key may be huge)."""
+    return text if len(text) <= n else text[: n - 1] + "…"
+
+
+@dataclass(frozen=True)
+class ReadLimits:
+    """What one configuration file may hold; every reader of the project applies them.
+
+    Shipped files are a few kB with no aliases; the limits are orders of magnitude
+    above that and far below what would cost noticeable time or memory, so a hostile
+    file (an alias bomb, a device, a huge scalar) is refused in milliseconds.
+    """
+
+    max_bytes: int = 1 << 20
+    """Largest file read (1 MiB)."""
+    max_depth: int = 64
+    """Deepest nesting of mappings and sequences."""
+    max_nodes: int = 200_000
+    """Most values in a document, counting every use of an alias in full."""
+    max_aliases: int = 1_000
+    """Most alias uses (``*name``) in a document."""
+    max_scalar: int = 65_536
+    """Longest single value, in characters."""
+
+
+LIMITS = ReadLimits()
+
+SAFE_TAGS = frozenset(
+    f"tag:yaml.org,2002:{name}"
+    for name in ("str", "int", "float", "bool", "null", "seq", "map", "timestamp", "merge")
+)
+"""Tags a file may name: plain data only (no Python objects, sets or binary blobs)."""
+
+_SEQ_TAG = "tag:yaml.org,2002:seq"
+_MAP_TAG = "tag:yaml.org,2002:map"
+
+
+@dataclass
+class _Open:
+    """A mapping or sequence being composed."""
+
+    start: Any
+    tag: str
+    flow: bool | None
+    anchor: str | None
+    mapping: bool
+    items: list[yaml.Node] = field(default_factory=list)
+    size: int = 1
+
+
+class _Composer:
+    """Builds the node graph from parser events, checking :class:`ReadLimits` as it goes.
+
+    PyYAML's own composer expands nothing but lets aliases point anywhere, including
+    into the node being built (a cycle the converter would recurse on forever), and it
+    counts nothing: a 12-line file can stand for 10^10 values. Here every node knows
+    its expanded size, so an alias that would push the document past the limit is
+    refused at once, naming its line, without expanding anything.
+    """
+
+    def __init__(self, file: str, limits: ReadLimits) -> None:
+        self.file = file
+        self.limits = limits
+        self.resolver = yaml.resolver.Resolver()
+        self.anchors: dict[str, tuple[yaml.Node, int]] = {}
+        self.aliases = 0
+        self.stack: list[_Open] = []
+
+    def fail(self, mark: Any, message: str, hint: str) -> ConfigError:
+        return ConfigError(message, location=_event_location(self.file, mark), hint=hint)
+
+    def _tag(self, event: Any, default: str) -> str:
+        tag = event.tag
+        if tag is None or tag == "!":
+            return default
+        if tag not in SAFE_TAGS:
+            raise self.fail(
+                event.start_mark,
+                f"tag '{_clip(tag)}' is not allowed",
+                "configuration files hold plain values, lists and mappings; remove the tag",
+            )
+        return str(tag)
+
+    def _add(self, node: yaml.Node, size: int, mark: Any) -> yaml.Node | None:
+        """Attach a finished node to its parent; return it when it is the document."""
+        if not self.stack:
+            return node
+        self.stack[-1].items.append(node)
+        self.stack[-1].size += size
+        total = sum(frame.size for frame in self.stack)
+        if total > self.limits.max_nodes:
+            raise self.fail(
+                mark,
+                f"the document expands to more than {self.limits.max_nodes} values",
+                "aliases (*name) repeat whole subtrees; write the values out or use fewer",
+            )
+        return None
+
+    def _anchor(self, name: str | None, node: yaml.Node, size: int) -> None:
+        if name is not None:
+            self.anchors[name] = (node, size)
+
+    def compose(self, events: Iterable[Any]) -> yaml.Node | None:
+        root: yaml.Node | None = None
+        documents = 0
+        for event in events:
+            if isinstance(event, yaml.DocumentStartEvent):
+                documents += 1
+                if documents > 1:
+                    raise self.fail(
+                        event.start_mark,
+                        "more than one YAML document in the file",
+                        "a configuration file is one document: remove the '---' line",
+                    )
+                continue
+            done = self._event(event)
+            if done is not None:
+                root = done
+        return root
+
+    def _event(self, event: Any) -> yaml.Node | None:
+        limits = self.limits
+        if isinstance(event, yaml.ScalarEvent):
+            if len(event.value) > limits.max_scalar:
+                raise self.fail(
+                    event.start_mark,
+                    f"a value of {len(event.value)} characters (the limit is {limits.max_scalar})",
+                    "keep single values short; long data belongs in its own file",
+                )
+            if event.tag is None or event.tag == "!":
+                tag = self.resolver.resolve(yaml.ScalarNode, event.value, event.implicit)
+            else:
+                tag = self._tag(event, "")
+            node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
+            self._anchor(event.anchor, node, 1)
+            return self._add(node, 1, event.start_mark)
+        if isinstance(event, yaml.SequenceStartEvent | yaml.MappingStartEvent):
+            mapping = isinstance(event, yaml.MappingStartEvent)
+            if len(self.stack) >= limits.max_depth:
+                raise self.fail(
+                    event.start_mark,
+                    f"nesting deeper than {limits.max_depth} levels",
+                    "flatten the structure",
+                )
+            tag = self._tag(event, _MAP_TAG if mapping else _SEQ_TAG)
+            self.stack.append(_Open(event.start_mark, tag, event.flow_style, event.anchor, mapping))
+            if event.anchor is not None:
+                self.anchors.pop(event.anchor, None)  # in progress: an alias to it is a cycle
+            return None
+        if isinstance(event, yaml.SequenceEndEvent | yaml.MappingEndEvent):
+            frame = self.stack.pop()
+            if frame.mapping:
+                pairs = list(zip(frame.items[0::2], frame.items[1::2], strict=True))
+                node: yaml.Node = yaml.MappingNode(
+                    frame.tag, pairs, frame.start, event.end_mark, frame.flow
+                )
+            else:
+                node = yaml.SequenceNode(
+                    frame.tag, frame.items, frame.start, event.end_mark, frame.flow
+                )
+            self._anchor(frame.anchor, node, frame.size)
+            return self._add(node, frame.size, frame.start)
+        if isinstance(event, yaml.AliasEvent):
+            self.aliases += 1
+            if self.aliases > limits.max_aliases:
+                raise self.fail(
+                    event.start_mark,
+                    f"more than {limits.max_aliases} aliases",
+                    "write the values out instead of repeating them with *name",
+                )
+            name = event.anchor
+            if name not in self.anchors:
+                if any(frame.anchor == name for frame in self.stack):
+                    raise self.fail(
+                        event.start_mark,
+                        f"alias '*{_clip(name)}' refers to the value that contains it",
+                        "a recursive structure cannot be configuration; remove the alias",
+                    )
+                raise self.fail(
+                    event.start_mark,
+                    f"unknown alias '*{_clip(name)}'",
+                    "define the anchor '&name' before using '*name'",
+                )
+            target, size = self.anchors[name]
+            return self._add(target, size, event.start_mark)
+        return None
+
+
+def parse_yaml(text: str, file: str = "<string>", limits: ReadLimits = LIMITS) -> Document:
+    """Parse YAML text into a :class:`Document`; every problem becomes a :class:`ConfigError`.
+
+    Syntax errors, unsafe tags and every limit of :class:`ReadLimits` (nesting, alias
+    use and expansion, value length) are reported with the file and line.
+    """
     try:
-        node = yaml.compose(text, Loader=_Loader)
+        node = _Composer(file, limits).compose(yaml.parse(text, Loader=_Loader))
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        location = Location(file, mark.line + 1, mark.column + 1) if mark else None
+        location = _event_location(file, mark)
         raise ConfigError(
-            f"YAML syntax error: {exc.problem or exc}",
+            f"YAML syntax error: {_clip(str(exc.problem or exc), 200)}",
             location=location,
             hint="check the indentation and that every ':' is followed by a space",
         ) from None
     except yaml.YAMLError as exc:
-        raise ConfigError(f"YAML error: {exc}", location=Location(file, 1, 1)) from None
+        raise ConfigError(
+            f"YAML error: {_clip(str(exc), 200)}", location=Location(file, 1, 1)
+        ) from None
     if node is None:
         return Document({}, file, {(): Location(file, 1, 1)})
     marks: dict[Path_, Location] = {}
@@ -180,18 +395,70 @@ def parse_yaml(text: str, file: str = "<string>") -> Document:
     return Document(data, file, marks)
 
 
-def load_yaml(path: str | Path) -> Document:
-    """Read and parse a YAML file; a missing or unreadable file is a :class:`ConfigError`."""
+def read_text(path: str | Path, limits: ReadLimits = LIMITS) -> str:
+    """The text of a configuration file, refusing what is not a small UTF-8 text file.
+
+    A folder, a device (``/dev/zero``), a FIFO or a socket is refused before it is
+    opened (opening a FIFO would wait for a writer); at most ``limits.max_bytes`` + 1
+    bytes are ever read, so a huge file or one whose size the system does not know
+    (``/proc``) costs nothing; NUL bytes or invalid UTF-8 mean a binary file.
+    """
     p = Path(path)
+    where = Location(str(p), 1, 1)
     try:
-        text = p.read_text(encoding="utf-8")
+        info = os.stat(p)
     except FileNotFoundError:
+        raise ConfigError("file not found", location=where, hint="check the path") from None
+    except OSError as exc:
         raise ConfigError(
-            "file not found", location=Location(str(p), 1, 1), hint="check the path"
+            f"cannot read file: {exc.strerror or exc}", location=where, hint="check the path"
         ) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"cannot read file: {exc}", location=Location(str(p), 1, 1)) from None
-    return parse_yaml(text, str(p))
+    if stat.S_ISDIR(info.st_mode):
+        raise ConfigError("is a folder, not a file", location=where, hint="name a YAML file")
+    if not stat.S_ISREG(info.st_mode):
+        raise ConfigError(
+            "is not a regular file (a device, FIFO or socket)",
+            location=where,
+            hint="name a YAML file",
+        )
+    too_big = ConfigError(
+        f"file is larger than the limit of {limits.max_bytes} bytes",
+        location=where,
+        hint="configuration files are small text files; check that this is the right file",
+    )
+    if info.st_size > limits.max_bytes:
+        raise too_big
+    try:
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with os.fdopen(fd, "rb") as handle:
+            if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):  # swapped since the stat
+                raise ConfigError("is not a regular file", location=where, hint="name a YAML file")
+            data = handle.read(limits.max_bytes + 1)
+    except OSError as exc:
+        raise ConfigError(f"cannot read file: {exc.strerror or exc}", location=where) from None
+    if len(data) > limits.max_bytes:
+        raise too_big
+    nul = data.find(b"\0")
+    if nul >= 0:
+        raise ConfigError(
+            "binary file (it contains NUL bytes)",
+            location=Location(str(p), data.count(b"\n", 0, nul) + 1, 1),
+            hint="name a YAML text file",
+        )
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise ConfigError(
+            f"not UTF-8 text (byte {data[exc.start]:#04x} at offset {exc.start})",
+            location=Location(str(p), line, 1),
+            hint="save the file as UTF-8 text",
+        ) from None
+
+
+def load_yaml(path: str | Path, limits: ReadLimits = LIMITS) -> Document:
+    """Read and parse a YAML file within ``limits`` (every problem is a :class:`ConfigError`)."""
+    return parse_yaml(read_text(path, limits), str(path), limits)
 
 
 def expect_keys(doc: Document, path: Path_, allowed: Sequence[str]) -> None:
