@@ -217,7 +217,7 @@ class ScenarioRun:
 
     # --- the tree ----------------------------------------------------------------
     def _load(self) -> _Tree:
-        loaded = load_tree(self.scenario.tree_path)
+        loaded = load_tree(self.scenario.tree_path, folders=self.scenario.folders)
         root = build_tree(loaded, self.ctx)
         root.setup_with_descendants()
         return _Tree(loaded, root, _mtimes(loaded.files))

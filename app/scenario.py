@@ -22,6 +22,7 @@ import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
+from agr.worlds import paths
 from agr.worlds.hotel import builtin_world
 from agr.worlds.loader import world_from_document
 from agr.worlds.schema import build, spec
@@ -80,6 +81,10 @@ class ScenarioSpec:
     tick_hz: float = spec("behaviour tree ticks per simulated second", default=10.0, gt=0, le=200)
     pose_hz: float = spec("pose updates per simulated second (dashboard)", default=10.0, gt=0)
     limits: Limits = spec("stop conditions", default_factory=Limits)
+    paths: list[str] = spec(
+        "more folders (relative to this file) that world, tree and include files may come from",
+        default_factory=list,
+    )
 
 
 @dataclass(frozen=True)
@@ -91,34 +96,27 @@ class Scenario:
     world_path: Path
     tree_path: Path
     file: Path
-
-
-def _resolve(base: Path, ref: str, folder: Path, suffix: str = ".yaml") -> Path | None:
-    for candidate in (base.parent / ref, folder / ref, folder / f"{ref}{suffix}"):
-        if candidate.is_file():
-            return candidate.resolve()
-    return None
+    folders: tuple[Path, ...] = ()
+    """Folders the scenario allows besides the defaults (its ``paths:``)."""
 
 
 def scenario_from_document(doc: Document, path: Path_ = ()) -> Scenario:
     """Validate a parsed scenario file and load its world."""
     s = build(ScenarioSpec, doc, path)
     file = Path(doc.file)
-    world_path = _resolve(file, s.world, builtin_world("workshop").parent)
-    if world_path is None:
-        raise doc.error(
-            (*path, "world"),
-            f"world '{s.world}' not found",
-            "give a path relative to the scenario file or a built-in world name",
-        )
+    folders = tuple((file.parent / p).resolve() for p in s.paths)
+    for i, folder in enumerate(folders):
+        if not folder.is_dir():
+            raise doc.error((*path, "paths", i), f"'{s.paths[i]}' is not a folder")
+    found = paths.resolve_reference(s.world, file, [paths.worlds_root()], folders)
+    if isinstance(found, paths.Refusal):
+        raise doc.error((*path, "world"), f"world {found.message}", found.hint)
+    world_path = found
     world = world_from_document(load_yaml(world_path))
-    tree_path = _resolve(file, s.tree, trees_root())
-    if tree_path is None:
-        raise doc.error(
-            (*path, "tree"),
-            f"tree '{s.tree}' not found",
-            f"give a path relative to the scenario file or a tree in {trees_root()}",
-        )
+    found = paths.resolve_reference(s.tree, file, [trees_root()], folders)
+    if isinstance(found, paths.Refusal):
+        raise doc.error((*path, "tree"), f"tree {found.message}", found.hint)
+    tree_path = found
     hotel = world.hotel
     if s.hotel_type not in hotel.types:
         raise doc.error(
@@ -138,7 +136,7 @@ def scenario_from_document(doc: Document, path: Path_ = ()) -> Scenario:
         world = dataclasses.replace(
             world, inventory=dataclasses.replace(world.inventory, parts=list(s.inventory))
         )
-    return Scenario(s, world, world_path, tree_path, file)
+    return Scenario(s, world, world_path, tree_path, file, folders)
 
 
 def load_scenario(path: str | Path) -> Scenario:

@@ -53,7 +53,7 @@ def _check_scenario(doc: Document) -> str:
     from agr.app.tree.loader import load_tree
 
     scenario = scenario_from_document(doc)
-    load_tree(scenario.tree_path)
+    load_tree(scenario.tree_path, folders=scenario.folders)
     s = scenario.spec
     return f"scenario '{s.scenario}', world {scenario.world_path.name}, type {s.hotel_type}"
 

@@ -28,12 +28,14 @@ include cycles, and blackboard keys that no node writes.
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import py_trees
 
+from agr.worlds import paths
 from agr.worlds.schema import build as build_params
 from agr.worlds.yamlio import ConfigError, Document, Location, Path_, did_you_mean, load_yaml
 
@@ -47,11 +49,7 @@ INCLUDE_KEYS = ("include", "with", "remap")
 
 def trees_root() -> Path:
     """The folder of the shipped tree files (``trees/`` of the source tree or package)."""
-    here = Path(__file__).resolve()
-    for candidate in (here.parents[2] / "trees", here.parents[1] / "trees"):
-        if candidate.is_dir():
-            return candidate
-    return here.parents[2] / "trees"
+    return paths.trees_root()
 
 
 @dataclass
@@ -77,8 +75,10 @@ class _Frame:
 class TreeLoader:
     """Reads tree files with includes; one loader per load (it tracks the include stack)."""
 
-    def __init__(self, registry: NodeRegistry | None = None) -> None:
+    def __init__(self, registry: NodeRegistry | None = None, folders: Sequence[Path] = ()) -> None:
         self.registry = registry or default_registry()
+        self.folders = list(folders)
+        """Folders includes may come from besides the defaults (a scenario's ``paths:``)."""
         self.files: list[Path] = []
         self._stack: list[Path] = []
 
@@ -232,13 +232,10 @@ class TreeLoader:
         target = raw["include"]
         if not isinstance(target, str):
             raise doc.error((*path, "include"), "include takes a file path")
-        file = self._resolve(frame.file, target)
-        if file is None:
-            raise doc.error(
-                (*path, "include"),
-                f"included file '{target}' not found",
-                f"paths are relative to {frame.file.parent} or {trees_root()}",
-            )
+        found = paths.resolve_reference(target, frame.file, [trees_root()], self.folders)
+        if isinstance(found, paths.Refusal):
+            raise doc.error((*path, "include"), f"include: {found.message}", found.hint)
+        file = found
         if file in self._stack:
             chain = " -> ".join(p.name for p in [*self._stack, file])
             raise doc.error(
@@ -281,13 +278,6 @@ class TreeLoader:
             return self._node(sub, ("root",), _Frame(file, values, composed))
         finally:
             self._stack.pop()
-
-    def _resolve(self, base: Path, target: str) -> Path | None:
-        for folder in (base.parent, trees_root()):
-            candidate = (folder / target).resolve()
-            if candidate.is_file():
-                return candidate
-        return None
 
 
 def _value(doc: Document, path: Path_) -> Any:
@@ -386,7 +376,10 @@ def build_tree(tree: LoadedTree, ctx: BuildContext) -> py_trees.behaviour.Behavi
 
 
 def load_tree(
-    path: str | Path, registry: NodeRegistry | None = None, inputs: list[str] | None = None
+    path: str | Path,
+    registry: NodeRegistry | None = None,
+    inputs: list[str] | None = None,
+    folders: Sequence[Path] = (),
 ) -> LoadedTree:
-    """Load and validate a tree file."""
-    return TreeLoader(registry).load(path, inputs)
+    """Load and validate a tree file (includes may also come from ``folders``)."""
+    return TreeLoader(registry, folders).load(path, inputs)
