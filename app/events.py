@@ -14,7 +14,9 @@ A finished run's ``events.jsonl`` is the same stream, so it can be replayed.
 from __future__ import annotations
 
 import json
+import os
 import queue
+import sys
 import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -165,12 +167,20 @@ class EventBus:
 
 
 class JsonlLog:
-    """Writes every event (poses thinned to ``pose_interval`` seconds) to a JSONL file."""
+    """Writes every event (poses thinned to ``pose_interval`` seconds) to a JSONL file.
+
+    Crash-safe: each event is one ``os.write`` of one complete line on an unbuffered
+    descriptor opened for appending, so nothing waits in a user-space buffer. After a
+    SIGKILL or a crash the file holds every event written so far; at worst (a kill in
+    the middle of the kernel's copy of one very long line) its last line is torn,
+    which :func:`read_events` skips with a warning.
+    """
 
     def __init__(self, path: Path, pose_interval: float = 0.5) -> None:
         self.path = path
         path.parent.mkdir(parents=True, exist_ok=True)
-        self._file = path.open("w", encoding="utf-8")
+        flags = os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_APPEND | getattr(os, "O_CLOEXEC", 0)
+        self._fd: int | None = os.open(path, flags, 0o644)
         self._pose_interval = pose_interval
         self._last_pose = -float("inf")
         self._lock = threading.Lock()
@@ -180,23 +190,65 @@ class JsonlLog:
             if event.t - self._last_pose < self._pose_interval:
                 return
             self._last_pose = event.t
+        line = (event.to_json() + "\n").encode("utf-8")
         with self._lock:
-            self._file.write(event.to_json() + "\n")
-            if event.kind in (RUN_FINISHED, RUN_STARTED, LOG):
-                self._file.flush()
+            self._write(line)
+
+    def write_now(self, event: Event, wait: float = 0.5) -> None:
+        """Write ``event`` even if another thread holds the log (for an emergency exit).
+
+        Waits at most ``wait`` seconds for the lock: a line is one system call, so a
+        writer that was interrupted holding it cannot have left half a line behind.
+        """
+        got = self._lock.acquire(timeout=wait)
+        try:
+            self._write((event.to_json() + "\n").encode("utf-8"))
+        finally:
+            if got:
+                self._lock.release()
+
+    def _write(self, line: bytes) -> None:
+        fd = self._fd
+        if fd is None:
+            return  # closed: the run has ended, late events are not logged
+        view = memoryview(line)
+        while view:
+            written = os.write(fd, view)
+            view = view[written:]
+
+    @property
+    def closed(self) -> bool:
+        return self._fd is None
 
     def close(self) -> None:
         with self._lock:
-            self._file.flush()
-            self._file.close()
+            fd, self._fd = self._fd, None
+        if fd is not None:
+            os.close(fd)
 
 
-def read_events(path: Path) -> list[Event]:
-    """Every event of a run's ``events.jsonl`` (a torn last line is skipped)."""
+Warn = Callable[[str], None]
+
+
+def _warn_stderr(message: str) -> None:
+    print(f"warning: {message}", file=sys.stderr)
+
+
+def read_events(path: Path, warn: Warn | None = None) -> list[Event]:
+    """Every event of a run's ``events.jsonl``.
+
+    A line that does not parse (the torn last line of a killed run, or a damaged
+    one) is skipped and reported through ``warn`` (default: a ``warning:`` line on
+    stderr), so a replay or summary of a crashed run still works.
+    """
+    report = warn or _warn_stderr
     events = []
-    for line in path.read_text(encoding="utf-8").splitlines():
+    lines = path.read_bytes().split(b"\n")
+    last = len(lines) - 1 if lines and lines[-1] == b"" else len(lines)
+    for number, raw in enumerate(lines[:last], start=1):
         try:
-            events.append(Event.from_json(line))
-        except (json.JSONDecodeError, KeyError):
-            continue
+            events.append(Event.from_json(raw.decode("utf-8")))
+        except (json.JSONDecodeError, UnicodeDecodeError, KeyError, TypeError, ValueError):
+            where = "its torn last line" if number == last else f"line {number}"
+            report(f"{path}: skipped {where} (not a complete event)")
     return events

@@ -18,6 +18,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -95,6 +97,69 @@ class ScenarioRun:
         self.plugin_name = perception_override or scenario.spec.perception.plugin
         self._log: events.JsonlLog | None = None
         self._frames = 0
+        self._interrupted: str | None = None
+        self._ended = "time_limit"
+        self._wall_start = time.perf_counter()
+        self._finished = threading.Event()
+        self._folder_lock = threading.Lock()
+
+    # --- interruption ------------------------------------------------------------
+    def interrupt(self, why: str) -> None:
+        """End the run at the next simulation step, cleanly (a signal handler calls this).
+
+        The run then logs "interrupted at t = … s", and writes a partial summary marked
+        ``"interrupted": true``.
+        """
+        if self._interrupted is None:
+            self._interrupted = why
+        self.control.stop()
+
+    @property
+    def interrupted(self) -> str | None:
+        """Why the run was interrupted (the signal's name), or None."""
+        return self._interrupted
+
+    def write_partial(self, why: str) -> None:
+        """Close the run folder now, from any thread, whatever the loop is doing.
+
+        For an exit that cannot wait for the loop (a second Ctrl-C, a loop stuck in a
+        plugin): the log gets the interruption and a final event, and ``summary.json``
+        a partial summary marked interrupted. Safe to call while the loop still writes
+        (each log line is one system call); the caller then leaves with ``os._exit``.
+        """
+        got = self._folder_lock.acquire(timeout=1.0)  # the loop may be closing it right now
+        try:
+            if self._finished.is_set() or self._log is None or self._log.closed:
+                return
+            self._write_partial(why)
+            self._finished.set()
+        finally:
+            if got:
+                self._folder_lock.release()
+
+    def _write_partial(self, why: str) -> None:
+        assert self._log is not None
+        self._interrupted = self._interrupted or why
+        now = self._now()
+        message = f"interrupted at t = {now:.1f} s ({why}); the run folder was closed at once"
+        summary = self._summary(ended="interrupted")
+        for event in (
+            events.Event(events.LOG, now, {"level": "warning", "message": message}),
+            events.Event(events.RUN_FINISHED, now, {"summary": summary}),
+        ):
+            self._log.write_now(event)
+        self._log.close()
+        _write_json(self.out_dir / "summary.json", summary)
+        self.progress(f"[{now:7.1f} s] {message}")
+
+    def _summary(self, ended: str) -> dict[str, Any]:
+        history = list(self.bus.history)
+        summary = summarise(history, self.scenario, time.perf_counter() - self._wall_start)
+        summary["interrupted"] = self._interrupted is not None
+        summary["ended"] = "interrupted" if self._interrupted is not None else ended
+        if self._interrupted is not None:
+            summary["interrupted_by"] = self._interrupted
+        return summary
 
     # --- set-up ------------------------------------------------------------------
     def _setup(self) -> None:
@@ -245,15 +310,19 @@ class ScenarioRun:
         tree.mtimes = now
         try:
             fresh = self._load()
-        except ConfigError as exc:
+        except Exception as exc:  # whatever a new tree does, the run goes on
+            # A located ConfigError is the expected case; anything else (a loader bug, a
+            # RecursionError from a self-referencing anchor, a node that fails to build)
+            # is reported the same way, with its type, and the old tree keeps running.
+            error = str(exc) if isinstance(exc, ConfigError) else f"{type(exc).__name__}: {exc}"
             self.bus.publish(
                 events.RELOAD,
                 self.clock.now,
                 file=str(self.scenario.tree_path),
                 accepted=False,
-                error=str(exc),
+                error=error,
             )
-            self.progress(f"[{self.clock.now:7.1f} s] tree edit rejected: {exc}")
+            self.progress(f"[{self.clock.now:7.1f} s] tree edit rejected: {error}")
             return
         pending[:] = [fresh]
 
@@ -264,7 +333,7 @@ class ScenarioRun:
         self._log = events.JsonlLog(self.out_dir / "events.jsonl")
         self.bus.listen(self._log)
         py_trees.blackboard.Blackboard.clear()
-        wall_start = time.perf_counter()
+        self._wall_start = time.perf_counter()
         try:
             self._setup()
             hotel = self.scenario.world.hotel
@@ -290,13 +359,20 @@ class ScenarioRun:
             self._loop(tree)
         except Exception as exc:
             # The run log keeps the reason, whatever went wrong; the caller still sees it.
+            self._ended = "error"
             self.bus.publish(events.LOG, self._now(), level="error", message=str(exc))
             raise
         finally:
-            summary = summarise(self.bus.history, self.scenario, time.perf_counter() - wall_start)
+            if self._interrupted is not None:
+                message = f"interrupted at t = {self._now():.1f} s ({self._interrupted})"
+                self.bus.publish(events.LOG, self._now(), level="warning", message=message)
+                self.progress(f"[{self._now():7.1f} s] {message}")
+            summary = self._summary(self._ended)
             self.bus.publish(events.RUN_FINISHED, self._now(), summary=summary)
-            self._close()
+            # The folder is complete before anything is shut down: closing may meet a
+            # plugin thread that never returns, and is never waited for.
             result = self._write(summary)
+            self._close()
         return result
 
     def _now(self) -> float:
@@ -314,7 +390,11 @@ class ScenarioRun:
         step = 0
         while self.clock.now < s.limits.sim_seconds:
             if not self.control.wait_turn(self.clock.now):
-                self.bus.publish(events.LOG, self.clock.now, level="info", message="run stopped")
+                if self._interrupted is None:
+                    self._ended = "stopped"
+                    self.bus.publish(
+                        events.LOG, self.clock.now, level="info", message="run stopped"
+                    )
                 break
             if step % tick_every == 0:
                 for _ in tree.root.tick():
@@ -332,6 +412,7 @@ class ScenarioRun:
                     )
                 last_status = statuses
                 if self.worker.complete:
+                    self._ended = "completed"
                     break
             if step % pose_every == 0:
                 self._publish_poses()
@@ -390,14 +471,31 @@ class ScenarioRun:
 
     def _write(self, summary: dict[str, Any]) -> RunResult:
         assert self._log is not None
-        self._log.close()
         summary_path = self.out_dir / "summary.json"
-        summary_path.write_text(json.dumps(summary, indent=2, sort_keys=True))
+        with self._folder_lock:
+            if self._finished.is_set():  # write_partial closed the folder already
+                return RunResult(
+                    self.out_dir,
+                    summary,
+                    self._log.path,
+                    self.out_dir / "timeline.png",
+                    summary_path,
+                )
+            self._log.close()
+            _write_json(summary_path, summary)
+            self._finished.set()
         timeline_path = self.out_dir / "timeline.png"
         draw_timeline(events.read_events(self.out_dir / "events.jsonl"), timeline_path)
         return RunResult(
             self.out_dir, summary, self.out_dir / "events.jsonl", timeline_path, summary_path
         )
+
+
+def _write_json(path: Path, data: dict[str, Any]) -> None:
+    """Write ``data`` so that ``path`` is always either absent or complete (rename)."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(data, indent=2, sort_keys=True))
+    os.replace(tmp, path)
 
 
 def apply_next_run(scenario: Scenario, control: RunControl) -> Scenario:

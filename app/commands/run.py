@@ -5,10 +5,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import sys
+import threading
 from pathlib import Path
 from typing import Any
 
+from agr.app.interrupts import interrupt_guard
 from agr.app.runner import RunResult, ScenarioRun
 from agr.app.scenario import Scenario, builtin_scenario, load_scenario
 
@@ -57,12 +60,19 @@ def execute(scenario: Scenario, args: argparse.Namespace) -> RunResult:
         if not args.quiet:
             print(line, file=sys.stderr, flush=True)
 
-    return ScenarioRun(scenario, out, progress=progress, perception_override=args.perception).run()
+    run = ScenarioRun(scenario, out, progress=progress, perception_override=args.perception)
+    with interrupt_guard(run) as guard:
+        result = run.run()
+    if guard.code is not None:
+        result.summary["exit_code"] = guard.code
+    return result
 
 
 def print_summary(result: RunResult) -> None:
     s = result.summary
     done = f"completed in {s['completion_time']:.0f} s" if s["completed"] else "NOT completed"
+    if s.get("interrupted"):
+        done += f" (interrupted by {s.get('interrupted_by', 'a signal')})"
     print(f"{s['scenario']} (seed {s['seed']}, type {s['hotel_type']}): {done}")
     print(f"  worker waiting       {s['worker_waiting_time']:7.1f} s")
     print(
@@ -89,4 +99,29 @@ def run(args: argparse.Namespace) -> int:
     print_summary(result)
     if getattr(args, "json", False):
         print(json.dumps(result.summary))
-    return 0 if result.summary["completed"] else 1
+    code = int(result.summary.get("exit_code", 0 if result.summary["completed"] else 1))
+    leave_if_stuck(code)
+    return code
+
+
+PLUGIN_THREADS = ("planner",)
+"""Name prefixes of the threads that run plugin code (the decision node's planner pool)."""
+
+
+def leave_if_stuck(code: int) -> None:
+    """Exit now if a plugin thread is still running: interpreter shutdown would wait on it.
+
+    The run folder is complete by then; a planner that never returned must not keep
+    the process alive.
+    """
+    stuck = [
+        t
+        for t in threading.enumerate()
+        if t.name.startswith(PLUGIN_THREADS) and not t.daemon and t.is_alive()
+    ]
+    if stuck:
+        names = ", ".join(t.name for t in stuck)
+        print(f"warning: leaving {len(stuck)} stuck thread(s) behind ({names})", file=sys.stderr)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)

@@ -115,7 +115,8 @@ class DecisionState:
         self.future = self._pool.submit(self.planner.plan, self.budget)
 
     def close(self) -> None:
-        self._pool.shutdown(wait=True, cancel_futures=True)
+        """Stop planning; a plan still running is not waited for (it may never return)."""
+        self._pool.shutdown(wait=False, cancel_futures=True)
 
 
 def belief_data(belief: BeliefSummary) -> dict[str, Any]:
