@@ -1,113 +1,130 @@
 """``agr bench figure``: the published sensor-noise experiment (spec §9).
 
-Planners × sensor accuracies × simulation budgets × episodes on the small hotel.
-Episodes run natively in batches of ``--chunk`` seeds, spread over ``--jobs`` worker
-processes; every finished batch is appended to ``chunks.jsonl`` in ``--out``, so an
-interrupted run picks up where it stopped when started again with the same flags.
-Writes ``figure.csv`` (one row per planner, accuracy and budget) and ``figure.png``
-(semilog x, mean ± standard error, one line per planner and accuracy).
+Planners × sensor accuracies × simulation budgets × episodes on the small hotel. Each
+work item is a batch of ``--chunk`` episode seeds of one point, run by the sweep
+backend (``--backend local`` or ``ray``, see :mod:`agr.app.bench.sweep`); every
+finished batch is journaled in ``--out``/``chunks.jsonl`` and ``--resume`` picks up
+where an interrupted run stopped. Writes ``figure.csv`` (one row per planner,
+accuracy and budget) and ``figure.png`` (semilog x, mean ± standard error).
 
-Every planner sees the same episode seeds, so the environments they face are the
-same (common random numbers), which sharpens the comparison.
+``pomcp`` and ``rage`` run whole episodes natively; any other installed planner
+plugin (``--planners NAME``) plays the same episodes through the plugin API. Every
+planner sees the same episode seeds (common random numbers).
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
-import json
 import math
-import multiprocessing
-import sys
 import time
 from collections import defaultdict
-from dataclasses import asdict, dataclass
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from agr import _native
 from agr.app.bench._table import render_table
-from agr.app.pomdp import load_problem
+from agr.app.bench.sweep import (
+    SweepReport,
+    UsageError,
+    WorkItem,
+    add_sweep_arguments,
+    parse_list,
+    run_sweep,
+    sweep_options,
+)
+from agr.app.bench.sweep.worker import ItemContext
 
 NAME = "figure"
 HELP = "the published experiment: return vs. simulations per planner and accuracy"
 
-PLANNER_PARAMS = {"pomcp": (False, False), "rage": (True, True)}
+NATIVE = {"pomcp": (False, False), "rage": (True, True)}
+"""Planners run natively, whole episodes at once: (shaping, goal-driven rollouts)."""
+
+TASK = "agr.app.bench.figure:run_chunk"
+TIMING_FIELDS = ("seconds_per_episode",)
+"""Columns of the CSV that measure the machine, not the planner."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--planners", default="pomcp,rage", help="comma-separated")
+    parser.add_argument("--planners", default="pomcp,rage", help="comma-separated plugin names")
     parser.add_argument("--accuracies", default="0.5,0.85", help="comma-separated α values")
     parser.add_argument("--sims", default="16,64,256,1024", help="simulations per decision")
     parser.add_argument("--runs", type=int, default=20, help="episodes per point")
-    parser.add_argument("--jobs", type=int, default=2, help="worker processes")
     parser.add_argument("--seed", type=int, default=1, help="base of the episode seeds")
     parser.add_argument("--chunk", type=int, default=10, help="episodes per work item")
     parser.add_argument("--world", default="small_hotel", help="world file or built-in name")
-    parser.add_argument("--out", default="bench-out/figure", help="output folder")
-    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_sweep_arguments(parser, out="bench-out/figure")
 
 
-@dataclass(frozen=True)
-class Chunk:
-    """A batch of episodes of one experiment point."""
-
-    planner: str
-    accuracy: float
-    simulations: int
-    first: int
-    count: int
-    seed: int
-    world: str
-
-    @property
-    def key(self) -> str:
-        return f"{self.planner}|{self.accuracy}|{self.simulations}|{self.first}|{self.seed}"
+def episode_seeds(seed: int, first: int, count: int) -> list[int]:
+    return [seed * 1_000_003 + i for i in range(first, first + count)]
 
 
-def _run_chunk(chunk: Chunk) -> dict[str, Any]:
-    problem = load_problem(chunk.world, accuracy=chunk.accuracy)
-    params = _native.SearchParams()
-    params.shaping, params.pgs_rollouts = PLANNER_PARAMS[chunk.planner]
-    seeds = [chunk.seed * 1_000_003 + i for i in range(chunk.first, chunk.first + chunk.count)]
-    episodes = _native.run_agr_episodes(
-        problem.model, params, chunk.simulations, 0.0, seeds, problem.hotel.model.horizon
-    )
-    return {"chunk": asdict(chunk), "key": chunk.key, "episodes": episodes}
+def _plugin_episodes(
+    name: str, problem: Any, simulations: int, seeds: list[int]
+) -> list[dict[str, Any]]:
+    """Episodes of an installed planner plugin against the model (spec §9's loop)."""
+    from agr import _native
+    from agr.plugins.api import Budget, load_planner
+
+    budget = Budget(simulations=simulations)
+    out = []
+    for seed in seeds:
+        started = time.perf_counter()
+        planner = load_planner(name)
+        planner.reset(problem, seed, particles=simulations)
+        rng = _native.Rng(seed * 7919 + 1)
+        world = problem.model.sample_initial(rng)
+        total = undiscounted = 0.0
+        discount, steps, terminal = 1.0, 0, False
+        for _ in range(problem.hotel.model.horizon):
+            decision = planner.plan(budget)
+            observation, reward, terminal = problem.model.step(world, decision.action, rng)
+            total += discount * reward
+            undiscounted += reward
+            discount *= problem.model.discount(decision.action)
+            steps += 1
+            planner.update(decision.action, observation, terminal)
+            if terminal:
+                break
+        out.append(
+            {
+                "discounted_return": total,
+                "undiscounted_return": undiscounted,
+                "terminated": terminal,
+                "steps": steps,
+                "seconds": time.perf_counter() - started,
+            }
+        )
+    return out
 
 
-def _load_done(path: Path) -> dict[str, dict[str, Any]]:
-    """Finished chunks of an earlier run; rewrites the journal without broken lines."""
-    done: dict[str, dict[str, Any]] = {}
-    if path.exists():
-        for line in path.read_text().splitlines():
-            try:
-                row = json.loads(line)
-            except json.JSONDecodeError:
-                continue  # a line cut short by an interruption: that chunk runs again
-            done[row["key"]] = row
-        path.write_text("".join(json.dumps(row) + "\n" for row in done.values()))
-    return done
+def run_chunk(params: Mapping[str, Any], context: ItemContext) -> dict[str, Any]:
+    """Work item: ``count`` episodes of one planner, accuracy and budget."""
+    from agr import _native
+    from agr.app.pomdp import load_problem
+
+    problem = load_problem(params["world"], accuracy=params["accuracy"])
+    seeds = episode_seeds(params["seed"], params["first"], params["count"])
+    planner = params["planner"]
+    if planner in NATIVE:
+        search = _native.SearchParams()
+        search.shaping, search.pgs_rollouts = NATIVE[planner]
+        episodes = _native.run_agr_episodes(
+            problem.model, search, params["simulations"], 0.0, seeds, problem.hotel.model.horizon
+        )
+    else:
+        episodes = _plugin_episodes(planner, problem, params["simulations"], seeds)
+    return {"episodes": list(episodes)}
 
 
-def _progress(done: int, total: int, started: float, quiet: bool) -> None:
-    if quiet:
-        return
-    width = 30
-    filled = int(width * done / max(total, 1))
-    elapsed = time.monotonic() - started
-    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {elapsed:6.1f}s")
-    if done == total:
-        sys.stderr.write("\n")
-    sys.stderr.flush()
-
-
-def summarise(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+def summarise(rows: list[tuple[dict[str, Any], dict[str, Any]]]) -> list[dict[str, Any]]:
     """One row per planner, accuracy and budget: mean ± s.e. and the rest of §9."""
     cells: dict[tuple[str, float, int], list[dict[str, Any]]] = defaultdict(list)
-    for row in rows:
-        c = row["chunk"]
-        cells[(c["planner"], c["accuracy"], c["simulations"])].extend(row["episodes"])
+    for params, result in rows:
+        key = (params["planner"], params["accuracy"], params["simulations"])
+        cells[key].extend(result["episodes"])
     out = []
     for (planner, accuracy, sims), episodes in sorted(cells.items()):
         returns = [e["discounted_return"] for e in episodes]
@@ -162,78 +179,68 @@ def plot(summary: list[dict[str, Any]], path: Path) -> None:
     plt.close(fig)
 
 
-def _parse_list(text: str, kind: type, flag: str) -> list[Any]:
-    try:
-        values = [kind(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise SystemExit(
-            f"error: {flag}: cannot read '{text}' as a list of {kind.__name__}"
-        ) from None
-    if not values:
-        raise SystemExit(f"error: {flag}: give at least one value")
-    return values
+def check_planners(names: list[str]) -> None:
+    """Every name is an installed planner plugin (one clear error otherwise)."""
+    from agr.plugins.api import PLANNER_GROUP, load_plugin
+
+    for name in names:
+        if name not in NATIVE:
+            load_plugin(PLANNER_GROUP, name)  # PluginError: unknown, with the installed ones
 
 
-def run(args: argparse.Namespace) -> dict[str, Any]:
-    planners = _parse_list(args.planners, str, "--planners")
-    for p in planners:
-        if p not in PLANNER_PARAMS:
-            raise SystemExit(f"error: --planners: unknown planner '{p}' (known: pomcp, rage)")
-    accuracies = _parse_list(args.accuracies, float, "--accuracies")
+def work_items(args: argparse.Namespace) -> list[WorkItem]:
+    """The chunks of the experiment, from the parsed flags."""
+    planners = parse_list(args.planners, str, "--planners")
+    check_planners(planners)
+    accuracies = parse_list(args.accuracies, float, "--accuracies")
     for a in accuracies:
         if not 0.5 <= a <= 1.0:
-            raise SystemExit(f"error: --accuracies: {a} is outside [0.5, 1]")
-    budgets = _parse_list(args.sims, int, "--sims")
-    if min(budgets) < 1 or args.runs < 1 or args.jobs < 1 or args.chunk < 1:
-        raise SystemExit("error: --sims, --runs, --jobs and --chunk must be positive")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    chunks = [
-        Chunk(p, a, s, first, min(args.chunk, args.runs - first), args.seed, args.world)
+            raise UsageError(f"--accuracies: {a} is outside [0.5, 1]", "α is a probability ≥ 0.5")
+    budgets = parse_list(args.sims, int, "--sims")
+    if min(budgets) < 1 or args.runs < 1 or args.chunk < 1:
+        raise UsageError("--sims, --runs and --chunk must be positive")
+    return [
+        WorkItem(
+            key=f"{p}|{a}|{s}|{first}|{args.seed}",
+            task=TASK,
+            params={
+                "planner": p,
+                "accuracy": a,
+                "simulations": s,
+                "first": first,
+                "count": min(args.chunk, args.runs - first),
+                "seed": args.seed,
+                "world": args.world,
+            },
+            cost=s * min(args.chunk, args.runs - first) * (3 if p == "rage" else 1),
+        )
         for p in planners
         for a in accuracies
         for s in budgets
         for first in range(0, args.runs, args.chunk)
     ]
-    journal = out / "chunks.jsonl"
-    done = _load_done(journal)
-    todo = [c for c in chunks if c.key not in done]
-    # Longest first: large budgets dominate the wall time.
-    todo.sort(key=lambda c: -c.simulations * (3 if c.planner == "rage" else 1))
-    started = time.monotonic()
-    finished = len(chunks) - len(todo)
-    _progress(finished, len(chunks), started, args.quiet)
-    with journal.open("a") as sink:
-        if args.jobs == 1:
-            results = map(_run_chunk, todo)
-            for row in results:
-                sink.write(json.dumps(row) + "\n")
-                sink.flush()
-                done[row["key"]] = row
-                finished += 1
-                _progress(finished, len(chunks), started, args.quiet)
-        else:
-            with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
-                for row in pool.imap_unordered(_run_chunk, todo):
-                    sink.write(json.dumps(row) + "\n")
-                    sink.flush()
-                    done[row["key"]] = row
-                    finished += 1
-                    _progress(finished, len(chunks), started, args.quiet)
-    wanted = {c.key for c in chunks}
-    summary = summarise([row for key, row in done.items() if key in wanted])
+
+
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    items = work_items(args)
+    options = sweep_options(args)
+    out = Path(args.out)
+    report: SweepReport = run_sweep(items, options, out, label="figure")
+    summary = summarise(report.results())
     csv_path = out / "figure.csv"
-    with csv_path.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(summary[0]))
-        writer.writeheader()
-        writer.writerows(summary)
     png_path = out / "figure.png"
-    plot(summary, png_path)
+    if summary:
+        with csv_path.open("w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=list(summary[0]))
+            writer.writeheader()
+            writer.writerows(summary)
+        plot(summary, png_path)
     return {
         "rows": summary,
         "csv": str(csv_path),
         "png": str(png_path),
-        "wall_seconds": time.monotonic() - started,
+        "sweep": report.to_json(),
+        "wall_seconds": report.wall_seconds,
     }
 
 
@@ -253,4 +260,16 @@ def render(result: dict[str, Any]) -> str:
             for r in result["rows"]
         ],
     )
-    return f"{table}\n\nwrote {result['csv']} and {result['png']}"
+    lines = [table, ""]
+    lines += [render_failures(result["sweep"])] if result["sweep"]["failed"] else []
+    lines.append(f"wrote {result['csv']} and {result['png']}")
+    return "\n".join(line for line in lines)
+
+
+def render_failures(sweep: Mapping[str, Any]) -> str:
+    """The failed items of a sweep, one line each with their parameters."""
+    rows = []
+    for f in sweep["failed"]:
+        params = ", ".join(f"{k}={v}" for k, v in sorted(f["params"].items()))
+        rows.append(f"  {f['key']}: {f['error']} ({params})")
+    return "\n".join([f"{len(rows)} item(s) FAILED (the table leaves them out):", *rows])

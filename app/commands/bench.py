@@ -8,6 +8,8 @@ import sys
 from typing import Any
 
 from agr.app.bench import benchmark_modules
+from agr.app.bench.sweep import UsageError
+from agr.app.bench.sweep.cluster import RayMissingError
 
 
 def register(sub: Any) -> None:
@@ -22,7 +24,16 @@ def register(sub: Any) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     module = args.bench_module
-    result = module.run(args)
+    try:
+        result = module.run(args)
+    except UsageError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        if exc.hint:
+            print(f"  hint: {exc.hint}", file=sys.stderr)
+        return 2
+    except RayMissingError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     if args.json:
         json.dump(result, sys.stdout, sort_keys=True)
         sys.stdout.write("\n")
