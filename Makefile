@@ -36,7 +36,7 @@ install: $(STAMP)
 $(STAMP): $(NATIVE)
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e ".[sim,perception,tree,dashboard,test,lint]"
+	$(BIN)/python -m pip install -q -e ".[sim,perception,tree,dashboard,cluster,test,lint]"
 	touch $@
 
 clean:
