@@ -95,15 +95,7 @@ class Observation:
         """An ``inspect_type`` answer that names no type."""
         return self.action.kind == "inspect_type" and self.hotel_type is None
 
-    def rules_of(model: ModelSpec) -> _native.Rules:
-    """The rule switches of a world's model: its profile's preset and the file's overrides."""
-    rules = _native.Rules.preset(getattr(_native.Profile, model.profile))
-    for rule, value in model.rules.overrides().items():
-        setattr(rules, rule, value)
-    return rules
-
-
-def describe(self) -> str:
+    def describe(self) -> str:
         """A readable line, e.g. ``perceive: assembled {magenta, purple}``."""
         kind = self.action.kind
         if kind == "bring":
@@ -301,6 +293,14 @@ def _copied(spec: object, native: _T) -> _T:
     for field in fields(spec):  # type: ignore[arg-type]
         setattr(native, field.name, getattr(spec, field.name))
     return native
+
+
+def rules_of(model: ModelSpec) -> _native.Rules:
+    """The rule switches of a world's model: its profile's preset and the file's overrides."""
+    rules = _native.Rules.preset(getattr(_native.Profile, model.profile))
+    for rule, value in model.rules.overrides().items():
+        setattr(rules, rule, value)
+    return rules
 
 
 def describe(
