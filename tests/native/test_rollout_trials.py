@@ -15,7 +15,7 @@ import statistics
 import pytest
 
 from agr import _native
-from agr.app.pomdp import Problem, deployed_problem
+from agr.plugins.pomdp import Problem, deployed_problem
 
 DRAWS = 2500
 

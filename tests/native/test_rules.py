@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from agr import _native
-from agr.app.pomdp import Problem, make_problem, rules_of
+from agr.plugins.pomdp import Problem, make_problem, rules_of
 from agr.worlds.hotel import RulesSpec, load_hotel
 from agr.worlds.yamlio import ConfigError
 
