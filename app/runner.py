@@ -228,6 +228,7 @@ class ScenarioRun:
             "planner": s.planner.name,
             "simulations": s.planner.simulations,
             "time_limit": s.planner.time_limit,
+            "threads": s.planner.threads,
             "charge": s.planner.charge,
         }
         self.ctx = BuildContext(

@@ -39,6 +39,7 @@ class PlannerChoice:
     name: str | None = spec("planner plugin name", default=None)
     simulations: int | None = spec("simulations per decision", default=None, ge=1)
     time_limit: float | None = spec("seconds per decision", default=None, ge=0)
+    threads: int | None = spec("cores a decision's search may use (0: all)", default=None, ge=0)
     charge: float | None = spec(
         "simulated seconds per decision instead of the measured planning time", default=None, ge=0
     )

@@ -37,6 +37,8 @@ add_library(agr_core STATIC
   src/rocksample.cpp
 )
 target_include_directories(agr_core PUBLIC include)
+find_package(Threads REQUIRED)
+target_link_libraries(agr_core PUBLIC Threads::Threads)
 target_compile_options(agr_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror=return-type)
 
 if(AGR_BINDINGS)

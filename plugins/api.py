@@ -72,11 +72,14 @@ class PluginError(ConfigError):
 class Budget:
     """How much search one decision may spend: simulations, wall-clock seconds, or both.
 
-    When both are given the search stops at whichever comes first.
+    When both are given the search stops at whichever comes first. ``threads`` is how
+    many cores the search may use (None: every core); a planner that searches on one
+    thread ignores it.
     """
 
     simulations: int | None = None
     time_limit: float | None = None
+    threads: int | None = None
 
     def __post_init__(self) -> None:
         if self.simulations is None and self.time_limit is None:
@@ -89,6 +92,8 @@ class Budget:
             math.isfinite(self.time_limit) and self.time_limit > 0
         ):
             raise ValueError(f"budget.time_limit: must be > 0 seconds, got {self.time_limit}")
+        if self.threads is not None and (isinstance(self.threads, bool) or self.threads < 1):
+            raise ValueError(f"budget.threads: must be >= 1 (None: all cores), got {self.threads}")
 
 
 @dataclass(frozen=True)

@@ -51,6 +51,12 @@ class DecisionParams:
     simulations: int = spec("simulations per decision", default=4096, ge=1)
     time_limit: float = spec("seconds per decision (0: no limit)", default=0.0, ge=0.0)
     particles: int = spec("particles of the initial belief (0: = simulations)", default=0, ge=0)
+    threads: int = spec(
+        "cores one decision's search may use (0: all cores); the search is deterministic "
+        "for a seed and a thread count",
+        default=0,
+        ge=0,
+    )
     charge: float = spec(
         "simulated seconds each decision takes instead of the measured planning time "
         "(0: measured); with no time_limit this makes runs reproducible",
@@ -147,7 +153,10 @@ def make_state_factory(
         merged = {**vars(params), **{k: v for k, v in overrides.items() if v is not None}}
         planner = load_planner(str(merged["planner"]), where)
         time_limit = float(merged["time_limit"]) or None
-        budget = Budget(simulations=int(merged["simulations"]), time_limit=time_limit)
+        threads = int(merged["threads"]) or None
+        budget = Budget(
+            simulations=int(merged["simulations"]), time_limit=time_limit, threads=threads
+        )
         particles = int(merged["particles"]) or int(merged["simulations"])
         charge = float(merged["charge"])
         return DecisionState(problem, planner, budget, seed, particles, bus, charge)

@@ -50,6 +50,8 @@ py::dict diagnostics_dict(const Diagnostics& d) {
   out["action"] = d.action;
   out["random_fallback"] = d.random_fallback;
   out["stopped"] = d.stopped;
+  out["reused_visits"] = d.reused_visits;
+  out["threads"] = d.threads;
   out["actions"] = actions;
   out["simulations"] = d.simulations;
   out["seconds"] = d.seconds;
@@ -138,6 +140,11 @@ void bind_planner(py::module_& m, const char* name, const char* doc) {
       .def("stop", &P::stop,
            "Ask a plan() running on another thread to end after its current simulation.")
       .def_property_readonly("out_of_particles", &P::out_of_particles)
+      .def_property_readonly("root_visits", &P::root_visits,
+                             "Visits at the search trees' roots (after an update: those kept).")
+      .def_property_readonly("threads", [](const P& self) { return self.params().threads; })
+      .def("set_threads", &P::set_threads, py::arg("threads"),
+           "Search on this many threads from now on (0: every core); a change clears the trees.")
       .def_property_readonly("particle_count", [](const P& self) { return self.particles().size(); });
 }
 
@@ -374,7 +381,13 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("pgs_rollouts", &SearchParams::pgs_rollouts)
       .def_readwrite("ire", &SearchParams::ire)
       .def_readwrite("transforms", &SearchParams::transforms)
-      .def_readwrite("transform_attempts", &SearchParams::transform_attempts);
+      .def_readwrite("transform_attempts", &SearchParams::transform_attempts)
+      .def_readwrite("threads", &SearchParams::threads,
+                     "search trees run in parallel (root parallelisation); 0: all cores")
+      .def_readwrite("reuse", &SearchParams::reuse,
+                     "keep the subtree of the action taken and the observation received");
+  m.def("resolve_threads", &resolve_threads, py::arg("requested"),
+        "The thread count a planner uses for `threads` (0: every core of this machine).");
 
   bind_planner<AgrModel>(m, "AgrPlanner", "POMCP / RAGE over the AGR-POMDP.");
   m.def(

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   std::string world = "workshop", planner = "rage";
   long sims = 65536;
   int decisions = 3;
+  int threads = 1;
   uint64_t seed = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
     else if (key == "--sims") sims = std::atol(value);
     else if (key == "--decisions") decisions = std::atoi(value);
     else if (key == "--seed") seed = std::strtoull(value, nullptr, 10);
+    else if (key == "--threads") threads = std::atoi(value);
     else {
       std::fprintf(stderr, "error: unknown option %s\n", key.c_str());
       return 2;
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
                                         : tools::workshop_description());
   SearchParams params;
   params.shaping = params.pgs_rollouts = planner == "rage";
+  params.threads = threads;
   Pomcp<AgrModel> search(model, params, seed);
   Rng env(seed + 1);
   AgrState truth;
@@ -52,8 +55,8 @@ int main(int argc, char** argv) {
     const int action = search.plan(sims, 0.0, &d);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     total += d.simulations;
-    std::printf("decision %d: action %d, %ld simulations, %zu nodes, %.3f s\n", t, action,
-                d.simulations, d.tree_nodes, d.seconds);
+    std::printf("decision %d: action %d, %ld simulations (%ld root visits reused), %zu nodes, %.3f s\n",
+                t, action, d.simulations, d.reused_visits, d.tree_nodes, d.seconds);
     const StepResult r = model.step(truth, action, env);
     if (r.terminal || !search.update(action, r.observation)) break;
   }

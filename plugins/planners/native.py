@@ -1,7 +1,10 @@
 """The native planners: ``pomcp`` and ``rage`` (spec §7, §8), searched in C++.
 
 Both wrap :class:`agr._native.AgrPlanner`; the search runs without the GIL, so a
-caller may plan on a worker thread while the behaviour tree keeps ticking.
+caller may plan on a worker thread while the behaviour tree keeps ticking. A decision
+searches on ``Budget.threads`` cores (every core when None) with root-parallel trees,
+deterministic for a seed and a thread count, and keeps the subtree of the action taken
+and the observation received for the next decision (``reuse``).
 """
 
 from __future__ import annotations
@@ -20,10 +23,14 @@ class NativePlanner(PlannerBase):
     name: ClassVar[str] = "pomcp"
     shaping: ClassVar[bool] = False
 
-    def __init__(self, *, ire: bool = False, exploration: float = 30.0) -> None:
+    def __init__(
+        self, *, ire: bool = False, exploration: float = 30.0, reuse: bool = True
+    ) -> None:
         super().__init__()
         self.params = _native.SearchParams()
         self.params.exploration = exploration
+        self.params.reuse = reuse
+        self.params.threads = 0
         self.params.shaping = self.shaping
         self.params.pgs_rollouts = self.shaping
         self.params.ire = ire
@@ -43,6 +50,7 @@ class NativePlanner(PlannerBase):
 
     def _plan(self, budget: Budget) -> Decision:
         native = self.native
+        native.set_threads(budget.threads or 0)
         with self._guard:
             self._planning = True
         try:
@@ -74,6 +82,9 @@ class NativePlanner(PlannerBase):
         extra: dict[str, Any] = {}
         if raw.get("stopped"):
             extra["stopped"] = True
+        reused = int(raw["reused_visits"])
+        extra["threads"] = int(raw["threads"])
+        extra["reused_fraction"] = reused / (reused + int(raw["simulations"]) or 1)
         if self.params.ire:
             extra["relevance"] = dict(zip(problem.hotel.part_names, raw["relevance"], strict=True))
         return Decision(

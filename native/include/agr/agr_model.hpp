@@ -280,6 +280,11 @@ class AgrModel {
   uint32_t type_mask(int t) const { return type_mask_[static_cast<size_t>(t)]; }
   uint32_t specific_mask() const { return specific_; }
   static int bring_part(int action) { return action >= kFirstBring ? action - kFirstBring : -1; }
+  // Domain hook of the search's relevance estimation (IRE): the deliveries of one part
+  // form an action group; the other actions belong to none (-1).
+  static int action_group(int action) { return bring_part(action); }
+  int num_groups() const { return n_; }
+  uint32_t all_groups() const { return all_; }
 
   void sample_initial(State& s, Rng& rng) const;
   StepResult step(State& s, int action, Rng& rng) const;

@@ -13,10 +13,13 @@
 //   // set as a bit mask for the search tree (at most 64 actions).
 //   int rollout_actions(const State&, int* out) const;
 //   uint64_t legal_actions(const State&) const;
+//   static int action_group(int action);    // IRE's group of an action, -1 for none
 //   static constexpr bool kHasShaping;      // RAGE's potential-based shaping (spec §8)
 // and, when kHasShaping, the shaping interface of AgrModel (probe / shaping_delta /
-// pgs_actions / bring_part). The planners are templates over the domain, so the
-// hot loop has no virtual calls.
+// shaping_weight), RAGE's rollout policy (rollout_policy: only the domain knows
+// which parts of its one-step trials the candidates may share) and IRE's groups
+// (num_groups / all_groups). The planners are templates over the domain, so the hot
+// loop has no virtual calls; nothing domain-specific is left in the search.
 #pragma once
 
 #include <cstdint>

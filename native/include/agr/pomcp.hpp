@@ -3,36 +3,30 @@
 // (see domain.hpp). One class, configured by SearchParams: POMCP is
 // {shaping = false, pgs_rollouts = false}; RAGE is {true, true}.
 //
-// Memory: the search tree lives in three flat arrays (value nodes, action nodes,
-// observation edges) addressed by index, reused between decisions, so a search
-// allocates nothing per simulation once the arrays have grown. Particles are kept
-// only at the root and at depth 1 (the next root's belief).
+// Parallel search is root parallelisation: `threads` SearchTrees, each with its own
+// random stream (seeded from the planner's seed and the tree's index), search from the
+// same root particles with an equal share of the simulations; the root statistics are
+// merged (visits summed, values visit-weighted) to choose the action, and the next
+// belief is the trees' depth-1 particles of h·a·o in tree order. A search is therefore
+// deterministic for a seed and a thread count whenever it is budgeted in simulations.
+// Root parallelisation needs no locks in the hot loop and, unlike tree parallelisation
+// with virtual loss, keeps each tree's statistics those of plain POMCP.
 #pragma once
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstdint>
-#include <limits>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "agr/domain.hpp"
 #include "agr/rng.hpp"
+#include "agr/search_tree.hpp"
 
 namespace agr {
-
-struct SearchParams {
-  double exploration = 30.0;   // UCB1 constant c (the reward range)
-  int max_depth = 458;         // tree plus rollout (log 0.01 / log γ for γ = 0.99)
-  int expand_count = 1;        // an observation child is created on this visit + 1
-  bool shaping = false;        // RAGE: r' = r + w·Δ in tree and rollouts
-  bool pgs_rollouts = false;   // RAGE: greedy potential-guided rollouts
-  bool ire = false;            // RAGE option: relevance estimation of parts
-  int transforms = -1;         // reinvigoration per update; -1: max(1, S/16)
-  int transform_attempts = 1000;  // attempts per transform
-};
 
 struct ActionStats {
   int action = 0;
@@ -45,23 +39,33 @@ struct Diagnostics {
   bool random_fallback = false;  // out of particles: acted uniformly at random
   bool stopped = false;          // the search ended early on a stop request
   std::vector<ActionStats> actions;
-  long simulations = 0;
+  long simulations = 0;          // simulations run by this search (all threads)
+  long reused_visits = 0;        // root visits kept from the previous search (reuse)
+  int threads = 1;
   double seconds = 0.0;
   size_t tree_nodes = 0;
   int max_tree_depth = 0;
   size_t particles = 0;
-  std::vector<double> relevance;  // IRE part values (empty when IRE is off)
-  uint32_t active_parts = 0;      // IRE: parts a delivery may target
+  std::vector<double> relevance;  // IRE group values (empty when IRE is off)
+  uint32_t active_parts = 0;      // IRE: action groups (parts) a delivery may target
 };
+
+// The number of search threads `requested` means: 0 is every core of this machine.
+inline int resolve_threads(int requested) {
+  if (requested < 0) throw std::invalid_argument("threads: must be 0 (all cores) or more");
+  if (requested > 0) return requested;
+  const unsigned cores = std::thread::hardware_concurrency();
+  return cores == 0 ? 1 : static_cast<int>(cores);
+}
 
 template <class D>
 class Pomcp {
  public:
   using State = typename D::State;
-  static constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+  using Tree = SearchTree<D>;
 
   Pomcp(const D& domain, SearchParams params, uint64_t seed)
-      : d_(domain), p_(params), rng_(seed), num_actions_(domain.num_actions()) {
+      : d_(domain), p_(params), rng_(seed), seed_(seed), num_actions_(domain.num_actions()) {
     if (p_.max_depth < 1) throw std::invalid_argument("max_depth: must be at least 1");
     if (p_.exploration < 0) throw std::invalid_argument("exploration: must be >= 0");
     if (num_actions_ < 1 || num_actions_ > 64)
@@ -70,10 +74,19 @@ class Pomcp {
       if (p_.shaping || p_.pgs_rollouts || p_.ire)
         throw std::invalid_argument("shaping: this domain has no goal potential (use POMCP)");
     }
-    buffer_.resize(static_cast<size_t>(num_actions_));
+    make_trees(p_.threads);
   }
 
-  // Draw a fresh initial belief of `num_particles` samples and clear the tree.
+  // Search on `requested` threads from now on (0: every core); a change of the count
+  // clears the trees, whose streams are derived from the seed and the count.
+  void set_threads(int requested) {
+    if (resolve_threads(requested) != static_cast<int>(trees_.size())) {
+      make_trees(requested);
+      clear_trees();
+    }
+  }
+
+  // Draw a fresh initial belief of `num_particles` samples and clear the trees.
   void reset(long num_particles) {
     if (num_particles < 1) throw std::invalid_argument("particles: must be at least 1");
     particles_.assign(static_cast<size_t>(num_particles), State{});
@@ -81,70 +94,87 @@ class Pomcp {
     out_of_particles_ = false;
     last_simulations_ = num_particles;
     init_relevance();
-    clear_tree();
+    clear_trees();
   }
 
   // Search from the current belief and return the chosen action. Stops after
-  // `simulations` simulations (<= 0: no limit) or `time_limit` seconds (<= 0: none).
+  // `simulations` simulations in all (<= 0: no limit), `time_limit` seconds (<= 0:
+  // none) or a stop request, whichever comes first.
   int plan(long simulations, double time_limit, Diagnostics* diag) {
     if (simulations <= 0 && time_limit <= 0)
       throw std::invalid_argument("budget: give a simulation count or a time limit > 0");
-    const auto start = std::chrono::steady_clock::now();
+    SearchLimits limits;
+    limits.start = std::chrono::steady_clock::now();
+    limits.time_limit = time_limit;
+    limits.stop = &stop_;
     Diagnostics local;
     Diagnostics& out = diag ? *diag : local;
     out = Diagnostics{};
     out.particles = particles_.size();
+    out.threads = p_.threads;
     if (particles_.empty()) {
       out.random_fallback = true;
       stop_.store(false, std::memory_order_relaxed);
       out.action = static_cast<int>(rng_.below(static_cast<uint32_t>(num_actions_)));
       return out.action;
     }
-    clear_tree();
-    long done = 0;
-    max_tree_depth_ = 0;
-    for (;;) {
-      if (simulations > 0 && done >= simulations) break;
-      if (stop_.load(std::memory_order_relaxed) && done > 0) {
-        out.stopped = true;
-        break;
+    const auto count = static_cast<long>(trees_.size());
+    std::vector<long> done(trees_.size(), 0);
+    std::vector<char> stopped(trees_.size(), 0);
+    for (auto& t : trees_) out.reused_visits += t.root_visits();
+    auto run = [&](size_t i) {
+      SearchLimits own = limits;
+      if (simulations > 0) {  // an equal share; the first trees take the remainder
+        own.simulations = simulations / count + (static_cast<long>(i) < simulations % count ? 1 : 0);
+        if (own.simulations == 0) return;
       }
-      if (time_limit > 0 && (done & 15) == 0 &&
-          seconds_since(start) >= time_limit && done > 0)
-        break;
-      State s = particles_[rng_.below(static_cast<uint32_t>(particles_.size()))];
-      double feature = 0.0;
-      simulate_v(s, 0, 0, feature);
-      ++done;
+      bool was_stopped = false;
+      done[i] = trees_[i].search(particles_, own, active_parts_, was_stopped);
+      stopped[i] = was_stopped;
+    };
+    if (trees_.size() == 1) {
+      run(0);
+    } else {
+      std::vector<std::exception_ptr> errors(trees_.size());
+      std::vector<std::thread> workers;
+      workers.reserve(trees_.size());
+      for (size_t i = 0; i < trees_.size(); ++i) {
+        workers.emplace_back([&, i] {
+          try {
+            run(i);
+          } catch (...) {
+            errors[i] = std::current_exception();
+          }
+        });
+      }
+      for (auto& w : workers) w.join();
+      for (auto& e : errors)
+        if (e) std::rethrow_exception(e);
     }
     stop_.store(false, std::memory_order_relaxed);
-    last_simulations_ = done;
-    out.action = greedy(0);
-    out.simulations = done;
-    out.seconds = seconds_since(start);
-    out.tree_nodes = vnodes_.size();
-    out.max_tree_depth = max_tree_depth_;
-    const VNode& root = vnodes_[0];
-    for (int a = 0; a < num_actions_; ++a) {
-      const QNode& q = qnodes_[root.first_q + static_cast<uint32_t>(a)];
-      out.actions.push_back({a, q.visits, q.value});
+    for (size_t i = 0; i < trees_.size(); ++i) {
+      out.simulations += done[i];
+      out.stopped = out.stopped || stopped[i];
+      out.tree_nodes += trees_[i].nodes();
+      out.max_tree_depth = std::max(out.max_tree_depth, trees_[i].max_depth());
     }
+    last_simulations_ = out.simulations;
+    merge_features();
+    out.actions = merged_root();
+    out.action = greedy(out.actions);
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - limits.start).count();
     out.relevance = relevance_;
     out.active_parts = active_parts_;
     return out.action;
   }
 
-  // Move the belief to the child h·a·o, reinvigorate it, and clear the tree.
-  // Returns false when no particle is left (the planner then acts at random).
+  // Move the belief to the child h·a·o, reinvigorate it, and keep (reuse) or clear the
+  // trees. Returns false when no particle is left (the planner then acts at random).
   bool update(int action, uint64_t observation) {
     if (action < 0 || action >= num_actions_)
       throw std::invalid_argument("action: out of range");
     std::vector<State> next;
-    if (!vnodes_.empty()) {
-      const uint32_t child = find_child(vnodes_[0].first_q + static_cast<uint32_t>(action), observation);
-      if (child != kNone && vnodes_[child].particles != kNone)
-        next = std::move(depth1_[vnodes_[child].particles]);
-    }
+    for (auto& t : trees_) t.take_particles(action, observation, next);
     if (!particles_.empty()) {
       const long wanted = p_.transforms >= 0 ? p_.transforms : std::max(1L, last_simulations_ / 16);
       for (long i = 0; i < wanted; ++i) {
@@ -158,16 +188,19 @@ class Pomcp {
         }
       }
     }
-    if constexpr (D::kHasShaping) {
-      if (p_.ire) update_relevance();
-    }
+    if (p_.ire) update_relevance();
     particles_ = std::move(next);
     if (particles_.empty()) out_of_particles_ = true;
-    clear_tree();
+    if (p_.reuse && !particles_.empty()) {
+      const uint64_t legal = d_.legal_actions(particles_.front());
+      for (auto& t : trees_) t.reroot(action, observation, legal);
+    } else {
+      clear_trees();
+    }
     return !particles_.empty();
   }
 
-  // Ask a running plan() (on another thread) to end after the simulation in progress;
+  // Ask a running plan() (on another thread) to end after the simulations in progress;
   // plan() clears the request when it returns. The belief is never touched by plan().
   void stop() { stop_.store(true, std::memory_order_relaxed); }
 
@@ -175,273 +208,123 @@ class Pomcp {
   bool out_of_particles() const { return out_of_particles_; }
   const SearchParams& params() const { return p_; }
   const D& domain() const { return d_; }
+  // Visits at the trees' roots now (after an update with reuse: the visits kept).
+  long root_visits() const {
+    long total = 0;
+    for (const auto& t : trees_) total += t.root_visits();
+    return total;
+  }
 
  private:
-  struct VNode {
-    uint32_t visits = 0;
-    uint32_t first_q = 0;
-    uint32_t particles = kNone;  // index into depth1_ (depth-1 nodes only)
-    uint64_t legal = ~0ull;      // actions the tree may take here (domain's legal set)
-  };
-  struct QNode {
-    uint32_t visits = 0;
-    uint32_t children = kNone;  // head of this action's observation edge list
-    double value = 0.0;
-  };
-  struct Edge {
-    uint64_t observation;
-    uint32_t node;
-    uint32_t next;
-  };
-
-  static double seconds_since(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  void make_trees(int requested) {
+    p_.threads = resolve_threads(requested);
+    if (p_.threads > 256) throw std::invalid_argument("threads: at most 256");
+    trees_.clear();
+    Rng seeds(seed_ ^ 0x5EA7C4E5u);
+    for (int i = 0; i < p_.threads; ++i) trees_.emplace_back(d_, p_, seeds.fork());
   }
 
-  void clear_tree() {
-    vnodes_.clear();
-    qnodes_.clear();
-    edges_.clear();
-    for (auto& set : depth1_) set.clear();
-    depth1_used_ = 0;
-    const uint32_t root = new_vnode();
-    if (!particles_.empty()) vnodes_[root].legal = d_.legal_actions(particles_.front());
+  void clear_trees() {
+    const uint64_t legal = particles_.empty() ? ~0ull : d_.legal_actions(particles_.front());
+    for (auto& t : trees_) t.clear(legal);
   }
 
-  uint32_t new_vnode() {
-    VNode v;
-    v.first_q = static_cast<uint32_t>(qnodes_.size());
-    qnodes_.resize(qnodes_.size() + static_cast<size_t>(num_actions_));
-    vnodes_.push_back(v);
-    return static_cast<uint32_t>(vnodes_.size() - 1);
-  }
-
-  uint32_t find_child(uint32_t q, uint64_t observation) const {
-    for (uint32_t e = qnodes_[q].children; e != kNone; e = edges_[e].next)
-      if (edges_[e].observation == observation) return edges_[e].node;
-    return kNone;
-  }
-
-  // A new history node; its legal actions come from the state that reached it (in
-  // both domains every state of one history has the same legal set).
-  uint32_t expand(uint32_t q, uint64_t observation, const State& s) {
-    const uint32_t node = new_vnode();
-    vnodes_[node].legal = d_.legal_actions(s);
-    edges_.push_back({observation, node, qnodes_[q].children});
-    qnodes_[q].children = static_cast<uint32_t>(edges_.size() - 1);
-    return node;
-  }
-
-  void add_sample(uint32_t v, const State& s) {
-    if (vnodes_[v].particles == kNone) {
-      if (depth1_used_ == depth1_.size()) depth1_.emplace_back();
-      vnodes_[v].particles = static_cast<uint32_t>(depth1_used_++);
-    }
-    depth1_[vnodes_[v].particles].push_back(s);
-  }
-
-  bool allowed(int action, bool at_root) const {
-    if constexpr (D::kHasShaping) {
-      if (p_.ire && at_root) {
-        const int part = D::bring_part(action);
-        return part < 0 || ((active_parts_ >> part) & 1u);
+  // The trees' root statistics merged: visits summed, values weighted by visits.
+  std::vector<ActionStats> merged_root() const {
+    std::vector<ActionStats> merged;
+    for (int a = 0; a < num_actions_; ++a) {
+      ActionStats m{a, 0, 0.0};
+      double weighted = 0.0;
+      for (const auto& t : trees_) {
+        const auto& q = t.root_action(a);
+        m.visits += q.visits;
+        weighted += q.value * q.visits;
       }
+      m.value = m.visits > 0 ? weighted / m.visits : 0.0;
+      merged.push_back(m);
     }
-    (void)action;
-    (void)at_root;
-    return true;
+    return merged;
   }
 
-  // The action of node v with the highest score(q) among those allowed here; ties
-  // break uniformly at random (reservoir sampling, one pass).
-  template <class Score>
-  int best_action(uint32_t v, bool at_root, Score score) {
-    const VNode& node = vnodes_[v];
+  // The final choice: the best mean value among the root's legal (and, under IRE,
+  // active) actions; untried actions count as 0, the tree's prior; ties at random.
+  int greedy(const std::vector<ActionStats>& stats) {
+    const uint64_t legal = trees_.front().root_legal();
     double best = -std::numeric_limits<double>::infinity();
     int choice = -1;
     uint32_t ties = 0;
-    for (int a = 0; a < num_actions_; ++a) {
-      if (!((node.legal >> a) & 1u) || !allowed(a, at_root)) continue;
-      const double value = score(qnodes_[node.first_q + static_cast<uint32_t>(a)]);
-      if (value > best) {
-        best = value;
-        choice = a;
-        ties = 1;
-      } else if (value == best && rng_.below(++ties) == 0) {
-        choice = a;
-      }
-    }
-    return choice;
-  }
-
-  // UCB1; an untried action scores +∞.
-  int select_ucb(uint32_t v, bool at_root) {
-    const uint32_t visits = vnodes_[v].visits;
-    const double log_n = visits > 0 ? std::log(static_cast<double>(visits)) : 0.0;
-    const double c = p_.exploration;
-    return best_action(v, at_root, [log_n, c](const QNode& q) {
-      return q.visits == 0 ? std::numeric_limits<double>::infinity()
-                           : q.value + c * std::sqrt(log_n / q.visits);
-    });
-  }
-
-  // The final choice: the best mean value (untried actions count as 0, the tree's prior).
-  int greedy(uint32_t v) {
-    const int a = best_action(v, true, [](const QNode& q) { return q.value; });
-    return a < 0 ? 0 : a;
-  }
-
-  // One transition, with RAGE's shaping term added when enabled.
-  StepResult shaped_step(State& s, int action) {
-    if constexpr (D::kHasShaping) {
-      if (p_.shaping) {
-        const auto before = d_.probe(s);
-        StepResult r = d_.step(s, action, rng_);
-        r.reward += d_.shaping_weight() * d_.shaping_delta(before, s, action);
-        return r;
-      }
-    }
-    return d_.step(s, action, rng_);
-  }
-
-  double simulate_v(State& s, uint32_t v, int depth, double& feature) {
-    if (depth >= p_.max_depth) return 0.0;
-    max_tree_depth_ = std::max(max_tree_depth_, depth);
-    if (depth == 1) add_sample(v, s);
-    const int action = select_ucb(v, depth == 0);
-    const double total = simulate_q(s, v, action, depth, feature);
-    ++vnodes_[v].visits;
-    return total;
-  }
-
-  double simulate_q(State& s, uint32_t v, int action, int depth, double& feature) {
-    const StepResult r = shaped_step(s, action);
-    const uint32_t q = vnodes_[v].first_q + static_cast<uint32_t>(action);
-    uint32_t child = find_child(q, r.observation);
-    if (child == kNone && !r.terminal && qnodes_[q].visits >= static_cast<uint32_t>(p_.expand_count))
-      child = expand(q, r.observation, s);
-    double delayed = 0.0, child_feature = 0.0;
-    if (!r.terminal)
-      delayed = child != kNone ? simulate_v(s, child, depth + 1, child_feature) : rollout(s, depth + 1);
-    const double total = r.reward + d_.discount(action) * delayed;
-    QNode& node = qnodes_[q];
-    ++node.visits;
-    node.value += (total - node.value) / node.visits;
-    feature = r.reward + 0.5 * child_feature;
-    if constexpr (D::kHasShaping) {
-      if (p_.ire) record_feature(action, feature);
-    }
-    return total;
-  }
-
-  int rollout_action(const State& s) {
-    if constexpr (D::kHasShaping) {
-      if (p_.pgs_rollouts) return pgs_action(s);
-    }
-    int* out = buffer_.data();
-    int count = d_.rollout_actions(s, out);
-    if constexpr (D::kHasShaping) {
+    for (const auto& s : stats) {
+      if (!((legal >> s.action) & 1u)) continue;
       if (p_.ire) {
-        int kept = 0;
-        for (int i = 0; i < count; ++i) {
-          const int part = D::bring_part(out[i]);
-          if (part < 0 || ((active_parts_ >> part) & 1u)) out[kept++] = out[i];
-        }
-        count = kept;
+        const int group = D::action_group(s.action);
+        if (group >= 0 && !((active_parts_ >> group) & 1u)) continue;
+      }
+      if (s.value > best) {
+        best = s.value;
+        choice = s.action;
+        ties = 1;
+      } else if (s.value == best && rng_.below(++ties) == 0) {
+        choice = s.action;
       }
     }
-    return out[rng_.below(static_cast<uint32_t>(count))];
+    return choice < 0 ? 0 : choice;
   }
 
-  double rollout(State& s, int depth) {
-    double total = 0.0, discount = 1.0;
-    for (; depth < p_.max_depth; ++depth) {
-      const int action = rollout_action(s);
-      const StepResult r = shaped_step(s, action);
-      total += discount * r.reward;
-      discount *= d_.discount(action);
-      if (r.terminal) break;
-    }
-    return total;
-  }
-
-  // RAGE's rollout policy is the domain's (spec §8: a one-step trial of each
-  // candidate action, the best score wins): only the domain knows which parts of a
-  // trial the candidates may share.
-  int pgs_action(const State& s) {
-    if constexpr (D::kHasShaping) {
-      return d_.rollout_policy(s, p_.ire ? active_parts_ : d_.part_mask(), rng_);
-    } else {
-      (void)s;
-      return 0;
-    }
-  }
-
-  // --- IRE: relevance estimation of parts (spec §8, an option) ---
+  // --- IRE: relevance estimation of action groups (spec §8, an option) ---
   void init_relevance() {
     relevance_.clear();
     features_.clear();
     active_parts_ = 0;
     if constexpr (D::kHasShaping) {
-      active_parts_ = d_.part_mask();
+      active_parts_ = d_.all_groups();
       if (p_.ire) {
-        features_.assign(static_cast<size_t>(d_.num_parts()), Feature{});
-        relevance_.assign(static_cast<size_t>(d_.num_parts()), 0.0);
+        features_.assign(static_cast<size_t>(d_.num_groups()), Feature{});
+        relevance_.assign(static_cast<size_t>(d_.num_groups()), 0.0);
       }
     }
   }
 
-  struct Feature {
-    uint32_t count = 0;
-    double mean = 0.0;
-  };
-
-  void record_feature(int action, double value) {
-    const int part = D::bring_part(action);
-    if (part < 0) return;
-    Feature& f = features_[static_cast<size_t>(part)];
-    ++f.count;
-    f.mean += (value - f.mean) / f.count;
+  // The trees' feature values of the last search, added to the decayed history.
+  void merge_features() {
+    if (!p_.ire) return;
+    for (auto& t : trees_) {
+      auto& own = t.features();
+      for (size_t g = 0; g < own.size() && g < features_.size(); ++g) features_[g].merge(own[g]);
+      own.clear();
+    }
   }
 
   void update_relevance() {
-    if constexpr (D::kHasShaping) {
-      uint32_t active = 0;
-      for (size_t p = 0; p < features_.size(); ++p) {
-        const Feature& f = features_[p];
-        const double value = f.count == 0 ? -8.0 : (f.mean <= 0.0 ? f.mean : f.mean * f.mean);
-        relevance_[p] = value;
-        if (value >= -6.0) active |= 1u << p;
-      }
-      if (active == 0 && !features_.empty())
-        active = 1u << rng_.below(static_cast<uint32_t>(features_.size()));
-      active_parts_ = active;
-      for (auto& f : features_) {
-        if (f.count == 0) continue;
-        f.mean *= 0.1;
-        f.count = 1;
-      }
+    uint32_t active = 0;
+    for (size_t p = 0; p < features_.size(); ++p) {
+      const Feature& f = features_[p];
+      const double value = f.count == 0 ? -8.0 : (f.mean <= 0.0 ? f.mean : f.mean * f.mean);
+      relevance_[p] = value;
+      if (value >= -6.0) active |= 1u << p;
+    }
+    if (active == 0 && !features_.empty())
+      active = 1u << rng_.below(static_cast<uint32_t>(features_.size()));
+    active_parts_ = active;
+    for (auto& f : features_) {
+      if (f.count == 0) continue;
+      f.mean *= 0.1;
+      f.count = 1;
     }
   }
 
   const D& d_;
   SearchParams p_;
   Rng rng_;
+  uint64_t seed_;
   int num_actions_;
+  std::vector<Tree> trees_;
   std::vector<State> particles_;
   bool out_of_particles_ = false;
   long last_simulations_ = 1;
-  std::vector<VNode> vnodes_;
-  std::vector<QNode> qnodes_;
-  std::vector<Edge> edges_;
-  std::vector<std::vector<State>> depth1_;
-  size_t depth1_used_ = 0;
-  int max_tree_depth_ = 0;
-  std::vector<int> buffer_;
+  std::atomic<bool> stop_{false};
   std::vector<Feature> features_;
   std::vector<double> relevance_;
   uint32_t active_parts_ = 0;
-  std::atomic<bool> stop_{false};
 };
 
 }  // namespace agr

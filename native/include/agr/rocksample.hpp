@@ -47,7 +47,7 @@ class RockSample {
   bool local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
   int rollout_actions(const State& s, int* out) const;  // the legal actions
   uint64_t legal_actions(const State& s) const;
-  static int bring_part(int) { return -1; }
+  static int action_group(int) { return -1; }  // no relevance estimation (IRE)
 
  private:
   uint64_t check(const State& s, int rock, Rng& rng) const;
