@@ -83,7 +83,8 @@ def test_without_reuse_the_tree_starts_afresh(workshop: Problem) -> None:
     planner = _native.AgrPlanner(model, rage(2, reuse=False), 3)
     planner.reset(2048)
     d = planner.plan(2048)
-    observation, _, _ = model.step(model.sample_initial(_native.Rng(9)), d["action"], _native.Rng(9))
+    world = model.sample_initial(_native.Rng(9))
+    observation, _, _ = model.step(world, d["action"], _native.Rng(9))
     planner.update(d["action"], observation)
     assert planner.root_visits == 0
     assert planner.plan(512)["reused_visits"] == 0
