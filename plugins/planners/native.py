@@ -23,9 +23,7 @@ class NativePlanner(PlannerBase):
     name: ClassVar[str] = "pomcp"
     shaping: ClassVar[bool] = False
 
-    def __init__(
-        self, *, ire: bool = False, exploration: float = 30.0, reuse: bool = True
-    ) -> None:
+    def __init__(self, *, ire: bool = False, exploration: float = 30.0, reuse: bool = True) -> None:
         super().__init__()
         self.params = _native.SearchParams()
         self.params.exploration = exploration
