@@ -1,8 +1,9 @@
 """Peak memory of one planner, measured in a fresh interpreter.
 
-Run as ``python -m agr.app.bench._memory PLANNER SIMS ACCURACY SEED``: it imports only
-the native core and the hotel loader, records the resident set before planning, plays
-a few decisions at SIMS simulations each and prints ``{"baseline_mb", "peak_mb"}``.
+Run as ``python -m agr.app.bench._memory WORLD PLANNER SIMS THREADS SEED``: it loads
+the world's model and the planner plugin, records the resident set before planning,
+plays a few decisions at SIMS simulations each on THREADS threads and prints
+``{"baseline_mb", "peak_mb"}``.
 """
 
 from __future__ import annotations
@@ -24,11 +25,17 @@ def _status_mb(field: str) -> float:
 
 
 def main(argv: list[str]) -> None:
-    planner, sims, accuracy, seed = argv[0], int(argv[1]), float(argv[2]), int(argv[3])
-    from agr.app.bench.speed import measure
+    world, planner, sims, threads, seed = argv[0], argv[1], int(argv[2]), int(argv[3]), int(argv[4])
+    from agr.app.bench.speed import measure, measure_rocksample
+    from agr.plugins.pomdp import deployed_problem
 
-    baseline = _status_mb("VmRSS")
-    measure(planner, sims, 3, accuracy, seed)
+    if world == "rocksample":
+        baseline = _status_mb("VmRSS")
+        measure_rocksample(sims, threads, 3, seed)
+    else:
+        problem = deployed_problem(world)
+        baseline = _status_mb("VmRSS")
+        measure(problem, planner, sims, threads, 3, seed)
     peak = _status_mb("VmHWM")
     print(json.dumps({"baseline_mb": baseline, "peak_mb": peak}))
 

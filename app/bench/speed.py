@@ -1,11 +1,19 @@
 """``agr bench speed``: simulations per second, decision latency and peak memory.
 
-POMCP and RAGE on the small hotel, and POMCP on RockSample(7, 8), single thread, at
-the budgets given by ``--sims`` (default 1024 and 4096 simulations per decision).
-Decisions are taken along real episodes (plan, act, update), so the figures include
-belief updates' effect on the tree and particle sets. Peak resident memory of one
-planner at ``--memory-sims`` (default 65 536) simulations per decision is measured in
-a fresh process per planner, so each figure is that planner's own.
+Every planner given (``--planner``, any installed planner plugin; default ``pomcp``
+and ``rage``) on the model each world file defines (``--world``; default the small
+hotel and the workshop), the way a scenario run builds it (the workshop's timed model
+with one box per part), at each budget (``--sims``) and thread count (``--threads``).
+Decisions are taken along real episodes (plan, act on a world drawn from the model,
+update), through the planner plugin's own interface, so the figures include what a
+decision costs a robot: belief updates, subtree reuse and the plugin layer.
+
+Per row: simulations per wall second, per CPU second of the process (the per-core
+rate) and the parallel speed-up over the same row at one thread; mean and p95
+latency; the fraction of root visits kept from the previous decision (reuse). Peak
+resident memory of one planner at ``--memory-sims`` is measured in a fresh process
+per world and planner, so each figure is that planner's own. ``--world rocksample``
+adds POMCP on RockSample(7, 8), the second domain.
 """
 
 from __future__ import annotations
@@ -15,58 +23,148 @@ import json
 import statistics
 import subprocess
 import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from agr import _native
 from agr.app.bench._table import render_table
-from agr.plugins.pomdp import load_problem
+from agr.app.bench.sweep import UsageError
+from agr.plugins.api import Budget, Planner, is_reference, load_planner
+from agr.plugins.pomdp import Problem, deployed_problem
+from agr.worlds.hotel import builtin_world
+from agr.worlds.yamlio import ConfigError
 
 NAME = "speed"
-HELP = "planner simulations/s, decision latency and peak memory"
+HELP = "planner simulations/s, decision latency and peak memory on each world's model"
 
-PLANNERS = ("pomcp", "rage", "rocksample-pomcp")
+WORLDS = ("small_hotel", "workshop")
+PLANNERS = ("pomcp", "rage")
+ROCKSAMPLE = "rocksample"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--world",
+        action="append",
+        help="world file or built-in world (repeat; default: small_hotel and workshop; "
+        "'rocksample' for RockSample(7, 8))",
+    )
+    parser.add_argument(
+        "--planner", action="append", help="planner plugin (repeat; default: pomcp and rage)"
+    )
     parser.add_argument("--sims", default="1024,4096", help="budgets, comma-separated")
-    parser.add_argument("--decisions", type=int, default=60, help="decisions per budget")
+    parser.add_argument(
+        "--threads", default="1,0", help="thread counts, comma-separated (0: all cores)"
+    )
+    parser.add_argument("--decisions", type=int, default=20, help="decisions per row")
     parser.add_argument("--memory-sims", type=int, default=65536, help="budget of the memory run")
-    parser.add_argument("--accuracy", type=float, default=0.85, help="sensor accuracy α")
+    parser.add_argument(
+        "--accuracy", type=float, default=None, help="sensor accuracy α (default: the world's)"
+    )
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--no-memory", action="store_true", help="skip the memory runs")
 
 
-def _params(planner: str) -> _native.SearchParams:
-    params = _native.SearchParams()
-    if planner == "rage":
-        params.shaping = True
-        params.pgs_rollouts = True
-    if planner == "rocksample-pomcp":
-        params.exploration = 20.0
-        params.max_depth = 90
-    return params
+@dataclass(frozen=True)
+class Row:
+    """What one (world, planner, budget, threads) measurement found."""
+
+    world: str
+    planner: str
+    simulations: int
+    threads: int
+    decisions: int
+    simulations_per_second: float
+    simulations_per_cpu_second: float
+    latency_ms_mean: float
+    latency_ms_p95: float
+    reused_fraction: float
+
+
+def _integers(text: str, flag: str, low: int) -> list[int]:
+    try:
+        values = [int(s) for s in text.split(",") if s.strip()]
+    except ValueError:
+        raise UsageError(f"{flag}: '{text}' is not a comma-separated list of integers") from None
+    if not values or any(v < low for v in values):
+        raise UsageError(f"{flag}: every value must be at least {low}, got '{text}'")
+    return values
+
+
+def _problem(world: str, accuracy: float | None) -> Problem:
+    path = Path(world)
+    if not path.exists() and not builtin_world(world).exists():
+        raise UsageError(
+            f"--world: no world file '{world}'", "give a path or small_hotel / workshop"
+        )
+    return deployed_problem(world, accuracy)
 
 
 def measure(
-    planner: str, simulations: int, decisions: int, accuracy: float, seed: int
+    problem: Problem, planner_name: str, simulations: int, threads: int, decisions: int, seed: int
 ) -> dict[str, Any]:
-    """Plan `decisions` times along episodes; returns throughput and latency figures."""
+    """Plan `decisions` times along episodes; throughput, latency and reuse figures."""
+    model = problem.model
+    planner: Planner = load_planner(planner_name)
+    reference = is_reference(planner)
+    budget = Budget(simulations=simulations, threads=threads or None)
     rng = _native.Rng(seed)
-    model: Any
-    native: Any
-    if planner == "rocksample-pomcp":
-        model = _native.RockSample(7, 8)
-        native = _native.RockSamplePlanner(model, _params(planner), seed)
-    else:
-        model = load_problem("small_hotel", accuracy=accuracy).model
-        native = _native.AgrPlanner(model, _params(planner), seed)
     latencies: list[float] = []
+    cpu = 0.0
+    total_sims = 0
+    reused: list[float] = []
+    episode = 0
+    while len(latencies) < decisions:
+        planner.reset(problem, seed + episode, simulations)
+        episode += 1
+        world = model.sample_initial(rng)
+        for _step in range(100):
+            if reference:
+                planner.set_truth(problem.true_state(world))  # type: ignore[attr-defined]
+            wall, process = time.perf_counter(), time.process_time()
+            decision = planner.plan(budget)
+            latencies.append(time.perf_counter() - wall)
+            cpu += time.process_time() - process
+            total_sims += decision.simulations
+            reused.append(float(decision.extra.get("reused_fraction", 0.0)))
+            if len(latencies) >= decisions:
+                break
+            observation, _, terminal = model.step(world, decision.action, rng)
+            planner.update(decision.action, observation, terminal)
+            if terminal:
+                break
+    seconds = sum(latencies)
+    ordered = sorted(latencies)
+    return {
+        "simulations": simulations,
+        "decisions": len(latencies),
+        "simulations_per_second": total_sims / seconds if seconds > 0 else 0.0,
+        "simulations_per_cpu_second": total_sims / cpu if cpu > 0 else 0.0,
+        "latency_ms_mean": 1000 * statistics.fmean(latencies),
+        "latency_ms_p95": 1000 * ordered[int(0.95 * (len(ordered) - 1))],
+        "reused_fraction": statistics.fmean(reused[1:]) if len(reused) > 1 else 0.0,
+    }
+
+
+def measure_rocksample(simulations: int, threads: int, decisions: int, seed: int) -> dict[str, Any]:
+    """POMCP on RockSample(7, 8), natively (the second domain has no plugin)."""
+    model = _native.RockSample(7, 8)
+    params = _native.SearchParams()
+    params.exploration, params.max_depth, params.threads = 20.0, 90, threads
+    native = _native.RockSamplePlanner(model, params, seed)
+    rng = _native.Rng(seed)
+    latencies: list[float] = []
+    cpu = 0.0
     total_sims = 0
     while len(latencies) < decisions:
         native.reset(simulations)
         world = model.sample_initial(rng)
         for _step in range(100):
+            process = time.process_time()
             d = native.plan(simulations)
+            cpu += time.process_time() - process
             latencies.append(d["seconds"])
             total_sims += d["simulations"]
             if len(latencies) >= decisions:
@@ -77,63 +175,124 @@ def measure(
     seconds = sum(latencies)
     ordered = sorted(latencies)
     return {
-        "planner": planner,
         "simulations": simulations,
         "decisions": len(latencies),
         "simulations_per_second": total_sims / seconds if seconds > 0 else 0.0,
+        "simulations_per_cpu_second": total_sims / cpu if cpu > 0 else 0.0,
         "latency_ms_mean": 1000 * statistics.fmean(latencies),
         "latency_ms_p95": 1000 * ordered[int(0.95 * (len(ordered) - 1))],
+        "reused_fraction": 0.0,
     }
 
 
-def _peak_memory(planner: str, simulations: int, accuracy: float, seed: int) -> dict[str, float]:
+def _peak_memory(world: str, planner: str, simulations: int, threads: int, seed: int) -> Any:
     """Baseline and peak resident memory (MB) of a fresh process running one planner."""
-    command = [sys.executable, "-m", "agr.app.bench._memory", planner, str(simulations)]
+    command = [sys.executable, "-m", "agr.app.bench._memory", world, planner]
     done = subprocess.run(
-        [*command, str(accuracy), str(seed)], capture_output=True, text=True, check=True
+        [*command, str(simulations), str(threads), str(seed)],
+        capture_output=True,
+        text=True,
+        check=False,
     )
-    figures: dict[str, float] = json.loads(done.stdout.strip().splitlines()[-1])
-    return figures
+    if done.returncode != 0:
+        return {"error": (done.stderr.strip().splitlines() or ["failed"])[-1]}
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
-    budgets = [int(s) for s in str(args.sims).split(",") if s]
-    rows = [
-        measure(planner, sims, args.decisions, args.accuracy, args.seed)
-        for planner in PLANNERS
-        for sims in budgets
-    ]
-    memory: dict[str, dict[str, float]] = {}
-    if not args.no_memory:
-        for planner in PLANNERS:
-            memory[planner] = _peak_memory(planner, args.memory_sims, args.accuracy, args.seed)
+    budgets = _integers(str(args.sims), "--sims", 1)
+    counts = list(
+        dict.fromkeys(_native.resolve_threads(t) for t in _integers(args.threads, "--threads", 0))
+    )
+    if args.decisions < 1:
+        raise UsageError("--decisions: must be at least 1")
+    worlds = args.world or list(WORLDS)
+    planners = args.planner or list(PLANNERS)
+    rows: list[dict[str, Any]] = []
+    memory: dict[str, Any] = {}
+    for world in worlds:
+        if world == ROCKSAMPLE:
+            for sims in budgets:
+                for threads in counts:
+                    figures = measure_rocksample(sims, threads, args.decisions, args.seed)
+                    rows.append({"world": world, "planner": "pomcp", "threads": threads, **figures})
+            continue
+        try:
+            problem = _problem(world, args.accuracy)
+        except ConfigError as exc:
+            raise UsageError(str(exc)) from exc
+        for planner in planners:
+            for sims in budgets:
+                for threads in counts:
+                    figures = measure(problem, planner, sims, threads, args.decisions, args.seed)
+                    rows.append({"world": world, "planner": planner, "threads": threads, **figures})
+            if not args.no_memory:
+                key = f"{world}/{planner}"
+                memory[key] = _peak_memory(world, planner, args.memory_sims, counts[-1], args.seed)
+    for row in rows:
+        single = next(
+            (
+                r
+                for r in rows
+                if (r["world"], r["planner"], r["simulations"], r["threads"])
+                == (row["world"], row["planner"], row["simulations"], 1)
+            ),
+            None,
+        )
+        base = single["simulations_per_second"] if single else 0.0
+        row["speedup"] = row["simulations_per_second"] / base if base > 0 else None
     return {
         "accuracy": args.accuracy,
+        "cores": _native.resolve_threads(0),
         "rows": rows,
         "peak_memory_mb": memory,
         "memory_simulations": args.memory_sims,
+        "memory_threads": counts[-1],
     }
 
 
 def render(result: dict[str, Any]) -> str:
     table = render_table(
-        ["planner", "sims/decision", "sims/s", "latency mean ms", "latency p95 ms"],
+        [
+            "world",
+            "planner",
+            "sims/decision",
+            "threads",
+            "sims/s",
+            "sims/CPU s",
+            "speed-up",
+            "latency mean ms",
+            "latency p95 ms",
+            "reused",
+        ],
         [
             [
+                r["world"],
                 r["planner"],
                 r["simulations"],
+                r["threads"],
                 f"{r['simulations_per_second']:,.0f}",
+                f"{r['simulations_per_cpu_second']:,.0f}",
+                "—" if r["speedup"] is None else f"{r['speedup']:.2f}×",
                 f"{r['latency_ms_mean']:.2f}",
                 f"{r['latency_ms_p95']:.2f}",
+                f"{r['reused_fraction']:.0%}",
             ]
             for r in result["rows"]
         ],
     )
-    lines = [f"Single-thread planning speed (small hotel, α = {result['accuracy']})", table]
+    lines = [f"Planning speed ({result['cores']} cores on this machine)", table]
     if result["peak_memory_mb"]:
-        lines.append(f"\nPeak resident memory at {result['memory_simulations']} sims/decision:")
-        lines.extend(
-            f"  {k:18s} {v['peak_mb']:7.1f} MB peak ({v['baseline_mb']:.1f} MB before planning)"
-            for k, v in result["peak_memory_mb"].items()
+        lines.append(
+            f"\nPeak resident memory at {result['memory_simulations']} sims/decision, "
+            f"{result['memory_threads']} threads:"
         )
+        for key, v in result["peak_memory_mb"].items():
+            if "error" in v:
+                lines.append(f"  {key:24s} failed: {v['error']}")
+            else:
+                lines.append(
+                    f"  {key:24s} {v['peak_mb']:7.1f} MB peak "
+                    f"({v['baseline_mb']:.1f} MB before planning)"
+                )
     return "\n".join(lines)

@@ -137,6 +137,11 @@ void bind_planner(py::module_& m, const char* name, const char* doc) {
           },
           py::arg("action"), py::arg("observation"),
           "Move the belief to h·a·o; False when no particle is left.")
+      .def(
+          "set_particles",
+          [](P& self, const typename D::State& s, long count) { self.set_particles(s, count); },
+          py::arg("state"), py::arg("count"),
+          "Make the belief `count` copies of one state (a fully observed world).")
       .def("stop", &P::stop,
            "Ask a plan() running on another thread to end after its current simulation.")
       .def_property_readonly("out_of_particles", &P::out_of_particles)

@@ -1,4 +1,4 @@
-"""``agr bench speed`` prints figures for every planner and budget."""
+"""``agr bench speed`` prints figures for every world, planner, budget and thread count."""
 
 from __future__ import annotations
 
@@ -10,21 +10,50 @@ from agr.app.cli import main
 
 
 def test_speed_json(capsys: pytest.CaptureFixture[str]) -> None:
-    code = main(
-        ["bench", "speed", "--sims", "64,128", "--decisions", "4", "--memory-sims", "256", "--json"]
-    )
+    args = ["bench", "speed", "--sims", "64,128", "--threads", "1,2", "--decisions", "4"]
+    code = main([*args, "--memory-sims", "256", "--json"])
     assert code == 0
     result = json.loads(capsys.readouterr().out)
-    rows = {(r["planner"], r["simulations"]) for r in result["rows"]}
-    assert rows == {(p, s) for p in ("pomcp", "rage", "rocksample-pomcp") for s in (64, 128)}
+    rows = {(r["world"], r["planner"], r["simulations"], r["threads"]) for r in result["rows"]}
+    assert rows == {
+        (w, p, s, t)
+        for w in ("small_hotel", "workshop")
+        for p in ("pomcp", "rage")
+        for s in (64, 128)
+        for t in (1, 2)
+    }
     for row in result["rows"]:
         assert row["simulations_per_second"] > 1000 and row["decisions"] == 4
-    assert set(result["peak_memory_mb"]) == {"pomcp", "rage", "rocksample-pomcp"}
+        assert row["simulations_per_cpu_second"] > 0 and 0 <= row["reused_fraction"] < 1
+        assert row["speedup"] > 0 and (row["threads"] > 1 or row["speedup"] == 1.0)
+    assert set(result["peak_memory_mb"]) == {
+        f"{w}/{p}" for w in ("small_hotel", "workshop") for p in ("pomcp", "rage")
+    }
     for figures in result["peak_memory_mb"].values():
         assert 0 < figures["baseline_mb"] <= figures["peak_mb"] < 1024
 
 
-def test_speed_table(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["bench", "speed", "--sims", "32", "--decisions", "2", "--no-memory"]) == 0
+def test_speed_table_of_any_plugin_and_rocksample(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["bench", "speed", "--sims", "32", "--decisions", "2", "--threads", "1", "--no-memory"]
+    assert main([*args, "--world", "workshop", "--planner", "omniscient"]) == 0
+    assert main([*args, "--world", "rocksample"]) == 0
     text = capsys.readouterr().out
-    assert "sims/s" in text and "rocksample-pomcp" in text
+    assert "sims/s" in text and "omniscient" in text and "rocksample" in text
+
+
+@pytest.mark.parametrize(
+    ("flag", "value", "message"),
+    [
+        ("--world", "nowhere", "no world file"),
+        ("--planner", "nosuch", "nosuch"),
+        ("--threads", "x", "--threads"),
+        ("--sims", "0", "--sims"),
+    ],
+)
+def test_bad_arguments_are_one_error_line(
+    capsys: pytest.CaptureFixture[str], flag: str, value: str, message: str
+) -> None:
+    code = main(["bench", "speed", "--decisions", "1", "--no-memory", flag, value])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and message in err and "Traceback" not in err

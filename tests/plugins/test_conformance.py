@@ -7,7 +7,7 @@ import pytest
 from agr.plugins import conformance
 from agr.plugins.api import PLANNER_GROUP, available, load_plugin
 
-BUILT_INS = ["pomcp", "python-pomcp", "rage", "random"]
+BUILT_INS = ["omniscient", "pomcp", "python-pomcp", "rage", "random"]
 
 
 def test_built_ins_are_registered_through_entry_points() -> None:

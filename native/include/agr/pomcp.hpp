@@ -97,6 +97,15 @@ class Pomcp {
     clear_trees();
   }
 
+  // Make the belief `count` copies of one state (a fully observed world: the
+  // reference planner that is told the truth) and clear the trees.
+  void set_particles(const State& s, long count) {
+    if (count < 1) throw std::invalid_argument("particles: must be at least 1");
+    particles_.assign(static_cast<size_t>(count), s);
+    out_of_particles_ = false;
+    clear_trees();
+  }
+
   // Search from the current belief and return the chosen action. Stops after
   // `simulations` simulations in all (<= 0: no limit), `time_limit` seconds (<= 0:
   // none) or a stop request, whichever comes first.
