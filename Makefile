@@ -6,7 +6,7 @@ STAMP   := $(VENV)/.agr-installed
 NATIVE  := $(shell find native -type f 2>/dev/null) pyproject.toml
 JOBS    ?= 2
 
-.PHONY: demo test test-all lint bench install clean
+.PHONY: demo test test-all lint bench install clean native-sanitize
 
 demo: $(STAMP)  ## set up, then run the paper's scenario on the default world
 	$(BIN)/agr demo
@@ -26,6 +26,12 @@ lint: $(STAMP)
 	@for d in app plugins robot perception worlds; do ln -sfn ../../../$$d build/typecheck/agr/$$d; done
 	@ln -sfn ../../../native/bindings/_native.pyi build/typecheck/agr/_native.pyi
 	cd build/typecheck && ../../$(BIN)/mypy --config-file ../../pyproject.toml -p agr
+
+native-sanitize:  ## the C++ core's checks built with AddressSanitizer and UBSan (no Python)
+	cmake -S native -B build/native-asan -DAGR_BINDINGS=OFF -DAGR_NATIVE_TOOLS=ON \
+	  -DAGR_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+	cmake --build build/native-asan -j $(JOBS) --target agr_native_tests
+	build/native-asan/agr_native_tests
 
 bench: $(STAMP)
 	$(BIN)/agr bench speed

@@ -1,7 +1,8 @@
 // The deployed model as C++ data, for the native tools (benchmark driver, sanitizer
 // tests) that run without Python: the hotel section of worlds/workshop.yaml with its
-// eight boxes in storage, as agr.app.pomdp.describe builds it for a scenario run.
-// tests/native/test_native_tools.py checks that the two stay equal field by field.
+// eight boxes in storage, as agr.plugins.pomdp.describe builds it for a scenario run.
+// A copy by hand: the benchmark of record is `agr bench speed`, which reads the world
+// file; these tools only need a model of the same shape and cost.
 #pragma once
 
 #include "agr/agr_model.hpp"

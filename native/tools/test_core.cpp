@@ -1,0 +1,129 @@
+// C++ checks of the native core without Python, for the AddressSanitizer + UBSan build
+// (`make native-sanitize`, run in CI): the search on both models, on one and several
+// threads, with subtree reuse, IRE and the stop request, and every model entry point
+// the search uses. The behaviour is tested in tests/native (Python); here the point is
+// that the same paths run clean under the sanitizers.
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+#include <vector>
+
+#include "agr/agr_model.hpp"
+#include "agr/episodes.hpp"
+#include "agr/pomcp.hpp"
+#include "agr/rocksample.hpp"
+#include "workshop_fixture.hpp"
+
+using namespace agr;
+
+namespace {
+
+int failures = 0;
+
+void check(bool ok, const char* what) {
+  if (!ok) {
+    std::fprintf(stderr, "FAILED: %s\n", what);
+    ++failures;
+  }
+}
+
+SearchParams rage(int threads, bool ire = false) {
+  SearchParams p;
+  p.shaping = p.pgs_rollouts = true;
+  p.threads = threads;
+  p.ire = ire;
+  return p;
+}
+
+// Plan, act and update along one episode; returns the actions taken.
+template <class D>
+std::vector<int> episode(const D& model, SearchParams params, uint64_t seed, long sims, int steps) {
+  Pomcp<D> planner(model, params, seed);
+  planner.reset(sims);
+  Rng env(seed + 7);
+  typename D::State world;
+  model.sample_initial(world, env);
+  std::vector<int> actions;
+  for (int t = 0; t < steps; ++t) {
+    Diagnostics d;
+    const int action = planner.plan(sims, 0.0, &d);
+    long visits = 0;
+    for (const auto& a : d.actions) visits += a.visits;
+    check(visits == d.simulations + d.reused_visits, "root visits = simulations + reused");
+    actions.push_back(action);
+    const StepResult r = model.step(world, action, env);
+    if (r.terminal || !planner.update(action, r.observation)) break;
+  }
+  return actions;
+}
+
+void test_models_and_threads() {
+  const AgrModel workshop(tools::workshop_description());
+  const AgrModel small(tools::small_hotel_description());
+  for (int threads : {1, 2, 3}) {
+    const auto a = episode(workshop, rage(threads), 11, 600, 6);
+    check(a == episode(workshop, rage(threads), 11, 600, 6), "workshop: seeded search repeats");
+    episode(small, rage(threads, true), 12, 400, 8);  // IRE on the published model
+    SearchParams pomcp;
+    pomcp.threads = threads;
+    pomcp.reuse = false;
+    episode(small, pomcp, 13, 400, 8);
+  }
+  const RockSample rocks(7, 8, 20.0, 0);
+  SearchParams p;
+  p.exploration = 20.0;
+  p.max_depth = 90;
+  p.threads = 2;
+  episode(rocks, p, 14, 300, 5);
+}
+
+void test_stop_request() {
+  const AgrModel workshop(tools::workshop_description());
+  Pomcp<AgrModel> planner(workshop, rage(2), 5);
+  planner.reset(500);
+  Diagnostics d;
+  std::thread worker([&] { planner.plan(0, 60.0, &d); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  planner.stop();
+  worker.join();
+  check(d.stopped && d.simulations > 0, "a stop request ends a parallel search");
+}
+
+void test_model_entry_points() {
+  const AgrModel workshop(tools::workshop_description());
+  Rng rng(3);
+  std::array<RolloutTrial, kMaxParts + kFirstBring> trials{};
+  for (int e = 0; e < 200; ++e) {
+    AgrState s;
+    workshop.sample_initial(s, rng);
+    for (int t = 0; t < 60; ++t) {
+      const int n = workshop.rollout_trials(s, workshop.part_mask(), rng, trials.data());
+      check(n >= 2, "rollout trials: looks are always candidates");
+      const int a = workshop.rollout_policy(s, workshop.part_mask(), rng);
+      AgrState moved = s;
+      const StepResult r = workshop.step(moved, a, rng);
+      workshop.local_move(moved, a, r.observation, rng);
+      (void)workshop.estimates(moved);
+      s = moved;
+      if (r.terminal) break;
+    }
+  }
+  const PolicyStats stats = evaluate_fixed_policy(AgrModel(tools::small_hotel_description()),
+                                                  FixedPolicy::Scripted, 2000, 1, 100, true);
+  check(stats.episodes == 2000, "fixed policy evaluation runs");
+}
+
+}  // namespace
+
+int main() {
+  test_models_and_threads();
+  test_stop_request();
+  test_model_entry_points();
+  if (failures) {
+    std::fprintf(stderr, "%d check(s) failed\n", failures);
+    return 1;
+  }
+  std::printf("native core checks passed\n");
+  return 0;
+}
