@@ -5,7 +5,10 @@ Markov chain of the spec draws them: if a wrong part is mounted it notices it wi
 probability *expertise* and takes it back to the inventory table; otherwise it pauses
 with probability *pause*; otherwise it picks its hotel type (the other type with
 probability 1 − expertise), draws parts of that type with replacement (at most
-``len(type) + 1`` draws) until one is not yet mounted, and fetches it. A part on the
+``len(type) + 1`` draws) until one is not yet mounted, and fetches it. The decision is
+:func:`decide`, which draws its random numbers exactly as the planning core's worker
+chain does (``AgrModel.worker_choice``; ``tests/worlds/test_worker_chain.py`` checks
+the two step by step on one random stream), so the simulated person is the model's. A part on the
 inventory table is carried to its slot in a smooth kinematic arc; a missing part is a
 failure, and the worker waits — if the part shows up on the table during the wait
 (a delivery), it takes it at once; otherwise it decides afresh at its next step.
@@ -23,14 +26,15 @@ from one seeded ``numpy`` generator.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal, Protocol
 
 import numpy as np
 import pybullet as p
 
 from .geometry import Pose3D
+from .hotel import HotelSpec
 from .scene import Scene
 from .worker_events import (
     Assembled,
@@ -52,6 +56,64 @@ POLL = 0.25
 """Seconds between two looks at the inventory table while waiting."""
 
 Activity = Literal["idle", "carrying", "waiting", "done"]
+Move = Literal["complete", "remove", "pause", "idle", "fetch"]
+
+
+class Draws(Protocol):
+    """The random numbers :func:`decide` needs (a numpy Generator has them)."""
+
+    def random(self) -> float: ...
+
+    def integers(self, high: int) -> Any: ...
+
+
+@dataclass(frozen=True)
+class Choice:
+    """An idle worker's next move and its part (``remove``, ``fetch``)."""
+
+    move: Move
+    part: str | None = None
+
+
+def decide(
+    hotel: HotelSpec,
+    hotel_type: str,
+    mounted: Collection[str],
+    rng: Draws,
+    expertise: float,
+    pause: float,
+    removes_mistakes: bool = True,
+) -> Choice:
+    """One decision of the task model's idle branch (spec §5), in the core's draw order.
+
+    Complete when the type's parts and no others are mounted; else a wrong part is
+    noticed with probability ``expertise`` (lowest index first); else a pause; else a
+    type (another one with probability 1 − expertise) and a part of it. The spec's
+    ``len + 1`` draws with replacement are taken in closed form, as the core does: all
+    of them hit mounted parts with probability ((len − u) / len)^(len + 1) for u open
+    parts, and otherwise the part is uniform over the open ones.
+    """
+    names = hotel.part_names
+    required = set(hotel.types[hotel_type])
+    wrong = [p for p in names if p in mounted and p not in required]
+    if required <= set(mounted) and not wrong:
+        return Choice("complete")
+    if wrong and removes_mistakes and rng.random() < expertise:
+        return Choice("remove", wrong[0])
+    if rng.random() < pause:
+        return Choice("pause")
+    chosen = hotel_type
+    if rng.random() < 1.0 - expertise:
+        others = [t for t in hotel.types if t != hotel_type]
+        chosen = others[int(rng.integers(len(others)))]
+    members = set(hotel.types[chosen])
+    size = len(members)
+    open_parts = [p for p in names if p in members and p not in mounted]
+    if not open_parts:
+        return Choice("idle")
+    if rng.random() < ((size - len(open_parts)) / size) ** (size + 1):
+        return Choice("idle")
+    return Choice("fetch", open_parts[int(rng.integers(len(open_parts)))])
 
 
 def _due(now: float, at: float) -> bool:
@@ -105,8 +167,6 @@ class SimWorker:
         self.expertise = world.worker_expertise
         self.pause = world.worker_pause
         self.removes_mistakes = world.worker.mistakes == "remove"
-        self._order = world.hotel.part_names
-        self._required = set(world.hotel.types[hotel_type])
         self._next_step: float | None = None
         self._carry: _Carry | None = None
         self._waiting: tuple[str, float] | None = None
@@ -166,34 +226,27 @@ class SimWorker:
 
     def _take_step(self, now: float) -> None:
         """One step of the task model's idle branch (spec §5), drawing in the same order."""
-        hotel = self.scene.world.hotel
-        mounted = self.scene.assembled_parts()
-        wrong = [n for n in self._order if n in mounted and n not in self._required]
-        if self._required <= mounted and not wrong:
+        choice = decide(
+            self.scene.world.hotel,
+            self.hotel_type,
+            self.scene.assembled_parts(),
+            self.rng,
+            self.expertise,
+            self.pause,
+            self.removes_mistakes,
+        )
+        if choice.move == "complete":
             self._done = True
             self._emit(HotelComplete(now))
             return
-        if wrong and self.removes_mistakes and self.rng.random() < self.expertise:
-            self._emit(StepStarted(now, "remove", wrong[0]))
-            self._start_removal(now, wrong[0])
+        if choice.move == "remove" and choice.part is not None:
+            self._emit(StepStarted(now, "remove", choice.part))
+            self._start_removal(now, choice.part)
             return
-        if self.rng.random() < self.pause:
-            self._emit(StepStarted(now, "pause"))
+        if choice.move in ("pause", "idle") or choice.part is None:
+            self._emit(StepStarted(now, "pause" if choice.move == "pause" else "idle"))
             return
-        chosen = self.hotel_type
-        if self.rng.random() < 1.0 - self.expertise:
-            others = [t for t in hotel.types if t != self.hotel_type]
-            chosen = others[int(self.rng.integers(len(others)))]
-        parts = hotel.types[chosen]
-        target: str | None = None
-        for _ in range(len(parts) + 1):
-            candidate = parts[int(self.rng.integers(len(parts)))]
-            if candidate not in mounted:
-                target = candidate
-                break
-        if target is None:
-            self._emit(StepStarted(now, "idle"))
-            return
+        target = choice.part
         self._emit(StepStarted(now, "assemble", target))
         if self.scene.available_bodies(target):
             self._fetch(now, target)
