@@ -23,7 +23,7 @@ class CoreStream:
     def random(self) -> float:
         return self.rng.uniform()
 
-    def integers(self, high: int) -> Any:
+    def integers(self, high: int, /) -> Any:
         return self.rng.below(high)
 
 
