@@ -3,10 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
+#include <type_traits>
 #include <limits>
 #include <stdexcept>
 
 namespace agr {
+static_assert(std::is_trivially_copyable_v<AgrState>, "a particle is copied with a memcpy");
 namespace {
 
 constexpr uint32_t bit(int p) { return 1u << p; }
@@ -689,7 +692,7 @@ int AgrModel::pgs_actions(const State& s, uint32_t active_parts, int* out) const
 }
 
 int AgrModel::rollout_policy(const State& s, uint32_t active_parts, Rng& rng) const {
-  std::array<RolloutTrial, kMaxParts + kFirstBring> trials{};
+  std::array<RolloutTrial, kMaxParts + kFirstBring> trials;  // filled up to `count`
   const int count = rollout_trials(s, active_parts, rng, trials.data());
   double best = -std::numeric_limits<double>::infinity();
   int choice = trials[0].action;
@@ -708,7 +711,7 @@ int AgrModel::rollout_policy(const State& s, uint32_t active_parts, Rng& rng) co
 }
 
 int AgrModel::rollout_trials(const State& s, uint32_t active_parts, Rng& rng, RolloutTrial* out) const {
-  std::array<int, kMaxParts + kFirstBring> actions{};
+  std::array<int, kMaxParts + kFirstBring> actions;  // filled up to `count`
   const int count = pgs_actions(s, active_parts, actions.data());
   if (timed_) return timed_trials(s, actions.data(), count, rng, out);
   // The published chain: the worker moves after the robot, so a delivery changes what
@@ -741,7 +744,10 @@ int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& r
     double reward = 0.0;
   };
   std::array<WorkerSample, 4> samples{};  // by action kind: perceive, type, inventory, bring
-  State trip;                             // the state at the delivery's arrival
+  // The state at the delivery's arrival, in raw storage: a default State would be
+  // zeroed on every call (a State is ~250 bytes, and this runs at every rollout step).
+  alignas(State) unsigned char trip_storage[sizeof(State)];
+  const State* trip = &s;
   auto sample_for = [&](int action) -> const WorkerSample& {
     const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
     // A look shares the sample of an earlier look of the same duration.
@@ -762,7 +768,7 @@ int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& r
     advance_worker_by(moved, w.decisions, r, rng);
     w.outcome = outcome(moved);
     w.reward = r.reward;
-    if (kind == kFirstBring) trip = moved;
+    if (kind == kFirstBring) trip = new (trip_storage) State(moved);  // trivially copyable
     return w;
   };
   for (int i = 0; i < count; ++i) {
@@ -791,7 +797,7 @@ int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& r
       }
     } else {
       const int part = a - kFirstBring;
-      const State& arrival = (w.decisions == 0 && !s.complete) ? s : trip;
+      const State& arrival = *trip;  // s itself when the trip had no decisions
       if (rng.bernoulli(d_.bring_success)) {
         reward += bring_reward(arrival, part);
         o.needed &= ~bit(part);
