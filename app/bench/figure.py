@@ -54,6 +54,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=1, help="base of the episode seeds")
     parser.add_argument("--chunk", type=int, default=10, help="episodes per work item")
     parser.add_argument("--world", default="small_hotel", help="world file or built-in name")
+    parser.add_argument(
+        "--threads", type=int, default=1, help="search threads per decision (root-parallel)"
+    )
     add_sweep_arguments(parser, out="bench-out/figure")
 
 
@@ -62,13 +65,13 @@ def episode_seeds(seed: int, first: int, count: int) -> list[int]:
 
 
 def _plugin_episodes(
-    name: str, problem: Any, simulations: int, seeds: list[int]
+    name: str, problem: Any, simulations: int, seeds: list[int], threads: int = 1
 ) -> list[dict[str, Any]]:
     """Episodes of an installed planner plugin against the model (spec §9's loop)."""
     from agr import _native
     from agr.plugins.api import Budget, load_planner
 
-    budget = Budget(simulations=simulations)
+    budget = Budget(simulations=simulations, threads=threads)
     out = []
     for seed in seeds:
         started = time.perf_counter()
@@ -111,11 +114,13 @@ def run_chunk(params: Mapping[str, Any], context: ItemContext) -> dict[str, Any]
     if planner in NATIVE:
         search = _native.SearchParams()
         search.shaping, search.pgs_rollouts = NATIVE[planner]
+        search.threads = int(params.get("threads", 1))
         episodes = _native.run_agr_episodes(
             problem.model, search, params["simulations"], 0.0, seeds, problem.hotel.model.horizon
         )
     else:
-        episodes = _plugin_episodes(planner, problem, params["simulations"], seeds)
+        threads = int(params.get("threads", 1))
+        episodes = _plugin_episodes(planner, problem, params["simulations"], seeds, threads)
     return {"episodes": list(episodes)}
 
 
@@ -197,11 +202,12 @@ def work_items(args: argparse.Namespace) -> list[WorkItem]:
         if not 0.5 <= a <= 1.0:
             raise UsageError(f"--accuracies: {a} is outside [0.5, 1]", "α is a probability ≥ 0.5")
     budgets = parse_list(args.sims, int, "--sims")
-    if min(budgets) < 1 or args.runs < 1 or args.chunk < 1:
-        raise UsageError("--sims, --runs and --chunk must be positive")
+    if min(budgets) < 1 or args.runs < 1 or args.chunk < 1 or args.threads < 1:
+        raise UsageError("--sims, --runs, --chunk and --threads must be positive")
+    threads = "" if args.threads == 1 else f"|t{args.threads}"
     return [
         WorkItem(
-            key=f"{p}|{a}|{s}|{first}|{args.seed}",
+            key=f"{p}|{a}|{s}|{first}|{args.seed}{threads}",
             task=TASK,
             params={
                 "planner": p,
@@ -211,6 +217,7 @@ def work_items(args: argparse.Namespace) -> list[WorkItem]:
                 "count": min(args.chunk, args.runs - first),
                 "seed": args.seed,
                 "world": args.world,
+                "threads": args.threads,
             },
             cost=s * min(args.chunk, args.runs - first) * (3 if p == "rage" else 1),
         )

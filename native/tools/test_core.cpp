@@ -33,6 +33,7 @@ SearchParams rage(int threads, bool ire = false) {
   p.shaping = p.pgs_rollouts = true;
   p.threads = threads;
   p.ire = ire;
+  p.reuse = true;
   return p;
 }
 

@@ -35,7 +35,8 @@ struct SearchParams {
   int transforms = -1;         // reinvigoration per update; -1: max(1, S/16)
   int transform_attempts = 1000;  // attempts per transform
   int threads = 1;             // search trees run in parallel (root parallelisation); 0: all cores
-  bool reuse = true;           // keep the subtree of h·a·o between decisions
+  bool reuse = false;          // keep the subtree of h·a·o between decisions (the robot's
+                               // planners do; the published experiment's did not)
 };
 
 // A running mean of IRE's feature values F = r + 0.5·F_child for one action group.
