@@ -36,10 +36,13 @@ from agr.app.timeline import draw_timeline
 from agr.app.tree.context import BuildContext
 from agr.app.tree.loader import LoadedTree, build_tree, load_tree
 from agr.app.tree.render import describe_nodes
-from agr.plugins.pomdp import make_problem
+from agr.plugins.pomdp import TrueState, make_problem
 from agr.worlds.yamlio import ConfigError
 
 Progress = Callable[[str], None]
+
+HOLD_WAIT = 0.005
+"""Wall seconds the loop waits for a due plan before it ticks the tree again."""
 
 
 @dataclass
@@ -86,8 +89,10 @@ class ScenarioRun:
         control: RunControl | None = None,
         progress: Progress | None = None,
         perception_override: str | None = None,
+        planner_override: str | None = None,
     ) -> None:
         self.scenario = scenario
+        self.planner_override = planner_override
         self.out_dir = out_dir
         self.bus = bus or events.EventBus()
         self.control = control or RunControl()
@@ -95,6 +100,8 @@ class ScenarioRun:
         self.plugin_name = perception_override or scenario.spec.perception.plugin
         self._log: events.JsonlLog | None = None
         self._frames = 0
+        self.max_tick_seconds = 0.0
+        self._reload_warning: str | None = None
 
     # --- set-up ------------------------------------------------------------------
     def _setup(self) -> None:
@@ -161,7 +168,7 @@ class ScenarioRun:
             return self.view.frame("robot"), None
 
         overrides = {
-            "planner": s.planner.name,
+            "planner": self.planner_override or s.planner.name,
             "simulations": s.planner.simulations,
             "time_limit": s.planner.time_limit,
             "charge": s.planner.charge,
@@ -176,10 +183,30 @@ class ScenarioRun:
                 "perception_view": self.view,
                 "robot_camera": robot_camera,
                 "bus": self.bus,
-                "decision_factory": make_state_factory(self.problem, s.seed, self.bus, overrides),
+                "decision_factory": make_state_factory(
+                    self.problem,
+                    s.seed,
+                    self.bus,
+                    overrides,
+                    say=self.progress,
+                    truth=self._truth,
+                ),
                 "camera_sink": self._camera_image,
             },
         )
+
+    def _truth(self) -> TrueState:
+        """The true world now: what a reference planner is shown before each plan."""
+        return TrueState(
+            hotel_type=self.scenario.spec.hotel_type,
+            inventory=frozenset(self.scene.available_parts()),
+            assembled=frozenset(self.scene.assembled_parts()),
+            in_storage=frozenset(p for p in self.scene.box_parts() if self.scene.box_in_storage(p)),
+        )
+
+    def _decision_states(self) -> list[DecisionState]:
+        ctx = getattr(self, "ctx", None)
+        return list(ctx.services.get("decision_states", {}).values()) if ctx is not None else []
 
     def _camera_image(self, camera: str, detections: list[dict[str, Any]]) -> None:
         """Save the camera's current image next to the log and announce it (dashboard)."""
@@ -243,6 +270,7 @@ class ScenarioRun:
         if now == tree.mtimes:
             return
         tree.mtimes = now
+        before = {st: name for name, st in self.ctx.services.get("decision_states", {}).items()}
         try:
             fresh = self._load()
         except ConfigError as exc:
@@ -255,7 +283,23 @@ class ScenarioRun:
             )
             self.progress(f"[{self.clock.now:7.1f} s] tree edit rejected: {exc}")
             return
+        self._reload_warning = self._lost_beliefs(fresh, before)
         pending[:] = [fresh]
+
+    def _lost_beliefs(self, fresh: _Tree, before: dict[DecisionState, str]) -> str | None:
+        """A warning when the new tree's decision nodes do not carry on a belief of the
+        old one (a renamed node starts a fresh planner); None when every belief is kept."""
+        kept = {getattr(b, "state", None) for b in fresh.root.iterate()}
+        lost = sorted(name for st, name in before.items() if st not in kept)
+        if not lost:
+            return None
+        message = (
+            f"the edited tree has no decision node named {', '.join(map(repr, lost))}: "
+            "its belief is dropped and a fresh planner starts (keep the node's name to "
+            "keep the belief)"
+        )
+        self.progress(f"[{self.clock.now:7.1f} s] warning: {message}")
+        return message
 
     # --- the loop ----------------------------------------------------------------
     def run(self) -> RunResult:
@@ -276,7 +320,7 @@ class ScenarioRun:
                 tree=str(self.scenario.tree_path),
                 seed=s.seed,
                 hotel_type=s.hotel_type,
-                planner=s.planner.name,
+                planner=self.planner_override or s.planner.name,
                 simulations=s.planner.simulations,
                 faults=s.faults,
                 perception=self.plugin_name,
@@ -294,10 +338,24 @@ class ScenarioRun:
             raise
         finally:
             summary = summarise(self.bus.history, self.scenario, time.perf_counter() - wall_start)
+            summary.update(self._decision_summary())
             self.bus.publish(events.RUN_FINISHED, self._now(), summary=summary)
             self._close()
             result = self._write(summary)
         return result
+
+    def _decision_summary(self) -> dict[str, Any]:
+        """What the decision nodes add to the summary: a reference run is marked, and
+        the watchdog's figures (wall seconds of the slowest tick and plan)."""
+        states = self._decision_states()
+        plans = [t for st in states for t in st.plan_seconds]
+        return {
+            "reference": any(st.reference for st in states),
+            "planner": next((st.name for st in states), self.planner_override),
+            "max_tick_seconds": self.max_tick_seconds,
+            "max_plan_seconds": max(plans) if plans else None,
+            "planner_warnings": sum(len(st.warnings) for st in states),
+        }
 
     def _now(self) -> float:
         clock = getattr(self, "clock", None)
@@ -317,8 +375,10 @@ class ScenarioRun:
                 self.bus.publish(events.LOG, self.clock.now, level="info", message="run stopped")
                 break
             if step % tick_every == 0:
+                started = time.perf_counter()
                 for _ in tree.root.tick():
                     pass
+                self.max_tick_seconds = max(self.max_tick_seconds, time.perf_counter() - started)
                 statuses = _statuses(tree.root)
                 changes = {k: v for k, v in statuses.items() if last_status.get(k) != v}
                 if changes:
@@ -333,6 +393,10 @@ class ScenarioRun:
                 last_status = statuses
                 if self.worker.complete:
                     break
+                held = [st for st in self._decision_states() if st.holds_clock(self.clock.now)]
+                if held:  # a plan is due: the simulation waits for it (wall time only)
+                    held[0].wait(HOLD_WAIT)
+                    continue
             if step % pose_every == 0:
                 self._publish_poses()
             if step % watch_every == 0:
@@ -347,6 +411,7 @@ class ScenarioRun:
                     file=str(self.scenario.tree_path),
                     accepted=True,
                     error=None,
+                    warning=self._reload_warning,
                 )
                 self._publish_tree(tree)
                 self.progress(f"[{self.clock.now:7.1f} s] tree reloaded")
@@ -381,9 +446,7 @@ class ScenarioRun:
         self.bus.publish(events.POSES, self.clock.now, bodies=bodies, joints=joints)
 
     def _close(self) -> None:
-        for state in (
-            self.ctx.services.get("decision_states", {}).values() if hasattr(self, "ctx") else ()
-        ):
+        for state in self._decision_states():
             state.close()
         if hasattr(self, "scene"):
             self.scene.close()
@@ -439,6 +502,7 @@ def run_scenario(
     out_dir: str | Path | None = None,
     progress: Progress | None = None,
     perception: str | None = None,
+    planner: str | None = None,
 ) -> RunResult:
     """Load a scenario file and run it; the dashboard calls this on a background thread.
 
@@ -454,5 +518,11 @@ def run_scenario(
         else Path("runs") / time.strftime(f"{scenario.spec.scenario}-%Y%m%d-%H%M%S")
     )
     return ScenarioRun(
-        scenario, out, bus=bus, control=control, progress=progress, perception_override=perception
+        scenario,
+        out,
+        bus=bus,
+        control=control,
+        progress=progress,
+        perception_override=perception,
+        planner_override=planner,
     ).run()

@@ -24,6 +24,11 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", help="run folder (default: runs/NAME-DATE)")
     parser.add_argument("--seed", type=int, help="override the scenario's seed")
     parser.add_argument("--perception", help="override the perception plugin")
+    parser.add_argument(
+        "--planner",
+        help="override the planner plugin (any installed agr.planners entry point; "
+        "wins over the scenario and the tree)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
@@ -36,6 +41,11 @@ def resolve(name: str) -> Path:
 
 
 def prepare(args: argparse.Namespace) -> Scenario:
+    planner = getattr(args, "planner", None)
+    if planner:
+        from agr.plugins.api import PLANNER_GROUP, load_plugin
+
+        load_plugin(PLANNER_GROUP, planner)  # an unknown name: a clear error, before the run
     scenario = load_scenario(resolve(args.scenario))
     if args.seed is not None:
         scenario = dataclasses.replace(
@@ -57,7 +67,13 @@ def execute(scenario: Scenario, args: argparse.Namespace) -> RunResult:
         if not args.quiet:
             print(line, file=sys.stderr, flush=True)
 
-    return ScenarioRun(scenario, out, progress=progress, perception_override=args.perception).run()
+    return ScenarioRun(
+        scenario,
+        out,
+        progress=progress,
+        perception_override=args.perception,
+        planner_override=getattr(args, "planner", None),
+    ).run()
 
 
 def print_summary(result: RunResult) -> None:
@@ -77,7 +93,13 @@ def print_summary(result: RunResult) -> None:
     )
     print(f"  parts brought        {brought}")
     latency = s["mean_decision_latency"]
-    print(f"  decisions            {s['decisions']} (mean planning {1000 * (latency or 0):.0f} ms)")
+    fallbacks = s.get("fallbacks") or 0
+    print(
+        f"  decisions            {s['decisions']} (mean planning {1000 * (latency or 0):.0f} ms"
+        f", {fallbacks} fallback{'' if fallbacks == 1 else 's'})"
+    )
+    if s.get("reference"):
+        print(f"  reference run        planner {s.get('planner')} was shown the true world")
     print(f"  real-time factor     {s['real_time_factor']:.1f}x")
     print(f"  summary  {result.summary_path}")
     print(f"  events   {result.events_path}")

@@ -1,18 +1,35 @@
 """``agr_decision``: the node that owns the belief and asks the planner for the next task.
 
-Each tick it does one of three things:
+Each tick it does one of three things, and never waits:
 
 - a task is in flight and has no outcome yet → SUCCESS (the task subtree runs on);
-- the task in flight reported its outcome → update the planner with the action and
-  the observation, start planning the next decision → RUNNING;
-- planning is under way → RUNNING until it is done, then write the task → SUCCESS.
+- the task in flight reported its :class:`~agr.app.tasks.TaskOutcome` → update the
+  belief with the action and the observation, start planning the next decision →
+  RUNNING;
+- planning is under way → RUNNING until the plan is due, then write the next
+  :class:`~agr.app.tasks.Task` → SUCCESS.
 
-Planning runs on a worker thread (the native search releases the GIL), so the tree
-keeps ticking. Its wall-clock time is charged to the simulation clock: the node holds
-the decision back until as much simulation time has passed as planning took, so slow
-planning shows up as worker waiting time, as on the real robot. A fixed ``charge``
-instead makes a run independent of the machine (with a budget in simulations only,
-the same seed then gives the same run).
+Planning runs on a daemon thread (the native search releases the GIL), so the tree
+keeps ticking. Planning costs simulated time, as on the robot: a plan is due once as
+much simulated time has passed as planning took (or, with a fixed ``charge``, that
+many simulated seconds). While a plan is due but not finished the runner holds the
+simulation clock (:meth:`DecisionState.holds_clock`, :meth:`DecisionState.wait`), so a
+slow machine stretches wall time, never the simulated run: with a budget in
+simulations only and a fixed charge, the same seed gives the same run.
+
+The node is the planner's watchdog: it times every plan itself, warns when a plan
+overran ``time_limit``, and abandons one that is later than twice its limit (or than
+``watchdog`` seconds when there is none) for the fallback. An abandoned plan is asked
+to stop (:meth:`~agr.plugins.api.PlannerBase.stop`; the native search ends after its
+current simulation), and the belief is only touched once it has; a plugin that does
+not stop is left behind on its thread and replaced by a fresh instance of itself that
+replays the run's actions and observations.
+
+A fallback keeps the belief: the node takes the safe action (a look at the workspace,
+which changes nothing) and updates the belief with what it observes. Every fallback —
+a plugin that raised, returned no :class:`~agr.plugins.api.Decision`, chose an action
+that does not exist or whose box is gone, overran its limit, or whose ``belief()`` or
+``update()`` failed — is logged (with the plugin's traceback) and printed.
 
 The planner and belief live in a :class:`DecisionState` kept by the run, not in the
 behaviour, so a hot-reloaded tree carries on with the same belief.
@@ -20,8 +37,10 @@ behaviour, so a hot-reloaded tree carries on with the same belief.
 
 from __future__ import annotations
 
-import concurrent.futures
+import contextlib
+import threading
 import time
+import traceback
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -34,13 +53,34 @@ from agr.app import events
 from agr.app.tasks import Task, TaskOutcome
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
-from agr.plugins.api import BeliefSummary, Budget, Decision, Planner, load_planner
-from agr.plugins.pomdp import Problem
+from agr.plugins.api import (
+    BeliefSummary,
+    Budget,
+    Decision,
+    Planner,
+    PlannerError,
+    PluginError,
+    check_belief_summary,
+    check_decision,
+    is_reference,
+    load_planner,
+    planner_name,
+)
+from agr.plugins.pomdp import Problem, TrueState
 from agr.worlds.schema import spec
 from agr.worlds.yamlio import Location
 
 SAFE_ACTION = _native.PERCEIVE
 """Looking at the workspace changes nothing in the world: the fallback decision."""
+
+STOP_GRACE = 1.0
+"""Wall seconds an abandoned plan has to stop before its planner is replaced."""
+
+MAX_LEFT_BEHIND = 3
+"""Plugin threads that never returned; after this many the plugin is not used again."""
+
+Say = Callable[[str], None]
+TruthSource = Callable[[], TrueState]
 
 
 @dataclass(frozen=True)
@@ -57,10 +97,56 @@ class DecisionParams:
         default=0.0,
         ge=0.0,
     )
+    watchdog: float = spec(
+        "wall seconds after which a plan is abandoned for the fallback when there is no "
+        "time_limit (with one: twice the time_limit)",
+        default=30.0,
+        gt=0.0,
+    )
+
+
+class PlanJob:
+    """One ``plan()`` on its own daemon thread, timed by the node, not by the plugin."""
+
+    def __init__(self, planner: Planner, budget: Budget, sim_started: float) -> None:
+        self.planner = planner
+        self.budget = budget
+        self.sim_started = sim_started
+        self.wall_started = time.perf_counter()
+        self.wall_spent: float | None = None
+        self.result: object = None
+        self.error: BaseException | None = None
+        self.traceback: str | None = None
+        self.abandoned_at: float | None = None
+        self.done = threading.Event()
+        self.thread = threading.Thread(
+            target=self._run, name=f"planner-{planner_name(planner)}", daemon=True
+        )
+        self.thread.start()
+
+    def _run(self) -> None:
+        try:
+            self.result = self.planner.plan(self.budget)
+        except BaseException as exc:  # a third-party plugin may raise anything
+            self.error = exc
+            self.traceback = traceback.format_exc()
+        finally:
+            self.wall_spent = time.perf_counter() - self.wall_started
+            self.done.set()
+
+    def elapsed(self) -> float:
+        """Wall seconds the plan took (so far)."""
+        spent = self.wall_spent
+        return spent if spent is not None else time.perf_counter() - self.wall_started
 
 
 class DecisionState:
-    """The planner, its belief and the task in flight of one decision node."""
+    """The planner, its belief, the task in flight and the watchdog of one decision node.
+
+    ``factory`` makes a fresh planner of the same kind (to replace one that never
+    returned); ``truth`` tells a reference planner the true world; ``say`` prints a
+    line on the console (fallbacks and warnings).
+    """
 
     def __init__(
         self,
@@ -71,38 +157,331 @@ class DecisionState:
         particles: int,
         bus: events.EventBus | None = None,
         charge: float = 0.0,
+        *,
+        watchdog: float = 30.0,
+        say: Say | None = None,
+        truth: TruthSource | None = None,
+        factory: Callable[[], Planner] | None = None,
+        node: str = "decide",
     ) -> None:
         self.problem = problem
         self.charge = charge
         self.planner = planner
+        self.name = planner_name(planner)
         self.budget = budget
         self.seed = seed
         self.particles = particles
         self.bus = bus
-        self.planner.reset(problem, seed, particles)
+        self.watchdog = watchdog
+        self.say = say
+        self.truth = truth
+        self.factory = factory
+        self.node = node
+        self.reference = is_reference(planner)
+        if self.reference and truth is None:
+            raise PluginError(
+                f"planner '{self.name}' is a reference planner: it needs the true world, "
+                "which only a scenario run gives it",
+                hint="use it in agr run / agr bench scenario, or pick another planner",
+            )
+        self._reset(planner)
         self.next_id = 1
         self.current: Task | None = None
-        self.future: concurrent.futures.Future[Decision] | None = None
-        self.sim_started = 0.0
-        self.wall_started = 0.0
-        self.wall_spent: float | None = None
+        self.job: PlanJob | None = None
+        self.stopping: PlanJob | None = None
+        self._awaiting_stop = False
+        self.left_behind: list[threading.Thread] = []
+        self.disabled: str | None = None
+        self.history: list[tuple[int, int]] = []
         self.decisions: list[Decision] = []
         self.fallbacks: list[str] = []
+        self.warnings: list[str] = []
+        self.plan_seconds: list[float] = []
+        self.last_seconds = 0.0
+        """Wall seconds of the last plan, measured by the node (not the plugin)."""
         self.updates = 0
-        self._pool = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="planner")
+        self.max_update_seconds = 0.0
 
+    # --- reporting ---------------------------------------------------------------
     def publish(self, kind: str, t: float, **data: Any) -> None:
         if self.bus is not None:
             self.bus.publish(kind, t, **data)
 
+    def warn(self, now: float, message: str, detail: str | None = None) -> None:
+        """A warning in the log (with the plugin's traceback) and on the console."""
+        self.warnings.append(message)
+        data: dict[str, Any] = {"level": "warning", "message": message, "source": self.node}
+        if detail:
+            data["traceback"] = detail
+        self.publish(events.LOG, now, **data)
+        if self.say is not None:
+            self.say(f"[{now:7.1f} s] warning: {message}")
+
+    # --- the planner's life ------------------------------------------------------
+    def _reset(self, planner: Planner) -> None:
+        try:
+            planner.reset(self.problem, self.seed, self.particles)
+        except Exception as exc:
+            raise PluginError(
+                f"planner '{self.name}' failed to start: reset() raised {exc!r}",
+                hint="run the conformance kit on it: agr.plugins.conformance.check_planner",
+            ) from exc
+
+    @property
+    def deadline(self) -> float:
+        """Wall seconds after which a plan is abandoned."""
+        limit = self.budget.time_limit
+        return 2.0 * limit if limit else self.watchdog
+
+    def planner_free(self) -> bool:
+        """Whether the planner may be used (no abandoned plan still stopping).
+
+        An abandoned plan that has not stopped within :data:`STOP_GRACE` is left behind
+        and the planner replaced (:meth:`_replace`); this never blocks.
+        """
+        job = self.stopping
+        self._awaiting_stop = False
+        if job is None:
+            return True
+        if job.done.is_set():
+            self.stopping = None
+            return True
+        assert job.abandoned_at is not None
+        if time.perf_counter() - job.abandoned_at < STOP_GRACE:
+            self._awaiting_stop = True
+            return False
+        self.stopping = None
+        self._replace(job)
+        return True
+
+    def _replace(self, job: PlanJob) -> None:
+        """Leave a plan that never returned behind; go on with a fresh planner that
+        replays the run's actions and observations (its belief is rebuilt, not lost)."""
+        self.left_behind.append(job.thread)
+        now = job.sim_started
+        if self.factory is None or len(self.left_behind) >= MAX_LEFT_BEHIND:
+            self.disabled = (
+                f"planner '{self.name}' left {len(self.left_behind)} plans unfinished; "
+                "it is not used again in this run (every decision is the fallback)"
+            )
+            self.warn(now, self.disabled)
+            return
+        try:
+            fresh = self.factory()
+            fresh.reset(self.problem, self.seed, self.particles)
+            for action, observation in self.history:
+                fresh.update(action, observation)
+        except Exception as exc:
+            self.disabled = f"planner '{self.name}' could not be replaced: {exc!r}"
+            self.warn(now, self.disabled, traceback.format_exc())
+            return
+        self.planner = fresh
+        self.warn(
+            now,
+            f"planner '{self.name}' did not stop its abandoned plan; a fresh instance "
+            f"replayed the {len(self.history)} observations so far",
+        )
+
+    # --- planning ----------------------------------------------------------------
     def start_planning(self, now: float) -> None:
-        self.sim_started = now
-        self.wall_started = time.perf_counter()
-        self.wall_spent = None
-        self.future = self._pool.submit(self.planner.plan, self.budget)
+        if self.disabled is not None:
+            self.job = None
+            return
+        if self.reference:
+            assert self.truth is not None
+            set_truth = getattr(self.planner, "set_truth", None)
+            if callable(set_truth):
+                set_truth(self.truth())
+        self.job = PlanJob(self.planner, self.budget, now)
+
+    def _due(self, job: PlanJob) -> float:
+        """Simulated seconds after the start of ``job`` at which its plan is taken."""
+        return self.charge if self.charge > 0 else job.elapsed()
+
+    def holds_clock(self, now: float) -> bool:
+        """Whether the simulation must wait (wall time) for planning before it steps on.
+
+        True while a plan is due but not finished, and while an abandoned plan is being
+        stopped; the runner then calls :meth:`wait` instead of stepping the clock.
+        """
+        if self._awaiting_stop and self.stopping is not None:
+            return not self.stopping.done.is_set()
+        job = self.job
+        if job is None or job.done.is_set():
+            return False
+        return now - job.sim_started >= self._due(job)
+
+    def wait(self, timeout: float) -> None:
+        """Block the caller (the runner, never a tick) until planning moved on or
+        ``timeout`` wall seconds passed, whichever is first."""
+        job = self.stopping if self.stopping is not None else self.job
+        if job is None:
+            return
+        if job is self.job:
+            timeout = min(timeout, max(self.deadline - job.elapsed(), 0.0) + 1e-3)
+        job.done.wait(max(timeout, 0.0))
+
+    def poll(self, now: float) -> Decision | None:
+        """The decision once it is due (a fallback if planning failed), else None."""
+        self.last_seconds = 0.0
+        if self.job is None:  # the planner is disabled
+            return self.fallback("no planner", now, quiet=True)
+        job = self.job
+        if not job.done.is_set():
+            if job.elapsed() <= self.deadline:
+                return None
+            return self._abandon(job, now)
+        assert job.wall_spent is not None
+        if now - job.sim_started < self._due(job):
+            return None  # planning time is charged to the simulation clock
+        self.job = None
+        spent = job.wall_spent
+        self.plan_seconds.append(spent)
+        self.last_seconds = spent
+        if job.error is not None:
+            return self.fallback(f"planner '{self.name}' failed: {job.error!r}", now, job.traceback)
+        try:
+            decision = check_decision(self.problem, job.result, self.name)
+        except PlannerError as exc:
+            return self.fallback(str(exc), now)
+        illegal = self._illegal(decision)
+        if illegal is not None:
+            return self.fallback(illegal, now)
+        limit = self.budget.time_limit
+        if limit and spent > 1.5 * limit + 0.05:
+            self.warn(
+                now, f"planner '{self.name}' took {spent:.2f} s of its {limit:g} s time_limit"
+            )
+        self.decisions.append(decision)
+        if decision.fallback is not None:
+            return self._planner_fallback(decision, now)
+        return decision
+
+    def _illegal(self, decision: Decision) -> str | None:
+        """Why the chosen action is illegal in the true world (a box already taken)."""
+        action = self.problem.action(decision.action)
+        if (
+            not action.is_bring
+            or self.truth is None
+            or self.problem.hotel.model.profile != "assist"
+        ):
+            return None
+        if action.part in self.truth().in_storage:
+            return None
+        return (
+            f"planner '{self.name}' chose {action.name}, but no box of {action.part} is "
+            "left in storage (an illegal action: see problem.legal_actions)"
+        )
+
+    def _abandon(self, job: PlanJob, now: float) -> Decision:
+        job.abandoned_at = time.perf_counter()
+        self.last_seconds = job.elapsed()
+        self.plan_seconds.append(self.last_seconds)
+        self.job = None
+        self.stopping = job
+        _request_stop(job.planner)
+        return self.fallback(
+            f"planner '{self.name}' was still planning after {job.elapsed():.2f} s "
+            f"(limit {self.deadline:g} s); the plan is abandoned",
+            now,
+        )
+
+    def _planner_fallback(self, decision: Decision, now: float) -> Decision:
+        """The planner itself fell back (e.g. out of particles): its belief is lost."""
+        why = f"planner '{self.name}': {decision.fallback}"
+        belief = self._belief(now)
+        if belief is not None and belief.particles == 0 and decision.particles == 0:
+            self.warn(now, f"{why}; its belief is empty, so it starts again from the prior")
+            try:
+                self.planner.reset(
+                    self.problem, self.seed + len(self.fallbacks) + 1, self.particles
+                )
+            except Exception as exc:
+                self.disabled = f"planner '{self.name}' failed to reset: {exc!r}"
+                self.warn(now, self.disabled, traceback.format_exc())
+            self.history.clear()
+        return self.fallback(why, now)
+
+    def fallback(
+        self, why: str, now: float, detail: str | None = None, *, quiet: bool = False
+    ) -> Decision:
+        """The safe action instead of a plan; the belief is kept. Logged and printed."""
+        self.fallbacks.append(why)
+        safe = self.problem.action_name(SAFE_ACTION)
+        if not quiet:
+            self.warn(now, f"{self.node}: {why}; falling back to {safe} (belief kept)", detail)
+        return Decision(SAFE_ACTION, safe, 0, 0.0, 0, fallback=why)
+
+    # --- the belief --------------------------------------------------------------
+    def consume(self, outcome: TaskOutcome, now: float) -> None:
+        """Feed the finished task's action and observation to the belief."""
+        task = self.current
+        assert task is not None
+        self.current = None
+        observation = outcome.observation
+        if observation is None:
+            self.publish(
+                events.LOG,
+                now,
+                level="info",
+                message=f"{task.label} gave no observation ({outcome.reason}); "
+                "the belief is not updated",
+            )
+            return
+        if self.disabled is not None:
+            return
+        try:
+            self.problem.observation(task.action.id, observation)
+        except (TypeError, ValueError) as exc:
+            self.warn(now, f"{task.label}: {exc}; the belief is not updated")
+            return
+        self.history.append((task.action.id, observation))
+        try:
+            self.planner.update(task.action.id, observation)
+        except Exception as exc:
+            self.fallbacks.append(f"update failed: {exc!r}")
+            self.warn(
+                now,
+                f"{self.node}: planner '{self.name}' failed to update its belief with "
+                f"{self.problem.observation(task.action.id, observation).describe()}: "
+                f"{exc!r}; it keeps its previous belief",
+                traceback.format_exc(),
+            )
+            return
+        self.updates += 1
+        belief = self._belief(now)
+        if belief is not None:
+            self.publish(events.BELIEF, now, **belief_data(belief))
+
+    def _belief(self, now: float) -> BeliefSummary | None:
+        try:
+            return check_belief_summary(self.problem, self.planner.belief(), self.name)
+        except Exception as exc:
+            detail = None if isinstance(exc, PlannerError) else traceback.format_exc()
+            message = str(exc) if isinstance(exc, PlannerError) else repr(exc)
+            self.fallbacks.append(f"belief failed: {message}")
+            self.warn(
+                now,
+                f"{self.node}: {message}; no belief is shown (the planner keeps its own)",
+                detail,
+            )
+            return None
 
     def close(self) -> None:
-        self._pool.shutdown(wait=True, cancel_futures=True)
+        """End of the run: stop a plan in progress; threads that never return are
+        daemons and are left behind without holding the run up."""
+        for job in (self.job, self.stopping):
+            if job is not None and not job.done.is_set():
+                _request_stop(job.planner)
+                job.done.wait(0.2)
+
+
+def _request_stop(planner: Planner) -> None:
+    """Ask a planner to end its plan, if it can be asked (a broken stop() is ignored)."""
+    stop = getattr(planner, "stop", None)
+    if callable(stop):
+        with contextlib.suppress(Exception):
+            stop()
 
 
 def belief_data(belief: BeliefSummary) -> dict[str, Any]:
@@ -116,12 +495,14 @@ def belief_data(belief: BeliefSummary) -> dict[str, Any]:
     }
 
 
-def decision_data(d: Decision) -> dict[str, Any]:
+def decision_data(d: Decision, seconds: float | None = None) -> dict[str, Any]:
+    """The ``decision`` event; ``seconds`` is the planning time the node measured."""
     return {
         "action": d.action,
         "name": d.name,
         "simulations": d.simulations,
-        "seconds": d.seconds,
+        "seconds": d.seconds if seconds is None else seconds,
+        "planner_seconds": d.seconds,
         "simulations_per_second": d.simulations_per_second,
         "particles": d.particles,
         "tree_nodes": d.tree_nodes,
@@ -135,21 +516,42 @@ StateFactory = Callable[[DecisionParams, str, Location | None], DecisionState]
 
 
 def make_state_factory(
-    problem: Problem, seed: int, bus: events.EventBus | None, overrides: dict[str, Any]
+    problem: Problem,
+    seed: int,
+    bus: events.EventBus | None,
+    overrides: dict[str, Any],
+    *,
+    say: Say | None = None,
+    truth: TruthSource | None = None,
 ) -> StateFactory:
     """A factory the runner installs as the ``decision_factory`` service.
 
-    ``overrides`` (from the scenario) win over the tree's parameters.
+    ``overrides`` (from the scenario, or the command line's ``--planner``) win over the
+    tree's parameters.
     """
 
     def factory(params: DecisionParams, node: str, where: Location | None) -> DecisionState:
         merged = {**vars(params), **{k: v for k, v in overrides.items() if v is not None}}
-        planner = load_planner(str(merged["planner"]), where)
+        name = str(merged["planner"])
+        planner = load_planner(name, where)
         time_limit = float(merged["time_limit"]) or None
         budget = Budget(simulations=int(merged["simulations"]), time_limit=time_limit)
         particles = int(merged["particles"]) or int(merged["simulations"])
         charge = float(merged["charge"])
-        return DecisionState(problem, planner, budget, seed, particles, bus, charge)
+        return DecisionState(
+            problem,
+            planner,
+            budget,
+            seed,
+            particles,
+            bus,
+            charge,
+            watchdog=float(merged["watchdog"]),
+            say=say,
+            truth=truth,
+            factory=lambda: load_planner(name, where),
+            node=node,
+        )
 
     return factory
 
@@ -166,106 +568,48 @@ class AgrDecision(py_trees.behaviour.Behaviour):
         self.bb.register_key("task_outcome", access=Access.READ)
 
     def update(self) -> Status:
+        started = time.perf_counter()
+        try:
+            return self._update(self.now())
+        finally:
+            spent = time.perf_counter() - started
+            self.state.max_update_seconds = max(self.state.max_update_seconds, spent)
+
+    def _update(self, now: float) -> Status:
         s = self.state
-        now = self.now()
-        if s.current is not None and s.future is None:
+        if s.current is not None and s.job is None:
             outcome: TaskOutcome | None = (
                 self.bb.task_outcome if self.bb.exists("task_outcome") else None
             )
             if outcome is None or outcome.task_id != s.current.id:
                 return Status.SUCCESS  # the task is still running
-            self._consume(outcome, now)
+            if not s.planner_free():
+                return Status.RUNNING  # an abandoned plan is still stopping
+            s.consume(outcome, now)
             s.start_planning(now)
             return Status.RUNNING
-        if s.future is None:
-            s.start_planning(now)
-            return Status.RUNNING
-        return self._await_plan(now)
-
-    def _await_plan(self, now: float) -> Status:
-        s = self.state
-        assert s.future is not None
-        if s.charge > 0:
-            if now - s.sim_started < s.charge:
-                return Status.RUNNING  # a fixed charge: the plan is due after it
-            if s.wall_spent is None:
-                concurrent.futures.wait([s.future])  # however long the plan takes
-                s.wall_spent = time.perf_counter() - s.wall_started
-        if s.wall_spent is None:
-            waited = time.perf_counter() - s.wall_started
-            ahead = (now - s.sim_started) - waited
-            if ahead < 0 and not s.future.done():
-                return Status.RUNNING  # the simulation has not caught up with planning
-            try:
-                # The simulation may not run ahead of the planner: block the tick until
-                # wall time catches up with it (or the plan is ready).
-                s.future.result(timeout=max(ahead, 0.0))
-            except concurrent.futures.TimeoutError:
+        if s.job is None and s.current is None:
+            if not s.planner_free():
                 return Status.RUNNING
-            except Exception:  # a failing third-party planner must not stop the robot
-                pass
-            s.wall_spent = time.perf_counter() - s.wall_started
-        if now - s.sim_started < (s.charge or s.wall_spent):
-            return Status.RUNNING  # charge the planning time to the simulation clock
-        future, s.future = s.future, None
-        decision = self._decision(future, now)
+            s.start_planning(now)
+            if s.job is not None:
+                return Status.RUNNING
+        decision = s.poll(now)
+        if decision is None:
+            return Status.RUNNING
+        return self._start_task(decision, now)
+
+    def _start_task(self, decision: Decision, now: float) -> Status:
+        s = self.state
         task = Task.of(s.problem.action(decision.action), s.next_id)
         s.next_id += 1
         s.current = task
         self.bb.task = task
-        s.publish(events.DECISION, now, **decision_data(decision), task=task.as_dict())
+        data = decision_data(decision, s.last_seconds)
+        s.publish(events.DECISION, now, **data, task=task.as_dict())
         s.publish(events.TASK_STARTED, now, task=task.kind, params=task.as_dict())
         self.feedback_message = f"task {task.label}"
         return Status.SUCCESS
-
-    def _decision(self, future: concurrent.futures.Future[Decision], now: float) -> Decision:
-        s = self.state
-        try:
-            decision = future.result()
-        except Exception as exc:
-            return self._fallback(f"planner failed: {exc!r}", now)
-        s.decisions.append(decision)
-        if decision.fallback is not None:
-            return self._fallback(decision.fallback, now)
-        return decision
-
-    def _fallback(self, why: str, now: float) -> Decision:
-        """Take the safe action, start from a fresh belief, and say why."""
-        s = self.state
-        s.fallbacks.append(why)
-        s.publish(
-            events.LOG,
-            now,
-            level="warning",
-            message=f"{self.name}: {why}; falling back to {s.problem.action_name(SAFE_ACTION)}"
-            " and a fresh belief",
-        )
-        s.planner.reset(s.problem, s.seed + len(s.fallbacks), s.particles)
-        return Decision(SAFE_ACTION, s.problem.action_name(SAFE_ACTION), 0, 0.0, 0, fallback=why)
-
-    def _consume(self, outcome: TaskOutcome, now: float) -> None:
-        """Feed the finished task's action and observation to the planner."""
-        s = self.state
-        task = s.current
-        assert task is not None
-        s.current = None
-        observation = outcome.observation
-        if observation is None:
-            s.publish(
-                events.LOG,
-                now,
-                level="info",
-                message=f"{task.label} gave no observation ({outcome.reason}); "
-                "the belief is not updated",
-            )
-            return
-        try:
-            s.planner.update(task.action.id, int(observation))
-        except Exception as exc:
-            s.publish(events.LOG, now, level="warning", message=f"belief update failed: {exc!r}")
-            return
-        s.updates += 1
-        s.publish(events.BELIEF, now, **belief_data(s.planner.belief()))
 
 
 def _build(

@@ -1,25 +1,43 @@
-"""The decision node: plans off the tick thread, charges planning time, updates the belief."""
+"""The decision node: plans off the tick thread, charges planning time, keeps its belief,
+and is the watchdog of the planner plugin."""
 
 from __future__ import annotations
 
+import threading
 import time
-from typing import Any
+from typing import Any, ClassVar
 
 import py_trees
+import pytest
 from py_trees.common import Status
 
 from agr import _native
 from agr.app import events
+from agr.app.nodes import decision as decision_module
 from agr.app.nodes.decision import AgrDecision, DecisionState
-from agr.app.tasks import TaskOutcome
-from agr.plugins.api import Budget, Decision
+from agr.app.tasks import Task, TaskOutcome
+from agr.plugins.api import BeliefSummary, Budget, Decision, Planner, PluginError
 from agr.plugins.planners.native import RagePlanner
-from agr.plugins.pomdp import Problem
+from agr.plugins.pomdp import Problem, TrueState
 
 
-def node_with(planner: Any, small: Problem, clock: Any) -> tuple[AgrDecision, events.EventBus]:
+def node_with(
+    planner: Any,
+    small: Problem,
+    clock: Any,
+    budget: Budget | None = None,
+    **options: Any,
+) -> tuple[AgrDecision, events.EventBus]:
     bus = events.EventBus()
-    state = DecisionState(small, planner, Budget(simulations=2048), seed=3, particles=2048, bus=bus)
+    state = DecisionState(
+        small,
+        planner,
+        budget or Budget(simulations=2048),
+        seed=3,
+        particles=2048,
+        bus=bus,
+        **options,
+    )
     node = AgrDecision("decide", state, clock)
     node.setup_with_descendants()
     return node, bus
@@ -32,12 +50,36 @@ def tick(node: AgrDecision) -> Status:
 
 
 def run_until_decided(node: AgrDecision, clock: Any, step: float = 0.001) -> int:
+    """Tick as the runner does: the clock stands still while the node holds it."""
     ticks = 0
     while tick(node) == Status.RUNNING:
-        clock.t += step
+        if node.state.holds_clock(clock.t):
+            node.state.wait(0.01)
+        else:
+            clock.t += step
         ticks += 1
         assert ticks < 100_000
     return ticks
+
+
+def current_task() -> Task:
+    task = py_trees.blackboard.Blackboard.get("task")
+    assert isinstance(task, Task)
+    return task
+
+
+def report(task: Task) -> None:
+    """The task succeeded with a plausible observation."""
+    observation = 1 if task.action.is_bring else 0
+    py_trees.blackboard.Blackboard.set("task_outcome", TaskOutcome.succeeded(task, observation))
+
+
+def warnings_of(bus: events.EventBus) -> list[str]:
+    return [
+        str(e.data["message"])
+        for e in bus.history
+        if e.kind == events.LOG and e.data["level"] == "warning"
+    ]
 
 
 def test_plans_then_writes_a_task_and_waits_for_its_outcome(small: Problem, clock: Any) -> None:
@@ -45,18 +87,19 @@ def test_plans_then_writes_a_task_and_waits_for_its_outcome(small: Problem, cloc
     assert tick(node) == Status.RUNNING  # planning started on the worker thread
     run_until_decided(node, clock)
     state = node.state
-    assert state.wall_spent is not None and clock.t >= state.wall_spent  # time was charged
-    task = py_trees.blackboard.Blackboard.get("task")
+    assert state.plan_seconds and clock.t >= state.plan_seconds[0]  # time was charged
+    task = current_task()
     assert task.id == 1 and 0 <= task.action.id < small.num_actions
     kinds = [e.kind for e in bus.history]
     assert kinds[-2:] == [events.DECISION, events.TASK_STARTED]
+    decision = next(e for e in bus.history if e.kind == events.DECISION)
+    assert decision.data["seconds"] == pytest.approx(state.plan_seconds[0])  # measured here
     assert tick(node) == Status.SUCCESS  # the task runs; nothing to do
-    observation = 1 if task.action.is_bring else 0
-    py_trees.blackboard.Blackboard.set("task_outcome", TaskOutcome.succeeded(task, observation))
+    report(task)
     assert tick(node) == Status.RUNNING  # outcome consumed, next plan under way
     assert state.updates == 1 and bus.history[-1].kind == events.BELIEF
     run_until_decided(node, clock)
-    assert py_trees.blackboard.Blackboard.get("task").id == 2
+    assert current_task().id == 2
 
 
 class Slow(RagePlanner):
@@ -66,13 +109,25 @@ class Slow(RagePlanner):
 
 
 def test_the_simulation_does_not_run_ahead_of_planning(small: Problem, clock: Any) -> None:
-    # Each tick advances the simulation by 0.1 s; left alone it would outrun a 0.3 s plan
-    # by far. The charge must match the planning time, not the simulation's speed.
+    # Each tick would advance the simulation by 0.1 s and outrun a 0.3 s plan by far;
+    # the node holds the clock instead, so the charge is the planning time.
     node, _ = node_with(Slow(), small, clock)
     run_until_decided(node, clock, step=0.1)
-    state = node.state
-    assert state.wall_spent is not None and state.wall_spent >= 0.3
-    assert state.wall_spent <= clock.t <= state.wall_spent + 0.25
+    spent = node.state.plan_seconds[0]
+    assert spent >= 0.3
+    assert spent <= clock.t <= spent + 0.25
+
+
+def test_no_tick_blocks_while_a_slow_plan_runs(small: Problem, clock: Any) -> None:
+    node, _ = node_with(Slow(), small, clock)
+    run_until_decided(node, clock, step=0.1)
+    assert node.state.max_update_seconds < 0.05
+
+
+def test_a_fixed_charge_is_due_in_simulated_time_only(small: Problem, clock: Any) -> None:
+    node, _ = node_with(Slow(), small, clock, charge=2.0)
+    run_until_decided(node, clock, step=0.1)
+    assert clock.t == pytest.approx(2.0, abs=0.11)  # however long the plan took in wall time
 
 
 def test_an_outcome_without_observation_does_not_update_the_belief(
@@ -80,8 +135,9 @@ def test_an_outcome_without_observation_does_not_update_the_belief(
 ) -> None:
     node, bus = node_with(RagePlanner(), small, clock)
     run_until_decided(node, clock)
-    task = py_trees.blackboard.Blackboard.get("task")
-    py_trees.blackboard.Blackboard.set("task_outcome", TaskOutcome.failed(task, "black frame"))
+    py_trees.blackboard.Blackboard.set(
+        "task_outcome", TaskOutcome.failed(current_task(), "black frame")
+    )
     tick(node)
     assert node.state.updates == 0
     assert any("black frame" in str(e.data.get("message")) for e in bus.history)
@@ -92,18 +148,170 @@ class Failing(RagePlanner):
         raise RuntimeError("solver exploded")
 
 
-def test_a_failing_planner_falls_back_to_the_safe_action(small: Problem, clock: Any) -> None:
-    node, bus = node_with(Failing(), small, clock)
+def test_a_failing_planner_falls_back_and_keeps_its_belief(small: Problem, clock: Any) -> None:
+    printed: list[str] = []
+    planner = Failing()
+    node, bus = node_with(planner, small, clock, say=printed.append)
+    native = planner.native
+    for _ in range(3):
+        run_until_decided(node, clock)
+        task = current_task()
+        assert task.action.id == _native.PERCEIVE and task.kind == "observe_workspace"
+        report(task)
+        tick(node)
+    assert planner.native is native and planner.steps == 3  # never reset: the belief is kept
+    assert node.state.updates == 3 and len(node.state.fallbacks) == 3
+    warnings = warnings_of(bus)
+    assert "solver exploded" in warnings[0] and "belief kept" in warnings[0]
+    assert any("solver exploded" in line for line in printed)
+    logged = next(e for e in bus.history if e.kind == events.LOG and "traceback" in e.data)
+    assert "RuntimeError: solver exploded" in logged.data["traceback"]
+
+
+class OutOfRange(RagePlanner):
+    def _plan(self, budget: Budget) -> Decision:
+        return Decision(action=99, name="bring:nothing", simulations=0, seconds=0.0, particles=0)
+
+
+class WrongType(RagePlanner):
+    def _plan(self, budget: Budget) -> Decision:
+        return "perceive"  # type: ignore[return-value]
+
+
+@pytest.mark.parametrize(
+    ("planner", "message"),
+    [(OutOfRange(), "out of range"), (WrongType(), "returned str")],
+    ids=["out-of-range", "wrong-type"],
+)
+def test_a_malformed_decision_is_a_fallback(
+    planner: Planner, message: str, small: Problem, clock: Any
+) -> None:
+    node, bus = node_with(planner, small, clock)
     run_until_decided(node, clock)
-    task = py_trees.blackboard.Blackboard.get("task")
-    assert task.action.id == _native.PERCEIVE and task.kind == "observe_workspace"
-    warnings = [e for e in bus.history if e.kind == events.LOG and e.data["level"] == "warning"]
-    assert warnings and "solver exploded" in warnings[0].data["message"]
+    assert current_task().action.id == _native.PERCEIVE
+    assert message in warnings_of(bus)[0] and "'rage'" in warnings_of(bus)[0]
 
 
-def test_the_tree_keeps_ticking_while_planning(small: Problem, clock: Any) -> None:
-    node, _ = node_with(RagePlanner(), small, clock)
-    start = time.perf_counter()
+class Sleepy(RagePlanner):
+    """Ignores its time limit but honours a stop request."""
+
+    def _plan(self, budget: Budget) -> Decision:
+        while not self.stop_requested:
+            time.sleep(0.005)
+        return super()._plan(Budget(simulations=8))
+
+
+def test_a_late_plan_is_abandoned_and_stopped(small: Problem, clock: Any) -> None:
+    node, bus = node_with(Sleepy(), small, clock, Budget(simulations=64, time_limit=0.1))
+    started = time.perf_counter()
+    run_until_decided(node, clock)
+    assert 0.2 <= time.perf_counter() - started < 1.0  # abandoned at twice the limit
+    assert current_task().action.id == _native.PERCEIVE
+    assert "abandoned" in warnings_of(bus)[0]
+    report(current_task())
+    state = node.state
+    for _ in range(200):  # the runner's loop: hold the clock until the old plan stopped
+        tick(node)
+        if state.updates:
+            break
+        assert state.holds_clock(clock.t)
+        state.wait(0.01)
+    assert state.updates == 1 and state.job is not None  # belief updated, next plan started
+
+
+def test_the_native_search_stops_on_request(small: Problem, clock: Any) -> None:
+    planner = RagePlanner()
+    node, bus = node_with(planner, small, clock, Budget(simulations=10**9), watchdog=0.2)
+    run_until_decided(node, clock)
+    job = node.state.stopping
+    assert job is not None and job.done.wait(0.5)  # ended after its current simulation
+    assert isinstance(job.result, Decision) and job.result.extra.get("stopped") is True
+    assert "abandoned" in warnings_of(bus)[0]
+
+
+class Stuck(RagePlanner):
+    """Its second plan never returns and ignores stop requests."""
+
+    release = threading.Event()
+    plans = 0
+
+    def _plan(self, budget: Budget) -> Decision:
+        type(self).plans += 1
+        if type(self).plans == 2:
+            self.release.wait()
+        return super()._plan(budget)
+
+
+def test_a_plan_that_never_returns_is_left_behind(
+    small: Problem, clock: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(decision_module, "STOP_GRACE", 0.1)
+    node, bus = node_with(
+        Stuck(), small, clock, Budget(simulations=64, time_limit=0.05), factory=Stuck
+    )
+    try:
+        for _ in range(3):
+            run_until_decided(node, clock)
+            report(current_task())
+            tick(node)
+        state = node.state
+        assert len(state.left_behind) == 1 and state.left_behind[0].daemon
+        assert state.planner.steps == 3  # the fresh planner replayed every observation
+        assert any("replayed" in w for w in warnings_of(bus))
+    finally:
+        Stuck.release.set()
+
+
+class Reference(RagePlanner):
+    reference = True
+    seen: ClassVar[list[TrueState]] = []
+
+    def set_truth(self, truth: TrueState) -> None:
+        super().set_truth(truth)
+        self.seen.append(truth)
+
+
+def test_a_reference_planner_is_shown_the_truth_before_every_plan(
+    small: Problem, clock: Any
+) -> None:
+    truth = TrueState("A", frozenset({"green"}), frozenset(), frozenset(small.hotel.part_names))
+    node, _ = node_with(Reference(), small, clock, truth=lambda: truth)
+    run_until_decided(node, clock)
+    report(current_task())
+    run_until_decided(node, clock)
+    assert Reference.seen == [truth, truth] and node.state.reference
+    with pytest.raises(PluginError, match="reference planner"):
+        node_with(Reference(), small, clock)  # without a truth source
+
+
+def test_a_delivery_of_a_box_that_is_gone_is_a_fallback(workshop: Problem, clock: Any) -> None:
+    bring = workshop.bring("yellow")
+
+    class BringsYellow(RagePlanner):
+        def _plan(self, budget: Budget) -> Decision:
+            return Decision(bring.id, bring.name, 0, 0.0, 0)
+
+    others = frozenset(workshop.hotel.part_names) - {"yellow"}
+    truth = TrueState("A", frozenset(), frozenset(), others)
+    node, bus = node_with(
+        BringsYellow(), workshop, clock, Budget(simulations=16), truth=lambda: truth
+    )
+    run_until_decided(node, clock)
+    assert current_task().action.id == _native.PERCEIVE
+    assert "no box of yellow" in warnings_of(bus)[0]
+
+
+class NoBelief(RagePlanner):
+    def _belief(self) -> BeliefSummary:
+        return None  # type: ignore[return-value]
+
+
+def test_a_planner_without_a_belief_is_reported_and_goes_on(small: Problem, clock: Any) -> None:
+    node, bus = node_with(NoBelief(), small, clock)
+    run_until_decided(node, clock)
+    report(current_task())
     tick(node)
-    assert time.perf_counter() - start < 0.05  # the first tick only starts planning
-    assert tick(node) == Status.RUNNING
+    assert node.state.updates == 1
+    assert "belief() returned NoneType" in warnings_of(bus)[0]
+    run_until_decided(node, clock)
+    assert current_task().id == 2
