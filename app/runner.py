@@ -355,6 +355,9 @@ class ScenarioRun:
             "max_tick_seconds": self.max_tick_seconds,
             "max_plan_seconds": max(plans) if plans else None,
             "planner_warnings": sum(len(st.warnings) for st in states),
+            "belief_updates": sum(st.updates for st in states),
+            "belief_resets": sum(st.resets for st in states),
+            "plans_left_behind": sum(len(st.left_behind) for st in states),
         }
 
     def _now(self) -> float:

@@ -5,135 +5,326 @@ A plugin's own test suite runs it with one line::
     from agr.plugins.conformance import check_planner
     def test_conforms(): check_planner(MyPlanner)
 
-Each check raises ``AssertionError`` with a message that says what the plugin did
-wrong. The checks play short episodes on the small hotel against the native model,
-so they need nothing but the planner.
+Each check raises ``AssertionError`` with a sentence that names the planner, what it
+did and what to fix. The kit trusts nothing the planner reports about itself: it
+times every call with its own clock, checks the type and shape of every return, and
+plays real episodes on two models:
+
+- the small hotel of the published experiment (profile ``ecmr2025``, untimed);
+- the workshop (profile ``assist``: timed steps, one box per part in storage, so a
+  delivery is illegal once its box is gone — the legal-action mask).
 """
 
 from __future__ import annotations
 
-import math
+import threading
+import time
 from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cache
+from typing import Any
 
 from agr import _native
-from agr.plugins.api import Budget, Planner, PlannerError
+from agr.plugins.api import (
+    Budget,
+    Decision,
+    Planner,
+    PlannerError,
+    check_belief_summary,
+    check_decision,
+    planner_name,
+)
 from agr.plugins.pomdp import Problem, load_problem
 
 PlannerFactory = Callable[[], Planner]
 
+CALL_SLACK = 0.05
+"""Wall seconds a plan may run past its time budget (measured by the kit)."""
+STOP_WITHIN = 1.0
+"""Wall seconds a plan has to end after ``stop()``."""
 
-def _problem() -> Problem:
+
+@cache
+def small_hotel() -> Problem:
+    """The published experiment's instance at α = 0.85."""
     return load_problem("small_hotel", accuracy=0.85)
 
 
+@cache
+def workshop() -> Problem:
+    """The workshop model with one box per part in storage (finite storage)."""
+    parts = load_problem("workshop").hotel.part_names
+    return load_problem("workshop", storage=parts)
+
+
+def problems() -> tuple[Problem, ...]:
+    return small_hotel(), workshop()
+
+
+def _label(problem: Problem) -> str:
+    return "the workshop" if problem is workshop() else "the small hotel"
+
+
+@dataclass
+class _Calls:
+    """The planner under test, with every call timed and its failures explained."""
+
+    planner: Planner
+    name: str
+
+    def call(self, what: str, fn: Callable[[], Any]) -> tuple[Any, float]:
+        started = time.perf_counter()
+        try:
+            result = fn()
+        except AssertionError:
+            raise
+        except Exception as exc:
+            raise AssertionError(
+                f"planner '{self.name}': {what} raised {type(exc).__name__}: {exc}; "
+                "a planner must not raise in normal use"
+            ) from exc
+        return result, time.perf_counter() - started
+
+    def reset(self, problem: Problem, seed: int, particles: int) -> None:
+        self.call("reset()", lambda: self.planner.reset(problem, seed, particles))
+
+    def plan(self, problem: Problem, budget: Budget) -> tuple[Decision, float]:
+        raw, seconds = self.call("plan()", lambda: self.planner.plan(budget))
+        try:
+            return check_decision(problem, raw, self.name), seconds
+        except PlannerError as exc:
+            raise AssertionError(str(exc)) from exc
+
+    def update(self, action: int, observation: int, terminal: bool = False) -> None:
+        self.call("update()", lambda: self.planner.update(action, observation, terminal))
+
+    def belief(self, problem: Problem) -> None:
+        raw, _ = self.call("belief()", self.planner.belief)
+        try:
+            check_belief_summary(problem, raw, self.name)
+        except PlannerError as exc:
+            raise AssertionError(str(exc)) from exc
+
+
+def _calls(factory: PlannerFactory) -> _Calls:
+    try:
+        planner = factory()
+    except Exception as exc:
+        raise AssertionError(
+            f"the planner factory raised {type(exc).__name__}: {exc}; "
+            "a planner class must be constructible without arguments"
+        ) from exc
+    return _Calls(planner, planner_name(planner))
+
+
 def play(
-    factory: PlannerFactory, seed: int, steps: int, budget: Budget, problem: Problem | None = None
+    factory: PlannerFactory,
+    seed: int,
+    steps: int,
+    budget: Budget,
+    problem: Problem | None = None,
+    env_seed: int | None = None,
 ) -> list[int]:
-    """Play up to ``steps`` real steps against the model; returns the actions taken."""
-    problem = problem or _problem()
-    planner = factory()
-    planner.reset(problem, seed, particles=budget.simulations or 256)
-    env_rng = _native.Rng(seed + 1000)
+    """Play up to ``steps`` real steps against the model; returns the actions taken.
+
+    Every decision is checked: a :class:`Decision` of an action that is legal in the
+    true state, and the belief after each update is a well-formed summary.
+    """
+    problem = problem or small_hotel()
+    calls = _calls(factory)
+    calls.reset(problem, seed, budget.simulations or 256)
+    env_rng = _native.Rng((seed if env_seed is None else env_seed) + 1000)
     world = problem.model.sample_initial(env_rng)
     actions = []
     for _ in range(steps):
-        decision = planner.plan(budget)
+        decision, _ = calls.plan(problem, budget)
+        legal = problem.legal_actions(world)
+        if all(a.id != decision.action for a in legal):
+            raise AssertionError(
+                f"planner '{calls.name}' chose {decision.name} on {_label(problem)}, which "
+                f"the model does not allow there (legal: {', '.join(map(str, legal))}); "
+                "choose among problem.legal_actions(state) of a particle"
+            )
         actions.append(decision.action)
         observation, _, terminal = problem.model.step(world, decision.action, env_rng)
-        planner.update(decision.action, observation, terminal)
+        calls.update(decision.action, observation, terminal)
         if terminal:
             break
+        calls.belief(problem)
     return actions
 
 
 def check_determinism(factory: PlannerFactory, simulations: int = 64) -> None:
-    """The same seed gives the same decisions; another seed may differ."""
+    """The same seed gives the same decisions, on both models."""
     budget = Budget(simulations=simulations)
-    first = play(factory, 7, 12, budget)
-    second = play(factory, 7, 12, budget)
-    assert first == second, f"same seed, different actions: {first} vs {second}"
+    for problem in problems():
+        first = play(factory, 7, 12, budget, problem)
+        second = play(factory, 7, 12, budget, problem)
+        if first != second:
+            raise AssertionError(
+                f"planner '{_name(factory)}': the same seed gave different actions on "
+                f"{_label(problem)}: {first} vs {second}; draw every random choice from an "
+                "RNG seeded in reset(problem, seed, ...)"
+            )
+
+
+def check_seeds_matter(factory: PlannerFactory, simulations: int = 64) -> None:
+    """Another seed can give another run (the seed is not ignored)."""
+    budget = Budget(simulations=simulations)
+    runs = {tuple(play(factory, seed, 12, budget, small_hotel(), env_seed=0)) for seed in range(6)}
+    if len(runs) == 1:
+        raise AssertionError(
+            f"planner '{_name(factory)}': seeds 0-5 gave the same 12 actions in the same "
+            "world; seed the planner's RNG with the seed that reset() receives"
+        )
 
 
 def check_legal_actions(factory: PlannerFactory, simulations: int = 64) -> None:
-    """Every decision names an action of the problem, and its name matches."""
-    problem = _problem()
-    planner = factory()
-    planner.reset(problem, 3, particles=simulations)
-    decision = planner.plan(Budget(simulations=simulations))
-    assert 0 <= decision.action < problem.num_actions, f"illegal action {decision.action}"
-    assert decision.name == problem.action_name(decision.action)
-    for seed in range(3):
-        for action in play(factory, seed, 20, Budget(simulations=simulations)):
-            assert 0 <= action < problem.num_actions, f"illegal action {action}"
+    """Every decision names a legal action of the problem, on both models."""
+    for problem in problems():
+        for seed in range(3):
+            play(factory, seed, 20, Budget(simulations=simulations), problem)
+    # On the workshop a delivered box is gone: its delivery is illegal from then on.
+    problem = workshop()
+    calls = _calls(factory)
+    calls.reset(problem, 4, simulations)
+    for part in problem.hotel.part_names[:-1]:
+        calls.update(problem.bring(part).id, 1)
+    last = problem.bring(problem.hotel.part_names[-1])
+    legal = {a.id for a in problem.actions if not a.is_bring} | {last.id}
+    for _ in range(3):
+        decision, _ = calls.plan(problem, Budget(simulations=simulations))
+        if decision.action not in legal:
+            raise AssertionError(
+                f"planner '{calls.name}' chose {decision.name} after that box was delivered "
+                "(its box is gone under finite storage); respect problem.legal_actions(state)"
+            )
+        calls.update(decision.action, 1 if decision.action == last.id else 0)
 
 
 def check_budget(factory: PlannerFactory) -> None:
-    """A simulation budget is never exceeded; a time budget is kept to within 50 ms."""
-    problem = _problem()
-    planner = factory()
-    planner.reset(problem, 5, particles=128)
-    decision = planner.plan(Budget(simulations=40))
-    assert decision.simulations <= 40, f"ran {decision.simulations} simulations of 40"
-    decision = planner.plan(Budget(time_limit=0.05))
-    assert decision.seconds <= 0.1, f"took {decision.seconds:.3f} s of a 0.05 s budget"
+    """A simulation budget is never exceeded; a time budget is kept (timed by the kit)."""
+    problem = small_hotel()
+    calls = _calls(factory)
+    calls.reset(problem, 5, 128)
+    decision, _ = calls.plan(problem, Budget(simulations=40))
+    if decision.simulations > 40:
+        raise AssertionError(
+            f"planner '{calls.name}' ran {decision.simulations} simulations of a budget of 40"
+        )
+    for limit in (0.05, 0.2):
+        _, seconds = calls.plan(problem, Budget(time_limit=limit))
+        if seconds > limit + CALL_SLACK:
+            raise AssertionError(
+                f"planner '{calls.name}': plan() took {seconds:.3f} s (timed by the kit) of a "
+                f"{limit} s time budget; check budget.time_limit in the search loop"
+            )
+
+
+def check_stop(factory: PlannerFactory) -> None:
+    """A plan asked to ``stop()`` from another thread ends soon (if the planner can stop)."""
+    calls = _calls(factory)
+    stop = getattr(calls.planner, "stop", None)
+    if not callable(stop):
+        return  # the decision node leaves such a plan behind instead
+    problem = small_hotel()
+    calls.reset(problem, 6, 256)
+    done = threading.Event()
+    failure: list[BaseException] = []
+
+    def run() -> None:
+        try:
+            calls.plan(problem, Budget(simulations=10**9))
+        except BaseException as exc:
+            failure.append(exc)
+        finally:
+            done.set()
+
+    threading.Thread(target=run, daemon=True).start()
+    time.sleep(0.05)
+    stop()
+    if not done.wait(STOP_WITHIN):
+        raise AssertionError(
+            f"planner '{calls.name}': plan() went on for more than {STOP_WITHIN} s after "
+            "stop(); end the search loop when self.stop_requested is true"
+        )
+    if failure:
+        raise AssertionError(
+            f"planner '{calls.name}': a stopped plan() must still return a Decision"
+        ) from failure[0]
+    calls.update(_native.PERCEIVE, 0)  # a stopped plan leaves the belief usable
 
 
 def check_lifecycle(factory: PlannerFactory) -> None:
     """Planning before reset, and updating after the episode ended, are clear errors."""
-    problem = _problem()
-    planner = factory()
+    problem = small_hotel()
+    planner = _calls(factory).planner
+    name = planner_name(planner)
     try:
         planner.plan(Budget(simulations=8))
     except PlannerError:
         pass
+    except Exception as exc:
+        raise AssertionError(
+            f"planner '{name}': plan() before reset() raised {type(exc).__name__}: {exc}; "
+            "raise agr.plugins.api.PlannerError (PlannerBase does)"
+        ) from exc
     else:
-        raise AssertionError("plan() before reset() must raise PlannerError")
-    planner.reset(problem, 1, particles=16)
+        raise AssertionError(f"planner '{name}': plan() before reset() must raise PlannerError")
+    planner.reset(problem, 1, 16)
     decision = planner.plan(Budget(simulations=8))
     planner.update(decision.action, 0, terminal=True)
-    for call in (
-        lambda: planner.update(decision.action, 0),
-        lambda: planner.plan(Budget(simulations=8)),
+    for what, call in (
+        ("update()", lambda: planner.update(decision.action, 0)),
+        ("plan()", lambda: planner.plan(Budget(simulations=8))),
     ):
         try:
             call()
         except PlannerError as exc:
-            assert "ended" in str(exc), f"unclear error after the end: {exc}"
+            if "ended" not in str(exc):
+                raise AssertionError(
+                    f"planner '{name}': unclear error after the end: {exc}"
+                ) from exc
         else:
-            raise AssertionError("update()/plan() after a terminal update must raise PlannerError")
+            raise AssertionError(
+                f"planner '{name}': {what} after a terminal update must raise PlannerError"
+            )
+    planner.reset(problem, 1, 16)
     try:
-        planner.reset(problem, 1, particles=16)
         planner.update(problem.num_actions, 0)
     except ValueError:
         pass
     else:
-        raise AssertionError("update() with an out-of-range action must raise ValueError")
+        raise AssertionError(
+            f"planner '{name}': update() with an out-of-range action must raise ValueError"
+        )
 
 
 def check_belief(factory: PlannerFactory, simulations: int = 64) -> None:
     """The belief names every type and part, P(type) sums to 1, all values in [0, 1]."""
-    problem = _problem()
-    planner = factory()
-    planner.reset(problem, 2, particles=simulations)
-    for _ in range(3):
-        belief = planner.belief()
-        assert set(belief.p_type) == set(problem.hotel.type_names)
-        assert set(belief.p_assembled) == set(problem.hotel.part_names)
-        assert set(belief.p_empty) == set(problem.hotel.part_names)
-        total = sum(belief.p_type.values())
-        assert math.isclose(total, 1.0, abs_tol=1e-9), f"P(type) sums to {total}"
-        for value in (
-            *belief.p_type.values(),
-            *belief.p_assembled.values(),
-            *belief.p_empty.values(),
-        ):
-            assert 0.0 <= value <= 1.0, f"probability {value} outside [0, 1]"
-        assert 0.0 <= belief.entropy <= math.log2(len(problem.hotel.types)) + 1e-9
-        decision = planner.plan(Budget(simulations=simulations))
-        planner.update(decision.action, 1 if decision.action >= 3 else 0)
+    for problem in problems():
+        calls = _calls(factory)
+        calls.reset(problem, 2, simulations)
+        for _ in range(3):
+            calls.belief(problem)
+            decision, _ = calls.plan(problem, Budget(simulations=simulations))
+            calls.update(decision.action, 1 if decision.action >= _native.FIRST_BRING else 0)
+        calls.belief(problem)
 
 
-CHECKS = (check_determinism, check_legal_actions, check_budget, check_lifecycle, check_belief)
+def _name(factory: PlannerFactory) -> str:
+    return planner_name(_calls(factory).planner)
+
+
+CHECKS = (
+    check_determinism,
+    check_seeds_matter,
+    check_legal_actions,
+    check_budget,
+    check_stop,
+    check_lifecycle,
+    check_belief,
+)
 
 
 def check_planner(factory: PlannerFactory) -> None:

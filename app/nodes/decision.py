@@ -192,6 +192,8 @@ class DecisionState:
         self._awaiting_stop = False
         self.left_behind: list[threading.Thread] = []
         self.disabled: str | None = None
+        self.pending: tuple[str, str | None] | None = None
+        """A failure of the belief to answer with a fallback at the next decision."""
         self.history: list[tuple[int, int]] = []
         self.decisions: list[Decision] = []
         self.fallbacks: list[str] = []
@@ -200,6 +202,8 @@ class DecisionState:
         self.last_seconds = 0.0
         """Wall seconds of the last plan, measured by the node (not the plugin)."""
         self.updates = 0
+        self.resets = 0
+        """Times the belief was thrown away (only when the planner lost every particle)."""
         self.max_update_seconds = 0.0
 
     # --- reporting ---------------------------------------------------------------
@@ -284,8 +288,8 @@ class DecisionState:
 
     # --- planning ----------------------------------------------------------------
     def start_planning(self, now: float) -> None:
-        if self.disabled is not None:
-            self.job = None
+        if self.disabled is not None or self.pending is not None:
+            self.job = None  # the next decision is the fallback (see poll)
             return
         if self.reference:
             assert self.truth is not None
@@ -324,8 +328,11 @@ class DecisionState:
     def poll(self, now: float) -> Decision | None:
         """The decision once it is due (a fallback if planning failed), else None."""
         self.last_seconds = 0.0
-        if self.job is None:  # the planner is disabled
-            return self.fallback("no planner", now, quiet=True)
+        if self.job is None:
+            if self.pending is not None:  # the belief or its update just failed
+                (why, detail), self.pending = self.pending, None
+                return self.fallback(why, now, detail)
+            return self.fallback("no planner", now, quiet=True)  # disabled: said once
         job = self.job
         if not job.done.is_set():
             if job.elapsed() <= self.deadline:
@@ -392,6 +399,7 @@ class DecisionState:
         belief = self._belief(now)
         if belief is not None and belief.particles == 0 and decision.particles == 0:
             self.warn(now, f"{why}; its belief is empty, so it starts again from the prior")
+            self.resets += 1
             try:
                 self.planner.reset(
                     self.problem, self.seed + len(self.fallbacks) + 1, self.particles
@@ -439,12 +447,9 @@ class DecisionState:
         try:
             self.planner.update(task.action.id, observation)
         except Exception as exc:
-            self.fallbacks.append(f"update failed: {exc!r}")
-            self.warn(
-                now,
-                f"{self.node}: planner '{self.name}' failed to update its belief with "
-                f"{self.problem.observation(task.action.id, observation).describe()}: "
-                f"{exc!r}; it keeps its previous belief",
+            seen = self.problem.observation(task.action.id, observation).describe()
+            self.pending = (
+                f"planner '{self.name}' failed to update its belief with {seen}: {exc!r}",
                 traceback.format_exc(),
             )
             return
@@ -454,18 +459,18 @@ class DecisionState:
             self.publish(events.BELIEF, now, **belief_data(belief))
 
     def _belief(self, now: float) -> BeliefSummary | None:
+        """The planner's checked belief summary; on failure None, and the next decision
+        is a fallback (the planner keeps its own belief)."""
         try:
             return check_belief_summary(self.problem, self.planner.belief(), self.name)
+        except PlannerError as exc:
+            self.pending = (str(exc), None)
         except Exception as exc:
-            detail = None if isinstance(exc, PlannerError) else traceback.format_exc()
-            message = str(exc) if isinstance(exc, PlannerError) else repr(exc)
-            self.fallbacks.append(f"belief failed: {message}")
-            self.warn(
-                now,
-                f"{self.node}: {message}; no belief is shown (the planner keeps its own)",
-                detail,
+            self.pending = (
+                f"planner '{self.name}': belief() raised {exc!r}",
+                traceback.format_exc(),
             )
-            return None
+        return None
 
     def close(self) -> None:
         """End of the run: stop a plan in progress; threads that never return are

@@ -4,7 +4,11 @@ It searches the same generative model as the native planners (``problem.model.st
 through the bindings) and follows the same rules (spec §7): UCB1 with untried actions
 first, an observation child created on the second visit of its action, particles kept
 at depth 1 for the next belief, reinvigoration by local moves, and a random fallback
-when the belief runs out. It is ~100× slower than ``pomcp``: read it, don't race it.
+when the belief runs out. Like the native search it only takes the model's legal
+actions (``problem.legal_mask``: under the workshop's finite storage a delivery needs
+its box), in the tree, in rollouts and in the final choice; and it ends a plan early
+when the caller asks it to stop. It is ~100× slower than ``pomcp``: read it, don't race
+it.
 """
 
 from __future__ import annotations
@@ -36,6 +40,8 @@ class HistoryNode:
     """A history in the search tree: its visit count, actions and (at depth 1) particles."""
 
     num_actions: int
+    legal: int = -1
+    """The actions allowed here, as a bit mask (from the state that reached the node)."""
     visits: int = 0
     actions: list[ActionNode] = field(default_factory=list)
     particles: list[_native.AgrState] = field(default_factory=list)
@@ -55,6 +61,7 @@ class PythonPomcpPlanner(PlannerBase):
         self._particles: list[_native.AgrState] = []
         self._root: HistoryNode | None = None
         self._last_simulations = 1
+        self._last_state = _native.AgrState()
 
     # --- lifecycle -------------------------------------------------------------
     def _reset(self, problem: Problem, seed: int, particles: int) -> None:
@@ -62,12 +69,15 @@ class PythonPomcpPlanner(PlannerBase):
         self._particles = [problem.model.sample_initial(self._rng) for _ in range(particles)]
         self._root = HistoryNode(problem.num_actions)
         self._last_simulations = particles
+        self._last_state = self._particles[0]
 
     def _plan(self, budget: Budget) -> Decision:
         problem = self.problem
         start = time.perf_counter()
         if not self._particles:
             action = self._rng.below(problem.num_actions)
+            while problem.legal_mask(self._last_state) >> action & 1 == 0:
+                action = self._rng.below(problem.num_actions)
             return Decision(
                 action=action,
                 name=problem.action_name(action),
@@ -76,9 +86,13 @@ class PythonPomcpPlanner(PlannerBase):
                 particles=0,
                 fallback="out of particles: acting uniformly at random",
             )
-        root = self._root = HistoryNode(problem.num_actions)
+        self._last_state = self._particles[0]
+        legal = problem.legal_mask(self._last_state)  # every particle agrees on the storage
+        root = self._root = HistoryNode(problem.num_actions, legal)
         done = 0
         while budget.simulations is None or done < budget.simulations:
+            if self.stop_requested and done:
+                break
             if (
                 budget.time_limit is not None
                 and done
@@ -99,6 +113,7 @@ class PythonPomcpPlanner(PlannerBase):
             actions=tuple(
                 ActionValue(a, problem.action_name(a), q.visits, q.value)
                 for a, q in enumerate(root.actions)
+                if legal >> a & 1
             ),
         )
 
@@ -116,24 +131,16 @@ class PythonPomcpPlanner(PlannerBase):
                     if model.local_move(state, action, observation, self._rng):
                         following.append(state)
                         break
+        # One state follows the real actions, so that without particles the random
+        # fallback still knows the legal actions (a delivered box stays gone).
+        anchor = (self._particles[0] if self._particles else self._last_state).copy()
+        model.step(anchor, action, self._rng)
         self._particles = following
+        self._last_state = following[0] if following else anchor
         self._root = HistoryNode(self.problem.num_actions)
 
     def _belief(self) -> BeliefSummary:
-        hotel = self.problem.hotel
-        if not self._particles:
-            return self.problem.prior()
-        n = len(self._particles)
-        p_type = dict.fromkeys(hotel.type_names, 0.0)
-        p_assembled = dict.fromkeys(hotel.part_names, 0.0)
-        p_empty = dict.fromkeys(hotel.part_names, 0.0)
-        for s in self._particles:
-            p_type[hotel.type_names[s.type]] += 1 / n
-            for i, part in enumerate(hotel.part_names):
-                p_assembled[part] += ((s.assembled >> i) & 1) / n
-                p_empty[part] += (1 - ((s.available >> i) & 1)) / n
-        assumed = bool(self._particles) and self._particles[0].type_assumed
-        return BeliefSummary(p_type, p_assembled, p_empty, len(self._particles), assumed)
+        return self.problem.summarise(self._particles)  # native; the prior when empty
 
     # --- search ----------------------------------------------------------------
     def _simulate(self, state: _native.AgrState, node: HistoryNode, depth: int) -> float:
@@ -147,7 +154,8 @@ class PythonPomcpPlanner(PlannerBase):
         q = node.actions[action]
         child = q.children.get(observation)
         if child is None and not terminal and q.visits >= 1:  # expand on the second visit
-            child = q.children[observation] = HistoryNode(self.problem.num_actions)
+            legal = self.problem.legal_mask(state)
+            child = q.children[observation] = HistoryNode(self.problem.num_actions, legal)
         delayed = 0.0
         if not terminal:
             if child is not None:
@@ -164,7 +172,10 @@ class PythonPomcpPlanner(PlannerBase):
         model = self.problem.model
         total, discount = 0.0, 1.0
         while depth < MAX_DEPTH:
+            legal = self.problem.legal_mask(state)
             action = self._rng.below(model.num_actions)
+            while legal >> action & 1 == 0:  # uniformly among the legal actions
+                action = self._rng.below(model.num_actions)
             _, reward, terminal = model.step(state, action, self._rng)
             total += discount * reward
             discount *= model.discount(action)
@@ -181,12 +192,14 @@ class PythonPomcpPlanner(PlannerBase):
                 return math.inf
             return q.value + EXPLORATION * math.sqrt(log_n / q.visits)
 
-        return self._argmax([score(q) for q in node.actions])
+        return self._argmax(node, [score(q) for q in node.actions])
 
     def _greedy(self, node: HistoryNode) -> int:
-        return self._argmax([q.value for q in node.actions])
+        return self._argmax(node, [q.value for q in node.actions])
 
-    def _argmax(self, scores: list[float]) -> int:
-        best = max(scores)
-        ties = [a for a, s in enumerate(scores) if s == best]
+    def _argmax(self, node: HistoryNode, scores: list[float]) -> int:
+        """The legal action of ``node`` with the best score; ties break at random."""
+        legal = [a for a in range(len(scores)) if node.legal >> a & 1]
+        best = max(scores[a] for a in legal)
+        ties = [a for a in legal if scores[a] == best]
         return ties[self._rng.below(len(ties))]

@@ -1,4 +1,9 @@
-"""``random``: a uniformly random policy, the floor every real planner must beat."""
+"""``random``: a uniformly random policy, the floor every real planner must beat.
+
+It picks uniformly among the model's legal actions. To know them it steps one sampled
+state with every real action: the boxes left in storage follow the deliveries, which
+every state of the belief agrees on.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +11,7 @@ import random
 import time
 from typing import ClassVar
 
+from agr import _native
 from agr.plugins.api import BeliefSummary, Budget, Decision, PlannerBase
 from agr.plugins.pomdp import Problem
 
@@ -18,13 +24,18 @@ class RandomPlanner(PlannerBase):
     def __init__(self) -> None:
         super().__init__()
         self._rng = random.Random(0)
+        self._model_rng = _native.Rng(0)
+        self._state = _native.AgrState()
 
     def _reset(self, problem: Problem, seed: int, particles: int) -> None:
         self._rng = random.Random(seed)
+        self._model_rng = _native.Rng(seed)
+        self._state = problem.model.sample_initial(self._model_rng)
 
     def _plan(self, budget: Budget) -> Decision:
         start = time.perf_counter()
-        action = self._rng.randrange(self.problem.num_actions)
+        legal = self.problem.legal_actions(self._state)
+        action = legal[self._rng.randrange(len(legal))].id
         return Decision(
             action=action,
             name=self.problem.action_name(action),
@@ -34,7 +45,8 @@ class RandomPlanner(PlannerBase):
         )
 
     def _update(self, action: int, observation: int) -> None:
-        pass  # a random policy ignores what it sees
+        # A random policy ignores what it sees; the sample only tracks the storage.
+        self.problem.model.step(self._state, action, self._model_rng)
 
     def _belief(self) -> BeliefSummary:
         return self.problem.prior()

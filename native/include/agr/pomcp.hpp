@@ -61,7 +61,8 @@ class Pomcp {
   static constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 
   Pomcp(const D& domain, SearchParams params, uint64_t seed)
-      : d_(domain), p_(params), rng_(seed), num_actions_(domain.num_actions()) {
+      : d_(domain), p_(params), rng_(seed), anchor_rng_(seed ^ 0x9E3779B97F4A7C15ull),
+        num_actions_(domain.num_actions()) {
     if (p_.max_depth < 1) throw std::invalid_argument("max_depth: must be at least 1");
     if (p_.exploration < 0) throw std::invalid_argument("exploration: must be >= 0");
     if (num_actions_ < 1 || num_actions_ > 64)
@@ -97,7 +98,13 @@ class Pomcp {
     if (particles_.empty()) {
       out.random_fallback = true;
       stop_.store(false, std::memory_order_relaxed);
-      out.action = static_cast<int>(rng_.below(static_cast<uint32_t>(num_actions_)));
+      // Uniformly among the actions that were legal when the belief was last known
+      // (a delivery whose box is gone stays illegal without particles too).
+      const uint64_t all = num_actions_ >= 64 ? ~0ull : (1ull << num_actions_) - 1;
+      const uint64_t mask = (last_legal_ & all) ? (last_legal_ & all) : all;
+      uint32_t pick = rng_.below(static_cast<uint32_t>(__builtin_popcountll(mask)));
+      for (int a = 0; a < num_actions_; ++a)
+        if (((mask >> a) & 1u) && pick-- == 0) out.action = a;
       return out.action;
     }
     clear_tree();
@@ -139,6 +146,7 @@ class Pomcp {
   bool update(int action, uint64_t observation) {
     if (action < 0 || action >= num_actions_)
       throw std::invalid_argument("action: out of range");
+    if (!particles_.empty()) anchor_ = particles_.front();
     std::vector<State> next;
     if (!vnodes_.empty()) {
       const uint32_t child = find_child(vnodes_[0].first_q + static_cast<uint32_t>(action), observation);
@@ -162,7 +170,13 @@ class Pomcp {
       if (p_.ire) update_relevance();
     }
     particles_ = std::move(next);
-    if (particles_.empty()) out_of_particles_ = true;
+    if (particles_.empty()) {
+      // Without a belief, one state follows the real actions so that the random
+      // fallback still knows the legal actions (a delivered box stays gone).
+      out_of_particles_ = true;
+      d_.step(anchor_, action, anchor_rng_);
+      last_legal_ = d_.legal_actions(anchor_);
+    }
     clear_tree();
     return !particles_.empty();
   }
@@ -205,7 +219,7 @@ class Pomcp {
     for (auto& set : depth1_) set.clear();
     depth1_used_ = 0;
     const uint32_t root = new_vnode();
-    if (!particles_.empty()) vnodes_[root].legal = d_.legal_actions(particles_.front());
+    if (!particles_.empty()) last_legal_ = vnodes_[root].legal = d_.legal_actions(particles_.front());
   }
 
   uint32_t new_vnode() {
@@ -461,6 +475,9 @@ class Pomcp {
   std::vector<double> relevance_;
   uint32_t active_parts_ = 0;
   std::atomic<bool> stop_{false};
+  uint64_t last_legal_ = ~0ull;  // legal actions of the root, or of anchor_ without particles
+  State anchor_{};               // the last belief's first particle, stepped on without one
+  Rng anchor_rng_;
 };
 
 }  // namespace agr

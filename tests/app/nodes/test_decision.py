@@ -306,12 +306,15 @@ class NoBelief(RagePlanner):
         return None  # type: ignore[return-value]
 
 
-def test_a_planner_without_a_belief_is_reported_and_goes_on(small: Problem, clock: Any) -> None:
+def test_a_planner_without_a_belief_falls_back_once_and_goes_on(small: Problem, clock: Any) -> None:
     node, bus = node_with(NoBelief(), small, clock)
     run_until_decided(node, clock)
     report(current_task())
     tick(node)
     assert node.state.updates == 1
-    assert "belief() returned NoneType" in warnings_of(bus)[0]
+    run_until_decided(node, clock)  # the next decision is the fallback, said once
+    assert current_task().id == 2 and current_task().action.id == _native.PERCEIVE
+    assert len(warnings_of(bus)) == 1 and "belief() returned NoneType" in warnings_of(bus)[0]
+    report(current_task())
     run_until_decided(node, clock)
-    assert current_task().id == 2
+    assert node.state.updates == 2 and len(node.state.fallbacks) == 2  # None again

@@ -1,0 +1,54 @@
+"""A live run keeps one belief for hundreds of decisions: no horizon, no fallback, no
+return to the prior (the model's 100-step horizon belongs to benchmark episodes only)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from agr.app.cli import main
+from agr.app.events import read_events
+from agr.worlds.hotel import builtin_world
+
+SCENARIO = """scenario: long
+world: {world}
+planner: {{name: rage, simulations: 256, time_limit: 0, charge: 0.2}}
+perception: {{plugin: oracle}}
+hotel_type: A
+inventory: [red, purple, magenta, orange, bright_green]
+seed: 3
+limits: {{sim_seconds: 1400}}
+"""
+
+
+def slow_world(tmp_path: Path) -> Path:
+    """The workshop with a slow worker (pace 30 s) and no yellow box in storage: the
+    worker waits for yellow for good, so the robot keeps deciding until the limit."""
+    text = builtin_world("workshop").read_text()
+    text = text.replace("pace: 12.5", "pace: 30.0")
+    lines = [line for line in text.splitlines() if "{part: yellow," not in line]
+    world = tmp_path / "slow_workshop.yaml"
+    world.write_text("\n".join(lines) + "\n")
+    return world
+
+
+@pytest.mark.slow
+def test_four_hundred_decisions_keep_one_belief(tmp_path: Path) -> None:
+    scenario = tmp_path / "long.yaml"
+    scenario.write_text(SCENARIO.format(world=slow_world(tmp_path)))
+    out = tmp_path / "run"
+    assert main(["run", str(scenario), "--out", str(out), "--quiet"]) == 1  # never complete
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["decisions"] >= 400, summary["decisions"]
+    assert summary["fallbacks"] == 0 and summary["belief_resets"] == 0
+    assert summary["belief_updates"] >= 399
+    events = list(read_events(out / "events.jsonl"))
+    entropy = [float(e.data["entropy"]) for e in events if e.kind == "belief"]
+    assert len(entropy) >= 399
+    # Once the type is known (red, an A-only part, is mounted early), it stays known:
+    # the belief never jumps back to the uniform prior (1 bit).
+    known = next(i for i, h in enumerate(entropy) if h < 0.2)
+    assert known < 100 and max(entropy[known:]) < 0.9
+    assert not any(e.kind == "log" and e.data.get("level") == "warning" for e in events)
