@@ -353,6 +353,10 @@ class ScenarioRun:
             "reference": any(st.reference for st in states),
             "planner": next((st.name for st in states), self.planner_override),
             "max_tick_seconds": self.max_tick_seconds,
+            "max_decision_tick_seconds": max((st.max_update_seconds for st in states), default=0.0),
+            "max_decision_tick_cpu_seconds": max(
+                (st.max_update_cpu_seconds for st in states), default=0.0
+            ),
             "max_plan_seconds": max(plans) if plans else None,
             "planner_warnings": sum(len(st.warnings) for st in states),
             "belief_updates": sum(st.updates for st in states),

@@ -3,14 +3,15 @@
 Each tick it does one of three things, and never waits:
 
 - a task is in flight and has no outcome yet → SUCCESS (the task subtree runs on);
-- the task in flight reported its :class:`~agr.app.tasks.TaskOutcome` → update the
-  belief with the action and the observation, start planning the next decision →
-  RUNNING;
-- planning is under way → RUNNING until the plan is due, then write the next
-  :class:`~agr.app.tasks.Task` → SUCCESS.
+- the task in flight reported its :class:`~agr.app.tasks.TaskOutcome` → hand the
+  planner thread the next job (update the belief with the action and the observation,
+  then plan) → RUNNING;
+- planning is under way → RUNNING until the plan is due, then publish the belief and
+  write the next :class:`~agr.app.tasks.Task` → SUCCESS.
 
-Planning runs on a daemon thread (the native search releases the GIL), so the tree
-keeps ticking. Planning costs simulated time, as on the robot: a plan is due once as
+Belief updates and plans run on the node's daemon thread (the native search releases
+the GIL), so a tick only hands work over and looks at the result: the tree keeps
+ticking. Planning costs simulated time, as on the robot: a plan is due once as
 much simulated time has passed as planning took (or, with a fixed ``charge``, that
 many simulated seconds). While a plan is due but not finished the runner holds the
 simulation clock (:meth:`DecisionState.holds_clock`, :meth:`DecisionState.wait`), so a
@@ -38,6 +39,7 @@ behaviour, so a hot-reloaded tree carries on with the same belief.
 from __future__ import annotations
 
 import contextlib
+import queue
 import threading
 import time
 import traceback
@@ -106,38 +108,85 @@ class DecisionParams:
 
 
 class PlanJob:
-    """One ``plan()`` on its own daemon thread, timed by the node, not by the plugin."""
+    """One decision's work for the planner, off the tick: update the belief with the
+    last task's observation (if any), read its summary, plan. Timed by the node, not by
+    the plugin; each step's failure is kept with its traceback."""
 
-    def __init__(self, planner: Planner, budget: Budget, sim_started: float) -> None:
+    def __init__(
+        self,
+        planner: Planner,
+        budget: Budget,
+        sim_started: float,
+        observed: tuple[int, int] | None = None,
+    ) -> None:
         self.planner = planner
         self.budget = budget
         self.sim_started = sim_started
+        self.observed = observed
         self.wall_started = time.perf_counter()
         self.wall_spent: float | None = None
+        self.updated = False
+        self.update_error: tuple[BaseException, str] | None = None
+        self.belief: object = None
+        self.belief_error: tuple[BaseException, str] | None = None
         self.result: object = None
         self.error: BaseException | None = None
         self.traceback: str | None = None
         self.abandoned_at: float | None = None
+        self.thread: threading.Thread | None = None
         self.done = threading.Event()
-        self.thread = threading.Thread(
-            target=self._run, name=f"planner-{planner_name(planner)}", daemon=True
-        )
-        self.thread.start()
 
-    def _run(self) -> None:
+    def run(self) -> None:
+        """Called on the planner's thread."""
+        self.thread = threading.current_thread()
         try:
-            self.result = self.planner.plan(self.budget)
-        except BaseException as exc:  # a third-party plugin may raise anything
-            self.error = exc
-            self.traceback = traceback.format_exc()
+            if self.observed is not None:
+                try:
+                    self.planner.update(*self.observed)
+                except Exception as exc:  # a third-party plugin may raise anything
+                    self.update_error = (exc, traceback.format_exc())
+                    return
+                self.updated = True
+                try:
+                    self.belief = self.planner.belief()
+                except Exception as exc:
+                    self.belief_error = (exc, traceback.format_exc())
+            try:
+                self.result = self.planner.plan(self.budget)
+            except BaseException as exc:
+                self.error = exc
+                self.traceback = traceback.format_exc()
         finally:
             self.wall_spent = time.perf_counter() - self.wall_started
             self.done.set()
 
     def elapsed(self) -> float:
-        """Wall seconds the plan took (so far)."""
+        """Wall seconds the job took (so far)."""
         spent = self.wall_spent
         return spent if spent is not None else time.perf_counter() - self.wall_started
+
+
+class PlannerThread:
+    """The daemon thread that runs a decision node's jobs one after another.
+
+    Started once (a thread start per plan would cost the tick a GIL hand-over); a job
+    that never returns keeps its thread, which is then left behind for a new one.
+    """
+
+    def __init__(self, name: str) -> None:
+        self._jobs: queue.SimpleQueue[PlanJob | None] = queue.SimpleQueue()
+        self.thread = threading.Thread(target=self._loop, name=f"planner-{name}", daemon=True)
+        self.thread.start()
+
+    def _loop(self) -> None:
+        while (job := self._jobs.get()) is not None:
+            job.run()
+
+    def submit(self, job: PlanJob) -> None:
+        self._jobs.put(job)
+
+    def close(self) -> None:
+        self._jobs.put(None)
 
 
 class DecisionState:
@@ -185,6 +234,7 @@ class DecisionState:
                 hint="use it in agr run / agr bench scenario, or pick another planner",
             )
         self._reset(planner)
+        self._thread = PlannerThread(self.name)
         self.next_id = 1
         self.current: Task | None = None
         self.job: PlanJob | None = None
@@ -192,8 +242,6 @@ class DecisionState:
         self._awaiting_stop = False
         self.left_behind: list[threading.Thread] = []
         self.disabled: str | None = None
-        self.pending: tuple[str, str | None] | None = None
-        """A failure of the belief to answer with a fallback at the next decision."""
         self.history: list[tuple[int, int]] = []
         self.decisions: list[Decision] = []
         self.fallbacks: list[str] = []
@@ -205,6 +253,9 @@ class DecisionState:
         self.resets = 0
         """Times the belief was thrown away (only when the planner lost every particle)."""
         self.max_update_seconds = 0.0
+        """The longest update() of the node in wall seconds (includes being preempted)."""
+        self.max_update_cpu_seconds = 0.0
+        """The longest update() in CPU seconds of the tick thread (the work it did)."""
 
     # --- reporting ---------------------------------------------------------------
     def publish(self, kind: str, t: float, **data: Any) -> None:
@@ -261,7 +312,8 @@ class DecisionState:
     def _replace(self, job: PlanJob) -> None:
         """Leave a plan that never returned behind; go on with a fresh planner that
         replays the run's actions and observations (its belief is rebuilt, not lost)."""
-        self.left_behind.append(job.thread)
+        self.left_behind.append(job.thread or self._thread.thread)
+        self._thread = PlannerThread(self.name)  # the old one is busy for good
         now = job.sim_started
         if self.factory is None or len(self.left_behind) >= MAX_LEFT_BEHIND:
             self.disabled = (
@@ -287,16 +339,19 @@ class DecisionState:
         )
 
     # --- planning ----------------------------------------------------------------
-    def start_planning(self, now: float) -> None:
-        if self.disabled is not None or self.pending is not None:
-            self.job = None  # the next decision is the fallback (see poll)
+    def start_planning(self, now: float, observed: tuple[int, int] | None = None) -> None:
+        """Hand the planner thread its next job: the update with ``observed`` (the last
+        task's action and observation), then the plan."""
+        if self.disabled is not None:
+            self.job = None  # every decision is the fallback (see poll)
             return
         if self.reference:
             assert self.truth is not None
             set_truth = getattr(self.planner, "set_truth", None)
             if callable(set_truth):
                 set_truth(self.truth())
-        self.job = PlanJob(self.planner, self.budget, now)
+        self.job = PlanJob(self.planner, self.budget, now, observed)
+        self._thread.submit(self.job)
 
     def _due(self, job: PlanJob) -> float:
         """Simulated seconds after the start of ``job`` at which its plan is taken."""
@@ -329,9 +384,6 @@ class DecisionState:
         """The decision once it is due (a fallback if planning failed), else None."""
         self.last_seconds = 0.0
         if self.job is None:
-            if self.pending is not None:  # the belief or its update just failed
-                (why, detail), self.pending = self.pending, None
-                return self.fallback(why, now, detail)
             return self.fallback("no planner", now, quiet=True)  # disabled: said once
         job = self.job
         if not job.done.is_set():
@@ -345,6 +397,9 @@ class DecisionState:
         spent = job.wall_spent
         self.plan_seconds.append(spent)
         self.last_seconds = spent
+        failed = self._updated(job, now)
+        if failed is not None:
+            return self.fallback(*failed, now)
         if job.error is not None:
             return self.fallback(f"planner '{self.name}' failed: {job.error!r}", now, job.traceback)
         try:
@@ -380,7 +435,34 @@ class DecisionState:
             "left in storage (an illegal action: see problem.legal_actions)"
         )
 
+    def _updated(self, job: PlanJob, now: float) -> tuple[str, str | None] | None:
+        """Account for the job's belief update and publish the belief; a failed update
+        or belief summary is returned as (why, traceback) for the fallback."""
+        if job.observed is None:
+            return None
+        action, observation = job.observed
+        if job.update_error is not None:
+            exc, detail = job.update_error
+            seen = self.problem.observation(action, observation).describe()
+            return f"planner '{self.name}' failed to update its belief with {seen}: {exc!r}", detail
+        if not job.updated:
+            return None  # abandoned inside update(): the observation is lost
+        self.updates += 1
+        self.history.append(job.observed)
+        if job.belief_error is not None:
+            exc, detail = job.belief_error
+            return f"planner '{self.name}': belief() raised {exc!r}", detail
+        try:
+            belief = check_belief_summary(self.problem, job.belief, self.name)
+        except PlannerError as exc:
+            return str(exc), None
+        self.publish(events.BELIEF, now, **belief_data(belief))
+        return None
+
     def _abandon(self, job: PlanJob, now: float) -> Decision:
+        if job.updated:
+            self.updates += 1
+            self.history.append(job.observed)  # type: ignore[arg-type]
         job.abandoned_at = time.perf_counter()
         self.last_seconds = job.elapsed()
         self.plan_seconds.append(self.last_seconds)
@@ -421,8 +503,9 @@ class DecisionState:
         return Decision(SAFE_ACTION, safe, 0, 0.0, 0, fallback=why)
 
     # --- the belief --------------------------------------------------------------
-    def consume(self, outcome: TaskOutcome, now: float) -> None:
-        """Feed the finished task's action and observation to the belief."""
+    def consume(self, outcome: TaskOutcome, now: float) -> tuple[int, int] | None:
+        """The finished task's (action, observation) for the belief, or None when the
+        task observed nothing (or something the model cannot have produced)."""
         task = self.current
         assert task is not None
         self.current = None
@@ -435,42 +518,21 @@ class DecisionState:
                 message=f"{task.label} gave no observation ({outcome.reason}); "
                 "the belief is not updated",
             )
-            return
-        if self.disabled is not None:
-            return
+            return None
         try:
             self.problem.observation(task.action.id, observation)
         except (TypeError, ValueError) as exc:
             self.warn(now, f"{task.label}: {exc}; the belief is not updated")
-            return
-        self.history.append((task.action.id, observation))
-        try:
-            self.planner.update(task.action.id, observation)
-        except Exception as exc:
-            seen = self.problem.observation(task.action.id, observation).describe()
-            self.pending = (
-                f"planner '{self.name}' failed to update its belief with {seen}: {exc!r}",
-                traceback.format_exc(),
-            )
-            return
-        self.updates += 1
-        belief = self._belief(now)
-        if belief is not None:
-            self.publish(events.BELIEF, now, **belief_data(belief))
+            return None
+        return task.action.id, observation
 
     def _belief(self, now: float) -> BeliefSummary | None:
-        """The planner's checked belief summary; on failure None, and the next decision
-        is a fallback (the planner keeps its own belief)."""
+        """The planner's checked belief summary (None, with a warning, if it fails)."""
         try:
             return check_belief_summary(self.problem, self.planner.belief(), self.name)
-        except PlannerError as exc:
-            self.pending = (str(exc), None)
         except Exception as exc:
-            self.pending = (
-                f"planner '{self.name}': belief() raised {exc!r}",
-                traceback.format_exc(),
-            )
-        return None
+            self.warn(now, f"{self.node}: {exc}", traceback.format_exc())
+            return None
 
     def close(self) -> None:
         """End of the run: stop a plan in progress; threads that never return are
@@ -479,6 +541,7 @@ class DecisionState:
             if job is not None and not job.done.is_set():
                 _request_stop(job.planner)
                 job.done.wait(0.2)
+        self._thread.close()
 
 
 def _request_stop(planner: Planner) -> None:
@@ -573,12 +636,13 @@ class AgrDecision(py_trees.behaviour.Behaviour):
         self.bb.register_key("task_outcome", access=Access.READ)
 
     def update(self) -> Status:
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.thread_time()
         try:
             return self._update(self.now())
         finally:
-            spent = time.perf_counter() - started
-            self.state.max_update_seconds = max(self.state.max_update_seconds, spent)
+            s = self.state
+            s.max_update_seconds = max(s.max_update_seconds, time.perf_counter() - started)
+            s.max_update_cpu_seconds = max(s.max_update_cpu_seconds, time.thread_time() - cpu)
 
     def _update(self, now: float) -> Status:
         s = self.state
@@ -590,8 +654,7 @@ class AgrDecision(py_trees.behaviour.Behaviour):
                 return Status.SUCCESS  # the task is still running
             if not s.planner_free():
                 return Status.RUNNING  # an abandoned plan is still stopping
-            s.consume(outcome, now)
-            s.start_planning(now)
+            s.start_planning(now, s.consume(outcome, now))
             return Status.RUNNING
         if s.job is None and s.current is None:
             if not s.planner_free():

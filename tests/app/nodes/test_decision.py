@@ -96,10 +96,14 @@ def test_plans_then_writes_a_task_and_waits_for_its_outcome(small: Problem, cloc
     assert decision.data["seconds"] == pytest.approx(state.plan_seconds[0])  # measured here
     assert tick(node) == Status.SUCCESS  # the task runs; nothing to do
     report(task)
-    assert tick(node) == Status.RUNNING  # outcome consumed, next plan under way
-    assert state.updates == 1 and bus.history[-1].kind == events.BELIEF
+    assert tick(node) == Status.RUNNING  # outcome taken: update and next plan under way
     run_until_decided(node, clock)
-    assert current_task().id == 2
+    assert current_task().id == 2 and state.updates == 1
+    assert [e.kind for e in bus.history][-3:] == [
+        events.BELIEF,
+        events.DECISION,
+        events.TASK_STARTED,
+    ]
 
 
 class Slow(RagePlanner):
@@ -121,7 +125,10 @@ def test_the_simulation_does_not_run_ahead_of_planning(small: Problem, clock: An
 def test_no_tick_blocks_while_a_slow_plan_runs(small: Problem, clock: Any) -> None:
     node, _ = node_with(Slow(), small, clock)
     run_until_decided(node, clock, step=0.1)
-    assert node.state.max_update_seconds < 0.05
+    state = node.state
+    assert state.max_update_cpu_seconds < 0.05  # the tick's own work
+    # Wall time includes being preempted on a busy machine, but never the 0.3 s plan.
+    assert state.max_update_seconds < 0.15
 
 
 def test_a_fixed_charge_is_due_in_simulated_time_only(small: Problem, clock: Any) -> None:
@@ -139,6 +146,8 @@ def test_an_outcome_without_observation_does_not_update_the_belief(
         "task_outcome", TaskOutcome.failed(current_task(), "black frame")
     )
     tick(node)
+    assert node.state.job is not None and node.state.job.observed is None
+    run_until_decided(node, clock)
     assert node.state.updates == 0
     assert any("black frame" in str(e.data.get("message")) for e in bus.history)
 
@@ -158,9 +167,9 @@ def test_a_failing_planner_falls_back_and_keeps_its_belief(small: Problem, clock
         task = current_task()
         assert task.action.id == _native.PERCEIVE and task.kind == "observe_workspace"
         report(task)
-        tick(node)
+    run_until_decided(node, clock)
     assert planner.native is native and planner.steps == 3  # never reset: the belief is kept
-    assert node.state.updates == 3 and len(node.state.fallbacks) == 3
+    assert node.state.updates == 3 and len(node.state.fallbacks) == 4
     warnings = warnings_of(bus)
     assert "solver exploded" in warnings[0] and "belief kept" in warnings[0]
     assert any("solver exploded" in line for line in printed)
@@ -212,11 +221,11 @@ def test_a_late_plan_is_abandoned_and_stopped(small: Problem, clock: Any) -> Non
     state = node.state
     for _ in range(200):  # the runner's loop: hold the clock until the old plan stopped
         tick(node)
-        if state.updates:
+        if state.job is not None:
             break
         assert state.holds_clock(clock.t)
         state.wait(0.01)
-    assert state.updates == 1 and state.job is not None  # belief updated, next plan started
+    assert state.job is not None and state.job.observed is not None  # the update goes on
 
 
 def test_the_native_search_stops_on_request(small: Problem, clock: Any) -> None:
@@ -253,7 +262,7 @@ def test_a_plan_that_never_returns_is_left_behind(
         for _ in range(3):
             run_until_decided(node, clock)
             report(current_task())
-            tick(node)
+        run_until_decided(node, clock)
         state = node.state
         assert len(state.left_behind) == 1 and state.left_behind[0].daemon
         assert state.planner.steps == 3  # the fresh planner replayed every observation
@@ -310,9 +319,8 @@ def test_a_planner_without_a_belief_falls_back_once_and_goes_on(small: Problem, 
     node, bus = node_with(NoBelief(), small, clock)
     run_until_decided(node, clock)
     report(current_task())
-    tick(node)
-    assert node.state.updates == 1
     run_until_decided(node, clock)  # the next decision is the fallback, said once
+    assert node.state.updates == 1
     assert current_task().id == 2 and current_task().action.id == _native.PERCEIVE
     assert len(warnings_of(bus)) == 1 and "belief() returned NoneType" in warnings_of(bus)[0]
     report(current_task())

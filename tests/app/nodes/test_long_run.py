@@ -19,18 +19,18 @@ perception: {{plugin: oracle}}
 hotel_type: A
 inventory: [red, purple, magenta, orange, bright_green]
 seed: 3
-limits: {{sim_seconds: 1400}}
+limits: {{sim_seconds: 1150}}
 """
 
 
 def slow_world(tmp_path: Path) -> Path:
-    """The workshop with a slow worker (pace 30 s) and no yellow box in storage: the
-    worker waits for yellow for good, so the robot keeps deciding until the limit."""
+    """The workshop with a slow worker: a decision every 200 s instead of 12.5 s (in the
+    world and in the robot's model), so the hotel takes longer than the run's limit and
+    the robot keeps deciding, mostly by looking, until then."""
     text = builtin_world("workshop").read_text()
-    text = text.replace("pace: 12.5", "pace: 30.0")
-    lines = [line for line in text.splitlines() if "{part: yellow," not in line]
+    assert text.count("pace: 12.5") == 2
     world = tmp_path / "slow_workshop.yaml"
-    world.write_text("\n".join(lines) + "\n")
+    world.write_text(text.replace("pace: 12.5", "pace: 200.0"))
     return world
 
 
@@ -47,8 +47,8 @@ def test_four_hundred_decisions_keep_one_belief(tmp_path: Path) -> None:
     events = list(read_events(out / "events.jsonl"))
     entropy = [float(e.data["entropy"]) for e in events if e.kind == "belief"]
     assert len(entropy) >= 399
-    # Once the type is known (red, an A-only part, is mounted early), it stays known:
-    # the belief never jumps back to the uniform prior (1 bit).
+    # Once the type is known (an A-only part is mounted), it stays known: the belief
+    # never jumps back to the uniform prior (1 bit).
     known = next(i for i, h in enumerate(entropy) if h < 0.2)
-    assert known < 100 and max(entropy[known:]) < 0.9
+    assert known < len(entropy) - 100 and max(entropy[known:]) < 0.9
     assert not any(e.kind == "log" and e.data.get("level") == "warning" for e in events)
