@@ -1,7 +1,9 @@
 """Steering a running scenario from another thread (the dashboard's controls).
 
 The scenario runner calls :meth:`RunControl.wait_turn` once per simulation step; that
-is where pausing, single-stepping and the real-time factor take effect. Settings for
+is where pausing, single-stepping and the real-time factor take effect. Stepping by
+decision (:meth:`RunControl.run_to_next_decision`) lets the run go on until the
+runner reports its next decision (:meth:`RunControl.decision_made`), then pauses. Settings for
 the *next* run (seed, hotel type, planner, ...) are only recorded here; the runner
 applies them when a restart is requested.
 """
@@ -40,6 +42,7 @@ class RunControl:
         self._steps_allowed = 0
         self._stop = False
         self._restart = False
+        self._until_decision = False
         self.real_time_factor = real_time_factor
         self.next_run = NextRun()
         self._anchor: tuple[float, float] | None = None  # (sim time, wall time)
@@ -61,6 +64,22 @@ class RunControl:
         with self._cond:
             self._steps_allowed += steps
             self._cond.notify_all()
+
+    def run_to_next_decision(self) -> None:
+        """Run (from a pause too) until the next decision is made, then pause."""
+        with self._cond:
+            self._until_decision = True
+            self._paused = False
+            self._anchor = None
+            self._cond.notify_all()
+
+    def decision_made(self) -> None:
+        """The runner made a decision: pause here if stepping by decision."""
+        with self._cond:
+            if self._until_decision:
+                self._until_decision = False
+                self._paused = True
+                self._cond.notify_all()
 
     def set_speed(self, real_time_factor: float) -> None:
         """0 runs as fast as possible; 1 is real time; 5 is five times real time."""
@@ -95,6 +114,16 @@ class RunControl:
         """True once after a restart was requested (the runner then starts anew)."""
         with self._cond:
             wanted, self._restart = self._restart, False
+            return wanted
+
+    def wait_for_restart(self, timeout: float | None = None) -> bool:
+        """After a run ended: block until a restart is asked for (True) or a stop (False).
+
+        Takes the request, like :meth:`take_restart`.
+        """
+        with self._cond:
+            self._cond.wait_for(lambda: self._restart or self._stop, timeout)
+            wanted, self._restart = self._restart and not self._stop, False
             return wanted
 
     # --- the runner's side ---

@@ -2,65 +2,480 @@
 
 Every observable thing in a run — a tree tick's status changes, a decision, a task or
 skill starting and ending, an observation, the belief, a worker event, body poses —
-is one :class:`Event`: a kind, the simulation time, and a JSON-able payload. The
-runner publishes events on an :class:`EventBus`; subscribers (the JSONL log, the
-live dashboard) each get every event. Publishing never blocks on a subscriber: a
-slow dashboard does not slow the simulation (its queue drops the oldest pose
-updates first; everything else is kept).
+is one :class:`Event`: a frozen dataclass per kind, declared once below, with the
+simulation time ``t`` and typed fields. From these declarations come the JSONL log's
+lines (:meth:`Event.to_json`), the checked reading of a log (:func:`decode`,
+:func:`read_log`: a line that does not fit is reported with file and line, never a
+traceback), and the log's JSON Schema (:func:`events_schema`, ``agr validate --schema
+events``). The summary, the timeline and the dashboard's live state and replay all
+read these types.
+
+The runner publishes events on an :class:`EventBus`, either as an event
+(``bus.publish(TaskFinished(t, ...))``) or by kind and fields
+(``bus.publish("task_finished", t, task=..., ...)``), which builds and checks the
+declared dataclass of that kind: a field that is not declared, or of the wrong type,
+is a :class:`EventError` at the publisher, so the stream cannot drift from its
+declaration. Subscribers (the JSONL log, the live dashboard) each get every event.
+Publishing never blocks on a subscriber: a slow dashboard does not slow the
+simulation (its queue drops the oldest pose updates first; everything else is kept).
 
 A finished run's ``events.jsonl`` is the same stream, so it can be replayed.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import json
+import math
 import queue
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Final
+from typing import Any, ClassVar, Final, Literal, TypeVar
 
-# The kinds of event, with the payload fields each carries.
-RUN_STARTED: Final = "run_started"  # scenario, world, seed, planner, perception, parts, types
-TREE: Final = "tree"  # nodes: [{id, name, type, parent, params}] (on start and after a reload)
-NODE_STATUS: Final = "node_status"  # changes: {id: status}, running: [ids], tick
-DECISION: Final = "decision"  # action, name, simulations, seconds, particles, actions, fallback
-TASK_STARTED: Final = "task_started"  # task, params
-TASK_FINISHED: Final = "task_finished"  # task, outcome, reason, duration
-SKILL_STARTED: Final = "skill_started"  # skill, params
-SKILL_FINISHED: Final = "skill_finished"  # skill, outcome, reason, duration
-OBSERVATION: Final = "observation"  # action, value, bits, ok, reason, confidences, camera
-BELIEF: Final = "belief"  # p_type, p_assembled, p_empty, entropy, type_assumed, particles
-WORKER: Final = "worker"  # event (assembled, failed, removed, ...), part
-POSES: Final = "poses"  # bodies: {name: [x, y, z, qx, qy, qz, qw]}, joints: [...]
-PLAN_PATH: Final = "plan_path"  # points: [[x, y], ...] (base), arm_goal: [x, y, z] | None
-CAMERA: Final = "camera"  # name, path (PNG written next to the log), detections
-RELOAD: Final = "reload"  # file, accepted, error
-RUN_FINISHED: Final = "run_finished"  # summary
-LOG: Final = "log"  # level, message
+from agr.worlds.schema import build, json_schema
+from agr.worlds.yamlio import ConfigError, Document, Location, did_you_mean
+
+NodeStatusName = Literal["RUNNING", "SUCCESS", "FAILURE", "INVALID"]
+Outcome = Literal["succeeded", "failed"]
+LogLevel = Literal["debug", "info", "warning", "error"]
+WorkerEventName = Literal[
+    "step_started",
+    "assembled",
+    "failed",
+    "removed",
+    "waiting_started",
+    "waiting_ended",
+    "hotel_complete",
+]
+
+E = TypeVar("E", bound="Event")
+
+
+class EventError(ValueError):
+    """An event that does not fit its declaration (a publisher's bug, or a damaged log line)."""
+
+
+@dataclass(frozen=True)
+class Event:
+    """One thing that happened at simulation time ``t`` (seconds); subclassed per kind."""
+
+    t: float
+    kind: ClassVar[str] = "event"
+
+    @functools.cached_property
+    def data(self) -> dict[str, Any]:
+        """The fields but ``t`` as plain JSON data (what the log line holds besides kind, t)."""
+        return {
+            f.name: _plain(getattr(self, f.name)) for f in dataclasses.fields(self) if f.name != "t"
+        }
+
+    def to_json(self) -> str:
+        """The event's log line (non-finite numbers written as null)."""
+        return json.dumps({"kind": self.kind, "t": round(self.t, 6), **self.data})
+
+    @staticmethod
+    def from_json(line: str) -> Event:
+        """Parse one log line (raises :class:`EventError` when it does not fit)."""
+        return decode(line)
+
+
+EVENT_TYPES: dict[str, type[Event]] = {}
+"""Every event kind the product can publish, by kind (filled by :func:`_declare`)."""
+
+
+def _declare(cls: type[E]) -> type[E]:
+    if cls.kind in EVENT_TYPES:
+        raise TypeError(f"event kind {cls.kind!r} declared twice")
+    EVENT_TYPES[cls.kind] = cls
+    return cls
+
+
+# -- what the events carry ------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PartInfo:
+    """A part of the world's hotel and its RGB colour in [0, 1]."""
+
+    name: str
+    colour: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class TreeNodeInfo:
+    """One node of the behaviour tree, pre-order (``label``: the task_switch branch)."""
+
+    id: int
+    name: str
+    type: str
+    parent: int | None = None
+    label: str | None = None
+    params: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class CandidateAction:
+    """A root action the planner considered: its visits and value estimate (Q)."""
+
+    action: int
+    name: str
+    visits: int
+    value: float | None = None
+
+
+@dataclass(frozen=True)
+class TaskRef:
+    """The task a decision chose, as the blackboard and the subtrees know it."""
+
+    id: int
+    name: str
+    action: int
+    label: str
+    part: str | None = None
+
+
+# -- the kinds ------------------------------------------------------------------------
+
+
+@_declare
+@dataclass(frozen=True)
+class RunStarted(Event):
+    """A run began: its scenario, world, tree, seed, planner, perception, parts and types."""
+
+    kind: ClassVar[str] = "run_started"
+    scenario: str
+    world: str
+    tree: str = ""
+    seed: int = 0
+    hotel_type: str = ""
+    planner: str | None = None
+    """The scenario's planner; None: the tree's ``agr_decision`` says."""
+    simulations: int | None = None
+    charge: float | None = None
+    faults: bool = False
+    perception: str = ""
+    accuracy: float | None = None
+    inventory: list[str] = field(default_factory=list)
+    parts: list[PartInfo] = field(default_factory=list)
+    types: dict[str, list[str]] = field(default_factory=dict)
+    run_dir: str | None = None
+
+
+@_declare
+@dataclass(frozen=True)
+class TreeLoaded(Event):
+    """The behaviour tree (on start and after an accepted reload)."""
+
+    kind: ClassVar[str] = "tree"
+    nodes: list[TreeNodeInfo]
+    files: list[str] = field(default_factory=list)
+
+
+@_declare
+@dataclass(frozen=True)
+class NodeStatus(Event):
+    """A tick changed node statuses (``changes`` by node id as text); ``running`` ids."""
+
+    kind: ClassVar[str] = "node_status"
+    changes: dict[str, NodeStatusName]
+    running: list[int] = field(default_factory=list)
+    tick: int = 0
+
+
+@_declare
+@dataclass(frozen=True)
+class DecisionMade(Event):
+    """The planner chose an action: the search's figures and every candidate's statistics."""
+
+    kind: ClassVar[str] = "decision"
+    action: int
+    name: str
+    simulations: int = 0
+    seconds: float = 0.0
+    simulations_per_second: float = 0.0
+    particles: int = 0
+    tree_nodes: int = 0
+    max_depth: int = 0
+    fallback: str | None = None
+    actions: list[CandidateAction] = field(default_factory=list)
+    task: TaskRef | None = None
+
+
+@_declare
+@dataclass(frozen=True)
+class TaskStarted(Event):
+    """A task's subtree starts (``params``: the task the decision chose)."""
+
+    kind: ClassVar[str] = "task_started"
+    task: str
+    params: TaskRef
+
+
+@_declare
+@dataclass(frozen=True)
+class TaskFinished(Event):
+    """A task ended: its outcome, why it failed, the observation it reported."""
+
+    kind: ClassVar[str] = "task_finished"
+    task: str
+    id: int
+    label: str | None = None
+    outcome: Outcome = "failed"
+    reason: str | None = None
+    observation: int | None = None
+    duration: float = 0.0
+
+
+@_declare
+@dataclass(frozen=True)
+class SkillStarted(Event):
+    """A robot skill starts, with its parameters filled in."""
+
+    kind: ClassVar[str] = "skill_started"
+    skill: str
+    node: str = ""
+    params: dict[str, Any] = field(default_factory=dict)
+
+
+@_declare
+@dataclass(frozen=True)
+class SkillFinished(Event):
+    """A robot skill ended (``reason``: the failure's kind; ``canceled`` by the tree)."""
+
+    kind: ClassVar[str] = "skill_finished"
+    skill: str
+    node: str = ""
+    outcome: Outcome = "failed"
+    reason: str | None = None
+    detail: str = ""
+    duration: float = 0.0
+    params: dict[str, Any] = field(default_factory=dict)
+
+
+@_declare
+@dataclass(frozen=True)
+class ObservationMade(Event):
+    """A perception result: a POMDP observation (``value``, ``bits``) or a box check.
+
+    ``action`` is what was observed: ``workspace``, ``inventory``, ``type`` (the POMDP's
+    looks) or ``find_box`` (the wrist camera checking a box: ``part`` wanted, ``seen``,
+    ``confidence``).
+    """
+
+    kind: ClassVar[str] = "observation"
+    action: str
+    ok: bool = True
+    value: int | None = None
+    bits: list[bool] = field(default_factory=list)
+    reason: str | None = None
+    detections: list[dict[str, Any]] = field(default_factory=list)
+    camera: str | None = None
+    part: str | None = None
+    seen: str | None = None
+    confidence: float | None = None
+
+
+@_declare
+@dataclass(frozen=True)
+class BeliefUpdated(Event):
+    """The belief after an update: P(type), P(part assembled), P(container empty)."""
+
+    kind: ClassVar[str] = "belief"
+    p_type: dict[str, float]
+    p_assembled: dict[str, float] = field(default_factory=dict)
+    p_empty: dict[str, float] = field(default_factory=dict)
+    entropy: float | None = None
+    type_assumed: bool = False
+    particles: int = 0
+
+
+@_declare
+@dataclass(frozen=True)
+class WorkerActivity(Event):
+    """What the simulated worker did (see :mod:`agr.worlds.worker_events`)."""
+
+    kind: ClassVar[str] = "worker"
+    event: WorkerEventName
+    part: str | None = None
+    action: str | None = None
+    reason: str | None = None
+
+
+@_declare
+@dataclass(frozen=True)
+class Poses(Event):
+    """Body poses ``[x, y, z, qx, qy, qz, qw]`` by name, and the robot's joint angles."""
+
+    kind: ClassVar[str] = "poses"
+    bodies: dict[str, list[float]]
+    joints: dict[str, float] = field(default_factory=dict)
+
+
+@_declare
+@dataclass(frozen=True)
+class PlanPath(Event):
+    """A planned base path ``[[x, y], ...]`` with its goal ``[x, y, yaw]``, or an arm goal."""
+
+    kind: ClassVar[str] = "plan_path"
+    points: list[tuple[float, float]] = field(default_factory=list)
+    goal: tuple[float, float, float] | None = None
+    arm_goal: tuple[float, float, float] | None = None
+
+
+@_declare
+@dataclass(frozen=True)
+class CameraImage(Event):
+    """A camera image saved in the run folder (``path`` relative to it) and its detections."""
+
+    kind: ClassVar[str] = "camera"
+    name: str
+    path: str
+    detections: list[dict[str, Any]] = field(default_factory=list)
+
+
+@_declare
+@dataclass(frozen=True)
+class TreeReloaded(Event):
+    """An edited tree file was swapped in (``accepted``) or rejected (``error``)."""
+
+    kind: ClassVar[str] = "reload"
+    file: str
+    accepted: bool
+    error: str | None = None
+
+
+@_declare
+@dataclass(frozen=True)
+class RunFinished(Event):
+    """The run ended; ``summary`` is its ``summary.json``."""
+
+    kind: ClassVar[str] = "run_finished"
+    summary: dict[str, Any]
+
+
+@_declare
+@dataclass(frozen=True)
+class LogMessage(Event):
+    """A line for the run's log; ``error`` lines are failures the page shows in red."""
+
+    kind: ClassVar[str] = "log"
+    level: LogLevel
+    message: str
+    source: str | None = None
+
+
+RUN_STARTED: Final = RunStarted.kind
+TREE: Final = TreeLoaded.kind
+NODE_STATUS: Final = NodeStatus.kind
+DECISION: Final = DecisionMade.kind
+TASK_STARTED: Final = TaskStarted.kind
+TASK_FINISHED: Final = TaskFinished.kind
+SKILL_STARTED: Final = SkillStarted.kind
+SKILL_FINISHED: Final = SkillFinished.kind
+OBSERVATION: Final = ObservationMade.kind
+BELIEF: Final = BeliefUpdated.kind
+WORKER: Final = WorkerActivity.kind
+POSES: Final = Poses.kind
+PLAN_PATH: Final = PlanPath.kind
+CAMERA: Final = CameraImage.kind
+RELOAD: Final = TreeReloaded.kind
+RUN_FINISHED: Final = RunFinished.kind
+LOG: Final = LogMessage.kind
 
 HIGH_RATE: Final = frozenset({POSES})
 """Kinds a lagging subscriber may drop (the next one supersedes them)."""
 
 
-@dataclass(frozen=True)
-class Event:
-    """One thing that happened at simulation time ``t`` (seconds)."""
+# -- building, encoding and decoding --------------------------------------------------
 
-    kind: str
-    t: float
-    data: dict[str, Any] = field(default_factory=dict)
 
-    def to_json(self) -> str:
-        return json.dumps({"kind": self.kind, "t": round(self.t, 6), **self.data})
+def _plain(value: Any) -> Any:
+    """JSON data of a field value: dataclasses as mappings, tuples as lists, NaN as null."""
+    if isinstance(value, bool) or value is None or isinstance(value, str | int):
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: _plain(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    item = getattr(value, "item", None)  # a numpy scalar
+    if callable(item):
+        return _plain(item())
+    if isinstance(value, Path):
+        return str(value)
+    raise EventError(f"a value of type {type(value).__name__} cannot go into an event")
 
-    @staticmethod
-    def from_json(line: str) -> Event:
+
+def _build(kind: str, doc: Document) -> Event:
+    cls = EVENT_TYPES.get(kind)
+    if cls is None:
+        raise doc.error((), f"unknown event kind {kind!r}", did_you_mean(kind, EVENT_TYPES))
+    return build(cls, doc)
+
+
+def make(kind: str, t: float, **fields: Any) -> Event:
+    """The declared event of ``kind`` at ``t`` with ``fields``, checked against its type.
+
+    Pose updates (:data:`HIGH_RATE`, dozens a second, published by the runner alone) are
+    checked for their field names only; their values are checked when a log is read.
+    """
+    data = {"t": _plain(t), **{k: _plain(v) for k, v in fields.items()}}
+    if kind in HIGH_RATE:
+        try:
+            return EVENT_TYPES[kind](**data)
+        except TypeError as exc:
+            raise EventError(f"event '{kind}': {exc}") from None
+    try:
+        return _build(kind, Document(data, f"event '{kind}'"))
+    except ConfigError as exc:
+        raise EventError(
+            f"event '{kind}': {exc} (the event types are declared in agr/app/events.py)"
+        ) from None
+
+
+def decode(line: str, file: str = "events.jsonl", line_number: int = 1) -> Event:
+    """One log line as its event; :class:`EventError` names file and line when it does not fit."""
+    where = Location(file, line_number, 1)
+    try:
         raw = json.loads(line)
-        kind = raw.pop("kind")
-        t = float(raw.pop("t"))
-        return Event(kind, t, raw)
+    except (json.JSONDecodeError, RecursionError) as exc:
+        raise EventError(f"{where}: not a JSON object ({exc})") from None
+    if not isinstance(raw, dict):
+        raise EventError(f"{where}: not a JSON object")
+    kind = raw.pop("kind", None)
+    if not isinstance(kind, str):
+        raise EventError(f"{where}: no event kind")
+    try:
+        return _build(kind, Document(raw, file, {(): where}))
+    except ConfigError as exc:
+        raise EventError(str(exc)) from None
+
+
+def events_schema() -> dict[str, Any]:
+    """The JSON Schema (draft 2020-12) of one line of ``events.jsonl``, from the types."""
+    defs: dict[str, Any] = {}
+    kinds = []
+    for kind, cls in EVENT_TYPES.items():
+        schema = json_schema(cls, kind)
+        defs.update(schema.pop("$defs"))
+        for key in ("$schema", "title"):
+            schema.pop(key)
+        schema["properties"] = {"kind": {"const": kind}, **schema["properties"]}
+        schema["required"] = ["kind", *schema.get("required", [])]
+        defs[cls.__name__] = schema
+        kinds.append({"$ref": f"#/$defs/{cls.__name__}"})
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": "agr-assist run log: one event per line of events.jsonl",
+        "oneOf": kinds,
+        "$defs": defs,
+    }
 
 
 class Subscription:
@@ -136,16 +551,28 @@ class EventBus:
         with self._lock:
             self._listeners.append(callback)
 
+    def unlisten(self, callback: Callable[[Event], None]) -> None:
+        """Stop calling ``callback`` (a finished run's log); unknown callbacks are ignored."""
+        with self._lock:
+            if callback in self._listeners:
+                self._listeners.remove(callback)
+
     def unsubscribe(self, sub: Subscription) -> None:
         with self._lock:
             if sub in self._subscriptions:
                 self._subscriptions.remove(sub)
         sub.close()
 
-    def publish(self, kind: str, t: float, **data: Any) -> Event:
-        event = Event(kind, t, data)
+    def publish(self, kind: str | Event, t: float | None = None, **data: Any) -> Event:
+        """Publish an event, or build the declared event of ``kind`` from ``t`` and fields."""
+        if isinstance(kind, Event):
+            event = kind
+        else:
+            if t is None:
+                raise EventError(f"event '{kind}': no time given")
+            event = make(kind, t, **data)
         with self._lock:
-            if kind in HIGH_RATE:
+            if event.kind in HIGH_RATE:
                 self.last_poses = event
             else:
                 self.history.append(event)
@@ -191,12 +618,62 @@ class JsonlLog:
             self._file.close()
 
 
-def read_events(path: Path) -> list[Event]:
-    """Every event of a run's ``events.jsonl`` (a torn last line is skipped)."""
-    events = []
-    for line in path.read_text(encoding="utf-8").splitlines():
-        try:
-            events.append(Event.from_json(line))
-        except (json.JSONDecodeError, KeyError):
-            continue
-    return events
+MAX_LOG_BYTES: Final = 1 << 30
+"""The largest event log read (a long run's log is a few MB)."""
+MAX_LINE_BYTES: Final = 16 << 20
+
+
+@dataclass
+class EventLog:
+    """The usable events of a log file and, one per skipped line, why it was skipped."""
+
+    path: Path
+    events: list[Event]
+    problems: list[str]
+    lines: int
+
+
+def read_log(path: Path) -> EventLog:
+    """Read a run's ``events.jsonl`` line by line; lines that do not fit are skipped.
+
+    A torn last line (a run killed mid-write), bytes that are not UTF-8, a field of the
+    wrong type or a line that is not JSON each give one entry in ``problems``, naming
+    the file and line. Raises :class:`EventError` only when the file cannot be read.
+    """
+    try:
+        size = path.stat().st_size
+        if size > MAX_LOG_BYTES:
+            raise EventError(f"{path}: {size} bytes, more than an event log can be")
+        handle = path.open("rb")
+    except OSError as exc:
+        raise EventError(f"{path}: cannot read the event log ({exc.strerror or exc})") from None
+    out = EventLog(path, [], [], 0)
+    with handle:
+        for number, raw in enumerate(handle, 1):
+            out.lines = number
+            where = Location(str(path), number, 1)
+            if len(raw) > MAX_LINE_BYTES:
+                out.problems.append(f"{where}: a line of {len(raw)} bytes, too long for an event")
+                continue
+            try:
+                text = raw.decode("utf-8")
+            except UnicodeDecodeError as exc:
+                out.problems.append(f"{where}: not UTF-8 text (byte {exc.start + 1})")
+                continue
+            if not text.strip():
+                continue
+            try:
+                out.events.append(decode(text, str(path), number))
+            except EventError as exc:
+                torn = not text.endswith("\n")
+                out.problems.append(f"{exc}" + (" (the line is cut short)" if torn else ""))
+    return out
+
+
+def read_events(path: Path, warn: Callable[[str], None] | None = None) -> list[Event]:
+    """Every usable event of a run's ``events.jsonl``; ``warn`` hears each skipped line."""
+    log = read_log(path)
+    if warn is not None:
+        for problem in log.problems:
+            warn(problem)
+    return log.events

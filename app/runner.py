@@ -193,8 +193,10 @@ class ScenarioRun:
         folder.mkdir(exist_ok=True)
         path = folder / f"{camera}-{self._frames:04d}.png"
         image.imsave(path, frame.rgb)
+        # Relative to the run folder: a replay reads images inside its folder only.
+        relative = path.relative_to(self.out_dir).as_posix()
         self.bus.publish(
-            events.CAMERA, self.clock.now, name=camera, path=str(path), detections=detections
+            events.CAMERA, self.clock.now, name=camera, path=relative, detections=detections
         )
 
     def _accuracy(self) -> float | None:
@@ -263,6 +265,7 @@ class ScenarioRun:
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self._log = events.JsonlLog(self.out_dir / "events.jsonl")
         self.bus.listen(self._log)
+        self.bus.listen(self._on_event)
         py_trees.blackboard.Blackboard.clear()
         wall_start = time.perf_counter()
         try:
@@ -278,26 +281,40 @@ class ScenarioRun:
                 hotel_type=s.hotel_type,
                 planner=s.planner.name,
                 simulations=s.planner.simulations,
+                charge=s.planner.charge,
                 faults=s.faults,
                 perception=self.plugin_name,
                 accuracy=self.accuracy,
                 inventory=list(self.scenario.world.inventory.parts),
                 parts=[{"name": p.name, "colour": list(p.colour)} for p in hotel.parts],
                 types={k: list(v) for k, v in hotel.types.items()},
+                run_dir=str(self.out_dir),
             )
             tree = self._load()
             self._publish_tree(tree)
             self._loop(tree)
         except Exception as exc:
             # The run log keeps the reason, whatever went wrong; the caller still sees it.
-            self.bus.publish(events.LOG, self._now(), level="error", message=str(exc))
+            self.bus.publish(
+                events.LOG,
+                self._now(),
+                level="error",
+                message=f"the run failed: {exc}",
+                source="runner",
+            )
             raise
         finally:
             summary = summarise(self.bus.history, self.scenario, time.perf_counter() - wall_start)
             self.bus.publish(events.RUN_FINISHED, self._now(), summary=summary)
+            self.bus.unlisten(self._log)  # a restarted run on the same bus logs elsewhere
+            self.bus.unlisten(self._on_event)
             self._close()
             result = self._write(summary)
         return result
+
+    def _on_event(self, event: events.Event) -> None:
+        if isinstance(event, events.DecisionMade):
+            self.control.decision_made()  # stepping by decision pauses here
 
     def _now(self) -> float:
         clock = getattr(self, "clock", None)
@@ -431,6 +448,28 @@ def apply_next_run(scenario: Scenario, control: RunControl) -> Scenario:
     return dataclasses.replace(scenario, spec=dataclasses.replace(spec, **changes), world=world)
 
 
+def new_run_dir(name: str, root: Path = Path("runs")) -> Path:
+    """A fresh, empty run folder ``root/NAME-DATE-TIME`` (``-2``, ``-3``… if taken).
+
+    Created here, so two runs started in the same second (a restart) never share a
+    folder and no run's log is ever overwritten.
+    """
+    return fresh_dir(root / time.strftime(f"{name}-%Y%m%d-%H%M%S"))
+
+
+def fresh_dir(wanted: Path) -> Path:
+    """``wanted``, or ``wanted-2``, ``wanted-3``… : the first that did not exist (created)."""
+    wanted.parent.mkdir(parents=True, exist_ok=True)
+    for n in range(1, 10_000):
+        candidate = wanted if n == 1 else wanted.with_name(f"{wanted.name}-{n}")
+        try:
+            candidate.mkdir()
+        except FileExistsError:
+            continue
+        return candidate
+    raise OSError(f"{wanted}: no free run folder name")
+
+
 def run_scenario(
     scenario_path: str | Path,
     *,
@@ -448,11 +487,7 @@ def run_scenario(
     scenario = load_scenario(scenario_path)
     if control is not None:
         scenario = apply_next_run(scenario, control)
-    out = (
-        Path(out_dir)
-        if out_dir is not None
-        else Path("runs") / time.strftime(f"{scenario.spec.scenario}-%Y%m%d-%H%M%S")
-    )
+    out = Path(out_dir) if out_dir is not None else new_run_dir(scenario.spec.scenario)
     return ScenarioRun(
         scenario, out, bus=bus, control=control, progress=progress, perception_override=perception
     ).run()

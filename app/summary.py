@@ -62,24 +62,22 @@ def classify_deliveries(
     A delivery is decided by the ``decision`` event whose task it carries out (matched by
     task id; a log without one falls back to the task's start).
     """
-    decided: dict[Any, tuple[float, frozenset[str]]] = {}
+    decided: dict[int, tuple[float, frozenset[str]]] = {}
     present = set(initial)
     out: list[Delivery] = []
     for e in history:
-        d = e.data
-        task_id: Any = None
-        if e.kind == events.DECISION and isinstance(d.get("task"), dict):
-            task_id = d["task"].get("id")
-        elif e.kind == events.TASK_STARTED and isinstance(d.get("params"), dict):
-            task_id = d["params"].get("id")
+        task_id: int | None = None
+        if isinstance(e, events.DecisionMade) and e.task is not None:
+            task_id = e.task.id
+        elif isinstance(e, events.TaskStarted):
+            task_id = e.params.id
         if task_id is not None:
             decided.setdefault(task_id, (e.t, frozenset(present)))
-        elif e.kind == events.TASK_FINISHED and d.get("task") == "bring":
-            if d.get("outcome") != "succeeded":
+        elif isinstance(e, events.TaskFinished) and e.task == "bring":
+            if e.outcome != "succeeded":
                 continue
-            part = str(d.get("label", "")).removeprefix("bring:")
-            fallback = (e.t - float(d.get("duration") or 0.0), frozenset(present))
-            at, seen = decided.get(d.get("id"), fallback)
+            part = (e.label or "").removeprefix("bring:")
+            at, seen = decided.get(e.id, (e.t - e.duration, frozenset(present)))
             verdict = verdict_of(part, true_parts, seen)
             out.append(Delivery(part, e.t, at, verdict, part in true_parts, verdict == "needed"))
             present.add(part)

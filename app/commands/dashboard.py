@@ -1,17 +1,20 @@
 """``agr dashboard [SCENARIO]``: run a scenario and watch it live in the browser.
 
-``agr dashboard --replay RUN_DIR`` replays a finished run's ``events.jsonl`` with a
-time slider instead; ``agr dashboard --synthetic`` plays a scripted demo run (for
-trying the page without the simulator). The server binds to 127.0.0.1 unless
-``--host`` says otherwise, and the address is printed once it listens.
+With no SCENARIO it runs the default one (the paper's archetypal scenario, as
+``agr demo``). ``agr dashboard --replay RUN_DIR`` replays a finished run's
+``events.jsonl`` with a time cursor instead. Every run — the first and each restart
+from the page, during a run or after it ended — writes its own run folder, so no log
+is ever overwritten.
+
+The server binds to 127.0.0.1 unless ``--host`` says otherwise; on any other address
+anyone on the network can open the page, so a warning is printed and the controls
+need the token printed at start-up (viewing stays open).
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
-import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -20,8 +23,11 @@ from agr.worlds.hotel import builtin_world
 from agr.worlds.loader import load_world
 from agr.worlds.world import World
 
-WORLD_WAIT_S = 60.0
+WORLD_WAIT_S = 120.0
 """How long live mode waits for the runner's ``run_started`` to learn the world."""
+DEFAULT_SCENARIO = "archetypal"
+MAX_PROBLEMS_SHOWN = 5
+"""Skipped log lines printed one by one before the rest are counted."""
 
 
 def register(sub: Any) -> None:
@@ -31,12 +37,11 @@ def register(sub: Any) -> None:
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("scenario", nargs="?", help="scenario file to run live")
     parser.add_argument(
-        "--replay", metavar="RUN_DIR", type=Path, help="replay RUN_DIR/events.jsonl"
+        "scenario", nargs="?", help=f"scenario file to run live (default: {DEFAULT_SCENARIO})"
     )
     parser.add_argument(
-        "--synthetic", action="store_true", help="play a scripted demo run (not the simulator)"
+        "--replay", metavar="RUN_DIR", type=Path, help="replay RUN_DIR/events.jsonl"
     )
     parser.add_argument("--world", default="workshop", help="world file or built-in name")
     parser.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
@@ -66,18 +71,35 @@ def resolve_world(name: str) -> World:
 
 
 def run(args: argparse.Namespace) -> int:
+    if not 0 < args.port < 65536:
+        print(f"error: --port {args.port}: not a TCP port", file=sys.stderr)
+        print("  hint: give a port from 1 to 65535 (default 8080)", file=sys.stderr)
+        return 2
+    if args.speed < 0:
+        print(f"error: --speed {args.speed}: must be 0 or more", file=sys.stderr)
+        print("  hint: 1 is real time, 0 as fast as possible", file=sys.stderr)
+        return 2
     if args.replay is not None:
         return _replay(args)
-    if args.synthetic:
-        return _synthetic(args)
-    if args.scenario is None:
-        print("error: give a SCENARIO to run, --replay RUN_DIR or --synthetic", file=sys.stderr)
-        return 2
     return _live(args)
 
 
-def _serve(dashboard: Any, what: str) -> int:
+def _announce(dashboard: Any, host: str, what: str) -> None:
+    """Print where the page is (and, off loopback, a warning and the control token)."""
+    from agr.app.dashboard.server import is_loopback
+
+    if not is_loopback(host):
+        print(
+            f"warning: the dashboard listens on {host}: anyone who can reach it can watch "
+            "the run; the controls need the token printed below",
+            file=sys.stderr,
+        )
     print(f"agr dashboard ({what}): {dashboard.url}", flush=True)
+    if dashboard.token is not None:
+        print(f"control token: {dashboard.token}", flush=True)
+
+
+def _serve(dashboard: Any) -> int:
     try:
         while True:
             time.sleep(0.5)
@@ -96,92 +118,51 @@ def _replay(args: argparse.Namespace) -> int:
         replay = load_replay(args.replay)
     except ReplayError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        print("  hint: give the folder a run wrote (it holds events.jsonl)", file=sys.stderr)
         return 2
+    for problem in replay.problems[:MAX_PROBLEMS_SHOWN]:
+        print(f"warning: skipped {problem}", file=sys.stderr)
+    if len(replay.problems) > MAX_PROBLEMS_SHOWN:
+        more = len(replay.problems) - MAX_PROBLEMS_SHOWN
+        print(f"warning: … and {more} more damaged line(s) skipped", file=sys.stderr)
     world = resolve_world(replay.world or args.world)
     dashboard = Dashboard(world, host=args.host, port=args.port, replay=replay, light=args.light)
-    return _serve(dashboard, f"replay of {replay.run_dir}, {replay.end_time:.0f} s")
-
-
-def _synthetic(args: argparse.Namespace) -> int:
-    from agr.app.control import RunControl
-    from agr.app.dashboard.server import Dashboard
-    from agr.app.dashboard.synthetic import SyntheticRun
-    from agr.app.events import EventBus, JsonlLog
-
-    world = resolve_world(args.world)
-    bus, control = EventBus(), RunControl(args.speed)
-    out_dir = args.out or Path("runs") / time.strftime("synthetic-%Y%m%d-%H%M%S")
-    log = JsonlLog(out_dir / "events.jsonl")  # so the demo can be replayed with --replay
-    bus.listen(log)
-    producer = SyntheticRun(
-        world, bus, control, world.simulation.seed, out_dir, then="wait", world_name=args.world
-    )
-    dashboard = Dashboard(
-        world, host=args.host, port=args.port, control=control, base_dir=out_dir, light=args.light
-    )
-    dashboard.attach(bus)
-    threading.Thread(target=producer.run, name="agr-synthetic", daemon=True).start()
-    try:
-        return _serve(dashboard, "synthetic demo run, not the simulator")
-    finally:
-        control.stop()
-        log.close()
+    _announce(dashboard, args.host, f"replay of {replay.run_dir}, {replay.end_time:.0f} s")
+    return _serve(dashboard)
 
 
 def _live(args: argparse.Namespace) -> int:
-    try:
-        runner = importlib.import_module("agr.app.runner")
-        run_scenario = runner.run_scenario
-    except (ImportError, AttributeError) as exc:
-        print(
-            "error: live mode needs the scenario runner (agr.app.runner.run_scenario), which "
-            f"this installation does not have yet ({exc}).\n"
-            "  replay a finished run:  agr dashboard --replay RUN_DIR\n"
-            "  try the page:           agr dashboard --synthetic",
-            file=sys.stderr,
-        )
-        return 2
     from agr.app.control import RunControl
+    from agr.app.dashboard.live import LiveRuns
     from agr.app.dashboard.server import Dashboard
-    from agr.app.events import RUN_STARTED, EventBus
+    from agr.app.events import EventBus, LogMessage, RunStarted
+    from agr.app.scenario import builtin_scenario, load_scenario
 
+    scenario = Path(args.scenario) if args.scenario else builtin_scenario(DEFAULT_SCENARIO)
+    name = load_scenario(scenario).spec.scenario  # a bad file: one error line, exit 2
     bus, control = EventBus(), RunControl(args.speed)
-    out_dir = args.out or Path("runs") / time.strftime(f"{Path(args.scenario).stem}-%Y%m%d-%H%M%S")
-    failure: list[BaseException] = []
-
-    def runs() -> None:
-        """Run the scenario, and again after each restart from the page."""
-        while not control.stopping:
-            try:
-                run_scenario(Path(args.scenario), bus=bus, control=control, out_dir=out_dir)
-            except BaseException as exc:  # reported on the main thread / in the page's log
-                failure.append(exc)
-                return
-            if not control.take_restart():
-                return
-
-    threading.Thread(target=runs, name="agr-runner", daemon=True).start()
+    runs = LiveRuns(scenario, name, bus, control, out=args.out)
+    runs.start()
     world_name = args.world
     deadline = time.monotonic() + WORLD_WAIT_S
-    while time.monotonic() < deadline and not failure:
-        started = [e for e in list(bus.history) if e.kind == RUN_STARTED]
+    while time.monotonic() < deadline and not runs.failures:
+        started = [e for e in list(bus.history) if isinstance(e, RunStarted)]
         if started:
-            world_name = str(started[0].data.get("world") or world_name)
+            world_name = started[0].world
             break
         time.sleep(0.05)
-    if failure:
-        print(f"error: the scenario failed to start: {failure[0]}", file=sys.stderr)
+    if not any(isinstance(e, RunStarted) for e in list(bus.history)):
+        errors = [e.message for e in list(bus.history) if isinstance(e, LogMessage)]
+        why = errors[-1] if errors else (runs.failures or ["no run_started in time"])[0]
+        print(f"error: the scenario failed to start: {why}", file=sys.stderr)
+        runs.stop()
         return 1
     dashboard = Dashboard(
-        resolve_world(world_name),
-        host=args.host,
-        port=args.port,
-        control=control,
-        base_dir=out_dir,
-        light=args.light,
+        resolve_world(world_name), host=args.host, port=args.port, control=control, light=args.light
     )
     dashboard.attach(bus)
+    _announce(dashboard, args.host, f"live run of {scenario}")
     try:
-        return _serve(dashboard, f"live run of {args.scenario}")
+        return _serve(dashboard)
     finally:
-        control.stop()
+        runs.stop(timeout=10)

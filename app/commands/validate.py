@@ -98,21 +98,27 @@ def register(sub: Any) -> None:
         description="Check hand-written YAML files; errors give file, line, field and a hint.",
     )
     parser.add_argument("files", nargs="*", metavar="FILE", help="files to check")
-    kinds = sorted({v.kind for v in VALIDATORS.values()})
+    kinds = sorted({v.kind for v in VALIDATORS.values()} | {"events"})
     parser.add_argument(
         "--schema",
         choices=kinds,
         metavar="KIND",
-        help=f"print the JSON Schema of a file kind ({', '.join(kinds)})",
+        help=f"print the JSON Schema of a file kind ({', '.join(kinds)}; events: a line of "
+        "a run's events.jsonl)",
     )
     parser.set_defaults(handler=_run)
 
 
 def _run(args: argparse.Namespace) -> int:
     if args.schema:
-        validator = next(v for v in VALIDATORS.values() if v.kind == args.schema)
+        if args.schema == "events":
+            from agr.app.events import events_schema
+
+            schema = events_schema()
+        else:
+            schema = next(v for v in VALIDATORS.values() if v.kind == args.schema).schema()
         # One write: a pipe that closes early (``| head``) then costs nothing.
-        sys.stdout.write(json.dumps(validator.schema(), indent=2, ensure_ascii=False) + "\n")
+        sys.stdout.write(json.dumps(schema, indent=2, ensure_ascii=False) + "\n")
         return 0
     if not args.files:
         raise ConfigError("nothing to validate", hint="give one or more FILEs, or --schema KIND")

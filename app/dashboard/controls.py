@@ -1,6 +1,6 @@
 """What the dashboard's control widgets do, as plain calls on a :class:`RunControl`.
 
-Pause, resume, single step and the speed act on the running simulation at once.
+Pause, resume, stepping to the next decision and the speed act on the running simulation at once.
 Seed, hotel type, inventory, planner and budget, perception and α, and fault injection
 only take effect when the run restarts: :meth:`Controls.stage` records them and says
 which staged settings differ from the running run, so the page can say a restart is
@@ -14,6 +14,7 @@ from dataclasses import dataclass, fields, replace
 from typing import Any, Final
 
 from agr.app.control import AS_FAST_AS_POSSIBLE, NextRun, RunControl
+from agr.app.events import RunStarted
 
 SPEEDS: Final = {
     "real time (1×)": 1.0,
@@ -47,23 +48,17 @@ class Settings:
     faults: bool | None = None
 
     @staticmethod
-    def from_run(run: dict[str, Any]) -> Settings:
-        """What a ``run_started`` event says about the running run (missing: None)."""
-
-        def opt(key: str, kind: type) -> Any:
-            value = run.get(key)
-            return None if value is None else kind(value)
-
-        inventory = run.get("inventory")
+    def from_run(run: RunStarted) -> Settings:
+        """What a ``run_started`` event says about the running run (inventory sorted)."""
         return Settings(
-            seed=opt("seed", int),
-            hotel_type=opt("hotel_type", str),
-            inventory=None if inventory is None else tuple(str(p) for p in inventory),
-            planner=opt("planner", str),
-            simulations=opt("simulations", int),
-            perception=opt("perception", str),
-            accuracy=opt("accuracy", float),
-            faults=opt("faults", bool),
+            seed=run.seed,
+            hotel_type=run.hotel_type or None,
+            inventory=tuple(sorted(run.inventory)),
+            planner=run.planner or None,
+            simulations=run.simulations,
+            perception=run.perception or None,
+            accuracy=run.accuracy,
+            faults=run.faults,
         )
 
 
@@ -84,11 +79,9 @@ class Controls:
     def resume(self) -> None:
         self.control.resume()
 
-    def step(self, steps: int = 1) -> None:
-        """Let ``steps`` simulation steps run; pauses first when running."""
-        if not self.control.paused:
-            self.control.pause()
-        self.control.step(max(1, steps))
+    def step(self) -> None:
+        """Run to the next decision and pause there (one 5 ms physics step shows nothing)."""
+        self.control.run_to_next_decision()
 
     def set_speed(self, label: str) -> float:
         """Apply a speed choice by its label; returns the real-time factor."""

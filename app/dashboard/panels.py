@@ -1,9 +1,10 @@
 """HTML and SVG for the dashboard's panels, as pure functions of the state.
 
 Each function returns a string for a viser ``add_html`` element: the run header, the
-current task, the planner's last decision, the belief's bars and summary, the
-timeline lanes and a camera frame with its detections. Nothing here touches viser,
-so the panels are tested by looking at the strings.
+failure banner, the current task, the decision inspector, the belief's bars and
+summary, the timeline lanes, a camera frame with its detections, the log and the
+summary card of a finished run. Nothing here touches viser, so the panels are tested
+by looking at the strings.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from html import escape
 from pathlib import Path
 from typing import Final
 
-from .state import BeliefSeries, CameraFrame, Colour, DashboardState, Decision
+from .state import BeliefSeries, CameraFrame, Colour, DashboardState, Decision, fill_in
 from .timeline import ROBOT_LANE, WORKER_LANE, Timeline
 
 FONT: Final = "font:12px sans-serif"
@@ -30,6 +31,7 @@ KIND_FILL: Final = {
 HIDDEN_PARAMS: Final = frozenset({"id", "name", "label", "action"})
 """Bookkeeping keys of a task's parameters that the task line leaves out."""
 MARK_FILL: Final = {"failed": "#e55039", "complete": "#44bd63", "assumed": "#1e3799"}
+VERDICT_COLOUR: Final = {"needed": "#2f855a", "redundant": "#b7791f", "wrong": "#c53030"}
 
 
 def hex_colour(colour: Colour) -> str:
@@ -42,23 +44,46 @@ def _fmt(value: float, digits: int = 2) -> str:
     return "–" if math.isnan(value) else f"{value:.{digits}f}"
 
 
-def run_html(state: DashboardState) -> str:
-    """The header: scenario, planner, perception, seed, simulation time, tick."""
+def run_html(state: DashboardState, paused: bool = False, speed: float | None = None) -> str:
+    """The header: scenario, planner, perception, seed, simulation time, tick, status and
+    the achieved speed (simulated seconds per wall second)."""
     r = state.run
-    if not r:
-        return f'<div style="{FONT};color:#888">waiting for a run…</div>'
-    status = "finished" if state.finished is not None else "running"
+    if r is None:
+        return f'<div style="{FONT};color:#888">starting… (waiting for the run)</div>'
+    if state.finished is not None:
+        status = "finished" + (
+            ' <span style="color:#c53030">(with errors)</span>' if state.errors else ""
+        )
+    elif state.errors:
+        status = '<span style="color:#c53030">failed</span>'
+    elif paused:
+        status = '<span style="color:#c53030">paused</span>'
+    else:
+        status = "running"
     fields = [
-        ("scenario", r.get("scenario", "")),
-        ("planner", r.get("planner", "")),
-        ("perception", r.get("perception", "")),
-        ("seed", r.get("seed", "")),
+        ("scenario", r.scenario),
+        ("type", r.hotel_type),
+        ("planner", r.planner or "the tree's"),
+        ("perception", r.perception),
+        ("seed", r.seed),
     ]
     cells = " · ".join(f"{k} <b>{escape(str(v))}</b>" for k, v in fields)
+    achieved = f' · achieved <b class="agr-speed">{speed:.1f}×</b>' if speed is not None else ""
     return (
         f'<div style="{FONT}">{cells}<br>'
         f'sim time <b class="agr-sim-time">{state.t:.1f}</b> s · tick {state.tick} · '
-        f"<b>{status}</b></div>"
+        f'<b class="agr-status">{status}</b>{achieved}</div>'
+    )
+
+
+def banner_html(errors: list[str]) -> str:
+    """A red banner with the latest failure (empty when there is none)."""
+    if not errors:
+        return ""
+    more = f" (+{len(errors) - 1} earlier, see the log)" if len(errors) > 1 else ""
+    return (
+        f'<div class="agr-error" style="{FONT};background:#c53030;color:white;'
+        f'padding:6px;border-radius:4px">⚠ {escape(errors[-1])}{more}</div>'
     )
 
 
@@ -69,6 +94,11 @@ def task_html(state: DashboardState) -> str:
         if task is None:
             continue
         shown = {k: v for k, v in task.params.items() if k not in HIDDEN_PARAMS}
+        if title == "skill":
+            shown = {
+                k: fill_in(v, state.current_task) if isinstance(v, str) else v
+                for k, v in shown.items()
+            }
         params = ", ".join(f"{escape(str(k))}={escape(str(v))}" for k, v in shown.items())
         label = str(task.params.get("label") or task.name)
         if task.outcome is None:
@@ -85,19 +115,20 @@ def task_html(state: DashboardState) -> str:
         lines.append('<span style="color:#888">no task yet</span>')
     if state.reloads:
         last = state.reloads[-1]
-        if last.get("accepted"):
-            lines.append(f'<span style="color:#2f855a">tree reloaded at {last["t"]:.1f} s</span>')
+        if last.accepted:
+            lines.append(f'<span style="color:#2f855a">tree reloaded at {last.t:.1f} s</span>')
         else:
-            error = escape(str(last.get("error") or ""))
+            error = escape(str(last.error or ""))
             lines.append(
-                f'<span style="color:#c53030">tree edit rejected at {last["t"]:.1f} s: '
+                f'<span style="color:#c53030">tree edit rejected at {last.t:.1f} s: '
                 f"{error}</span> (the old tree keeps running)"
             )
     return f'<div style="{FONT}">{"<br>".join(lines)}</div>'
 
 
-def planner_html(decision: Decision | None, observation: Mapping[str, object] | None) -> str:
-    """The last decision: candidate actions with visits and Q, and the search's figures."""
+def planner_html(decision: Decision | None, colours: Mapping[str, Colour] | None = None) -> str:
+    """One decision: candidate actions with visits and Q, the search's figures, the belief
+    it was made on, the observation that followed, and warnings."""
     if decision is None:
         return f'<div style="{FONT};color:#888">no decision yet</div>'
     total = max(1, max((a.visits for a in decision.actions), default=1))
@@ -105,33 +136,107 @@ def planner_html(decision: Decision | None, observation: Mapping[str, object] | 
     for a in sorted(decision.actions, key=lambda a: -a.visits):
         chosen = a.action == decision.action
         width = round(100 * a.visits / total)
+        value = math.nan if a.value is None else a.value
         rows.append(
             f'<tr style="{"font-weight:bold;background:#fff3cd" if chosen else ""}">'
             f"<td>{escape(a.name)}</td>"
             f'<td style="text-align:right">{a.visits}</td>'
             f'<td style="width:70px"><div style="background:#5b8def;height:8px;'
             f'width:{width}%"></div></td>'
-            f'<td style="text-align:right">{_fmt(a.value)}</td></tr>'
+            f'<td style="text-align:right">{_fmt(value)}</td></tr>'
         )
-    fallback = ' · <b style="color:#c53030">fallback</b>' if decision.fallback else ""
+    fallback = (
+        f' · <b style="color:#c53030">fallback: {escape(decision.fallback)}</b>'
+        if decision.fallback
+        else ""
+    )
+    verdict = (
+        f' · <b class="agr-verdict" data-verdict="{decision.verdict}" style="color:'
+        f'{VERDICT_COLOUR[decision.verdict]}">{decision.verdict}</b>'
+        if decision.verdict is not None
+        else ""
+    )
     header = (
-        f"chose <b>{escape(decision.name)}</b> at {decision.t:.1f} s{fallback}<br>"
+        f'decision <b class="agr-decision-index">#{decision.index}</b>: chose '
+        f"<b>{escape(decision.name)}</b> at {decision.t:.1f} s{fallback}{verdict}<br>"
         f"{decision.simulations} simulations in {decision.seconds * 1000:.0f} ms "
         f"({decision.sims_per_second:,.0f} sims/s) · {decision.particles} particles"
     )
-    obs = ""
-    if observation is not None:
-        ok = observation.get("ok", True)
-        reason = observation.get("reason")
-        obs = (
-            f"<br>last observation: <b>{escape(str(observation.get('value', '')))}</b>"
-            f"{'' if ok else ' (failed: ' + escape(str(reason)) + ')'}"
+    warnings = "".join(
+        f'<div class="agr-warning" style="color:#b7791f">⚠ wasteful by its own belief: '
+        f"{escape(w)}</div>"
+        for w in decision.warnings
+    )
+    after = decision.observation or decision.outcome
+    obs = (
+        f'<br>then: <b class="agr-observation">{escape(after)}</b>'
+        if after
+        else "<br>then: <i>(its task is still running)</i>"
+    )
+    if decision.outcome and decision.observation:
+        obs += f" · {escape(decision.outcome)}"
+    belief = ""
+    if decision.belief is not None:
+        b = decision.belief
+        p_type = " · ".join(f"P({escape(k)}) {v:.2f}" for k, v in b.p_type.items())
+        belief = (
+            f'<div style="margin-top:4px">belief then: {p_type}</div>'
+            + bars_svg("P(part assembled) then", b.p_assembled, colours or {})
+            + bars_svg("P(container empty) then", b.p_empty, colours or {})
         )
+    else:
+        belief = '<div style="margin-top:4px;color:#888">belief then: the prior</div>'
     return (
-        f'<div style="{FONT}">{header}{obs}'
+        f'<div class="agr-inspector" style="{FONT}">{header}{obs}{warnings}'
         f'<table class="agr-planner" style="width:100%;border-collapse:collapse;margin-top:4px">'
         f'<tr style="color:#666"><th align="left">action</th><th align="right">visits</th>'
-        f'<th></th><th align="right">Q</th></tr>{"".join(rows)}</table></div>'
+        f'<th></th><th align="right">Q</th></tr>{"".join(rows)}</table>{belief}</div>'
+    )
+
+
+def decision_label(decision: Decision) -> str:
+    """The inspector list's entry of one decision."""
+    flag = " ⚠" if decision.warnings else ""
+    verdict = f" [{decision.verdict}]" if decision.verdict else ""
+    return f"#{decision.index} {decision.t:.1f} s {decision.name}{verdict}{flag}"
+
+
+def summary_html(summary: Mapping[str, object] | None) -> str:
+    """The card shown when a run ends: completion, waiting, bringing, deliveries by verdict,
+    decisions and the achieved real-time factor."""
+    if summary is None:
+        return ""
+
+    def number(key: str, unit: str = " s", digits: int = 1) -> str:
+        value = summary.get(key)
+        return f"{value:.{digits}f}{unit}" if isinstance(value, int | float) else "–"
+
+    counts = summary.get("deliveries")
+    counts = counts if isinstance(counts, Mapping) else {}
+    done = (
+        f"completed in {number('completion_time')}"
+        if summary.get("completed")
+        else "<b style='color:#c53030'>not completed</b>"
+    )
+    rows = [
+        ("completion", done),
+        ("worker waiting", number("worker_waiting_time")),
+        ("robot bringing", number("robot_bring_time")),
+        ("robot perceiving", number("robot_perception_time")),
+        ("deliveries needed", str(counts.get("needed", 0))),
+        ("deliveries redundant", str(counts.get("redundant", 0))),
+        ("deliveries wrong", str(counts.get("wrong", 0))),
+        ("failed deliveries", str(summary.get("failed_deliveries", 0))),
+        ("decisions", str(summary.get("decisions", 0))),
+        ("real-time factor", number("real_time_factor", "×")),
+    ]
+    body = "".join(
+        f'<tr data-field="{escape(k)}"><td>{escape(k)}</td><td align="right"><b>{v}</b></td></tr>'
+        for k, v in rows
+    )
+    return (
+        f'<div class="agr-summary" style="{FONT};border:1px solid #2f855a;border-radius:4px;'
+        f'padding:4px"><b>Run finished</b><table style="width:100%">{body}</table></div>'
     )
 
 
@@ -191,9 +296,12 @@ def timeline_svg(timeline: Timeline, now: float, colours: Mapping[str, Colour]) 
     scale = width / end
     lanes = {WORKER_LANE: top, ROBOT_LANE: top + lane_h + 10}
     height = top + 2 * lane_h + 34
+    view = left + width + 10
+    onclick = escape(seek_script(left, scale, view), quote=True)
     out = [
         f'<svg xmlns="http://www.w3.org/2000/svg" class="agr-timeline" width="100%" '
-        f'viewBox="0 0 {left + width + 10} {height}" style="font:10px sans-serif">'
+        f'viewBox="0 0 {view} {height}" style="font:10px sans-serif;cursor:crosshair" '
+        f'onclick="{onclick}">'
     ]
     for lane, y in lanes.items():
         out.append(
@@ -320,8 +428,66 @@ def camera_html(
 
 
 def log_html(lines: list[str]) -> str:
-    """The last log lines, newest last."""
+    """The run's log: warnings, errors, reloads and every task's outcome, newest last."""
     if not lines:
-        return ""
-    body = "<br>".join(escape(line) for line in lines[-8:])
-    return f'<div style="font:11px monospace;color:#444">{body}</div>'
+        return f'<div style="{FONT};color:#888">nothing logged yet</div>'
+    body = "<br>".join(
+        f'<span style="color:{_log_colour(line)}">{escape(line)}</span>' for line in lines
+    )
+    return (
+        f'<div class="agr-log" style="font:11px monospace;color:#444;max-height:420px;'
+        f'overflow-y:auto">{body}</div>'
+    )
+
+
+def _log_colour(line: str) -> str:
+    if "[error]" in line:
+        return "#c53030"
+    if "[warning]" in line or " failed" in line:
+        return "#b7791f"
+    return "#444"
+
+
+CURSOR_PREFIX: Final = "t = "
+"""How the time cursor's text starts (a click on the timeline finds the field by it)."""
+
+
+def cursor_text(t: float | None) -> str:
+    """The time cursor's text: ``t = 12.3 s``, or ``t = live`` when following the run."""
+    return f"{CURSOR_PREFIX}live" if t is None else f"{CURSOR_PREFIX}{t:.1f} s"
+
+
+def parse_cursor(text: str) -> float | None:
+    """The time a person typed into the cursor (``12.3``, ``t = 12.3 s``); None: live."""
+    cleaned = text.strip().removeprefix(CURSOR_PREFIX.strip()).strip(" =s")
+    try:
+        t = float(cleaned)
+    except ValueError:
+        return None
+    return t if math.isfinite(t) and t >= 0 else None
+
+
+def past_note(t: float) -> str:
+    """Under the header while a live run's past moment is shown."""
+    return (
+        f'<div style="{FONT};color:#1e3799">showing the run at {t:.1f} s — '
+        "type 'live' in the time cursor to follow it again</div>"
+    )
+
+
+def seek_script(left: float, scale: float, view_width: float) -> str:
+    """An ``onclick`` for the timeline: put the clicked time into the time cursor field.
+
+    The page's HTML is static, so the click writes into the cursor's text input (found
+    by its ``t = `` prefix) the way typing would, and the server seeks on that update.
+    """
+    return (
+        "var r=this.getBoundingClientRect();"
+        f"var t=Math.max(0,((event.clientX-r.left)/r.width*{view_width:.1f}-{left})/{scale:.6f});"
+        "var i=Array.from(document.querySelectorAll('input')).find("
+        f"function(n){{return n.value.indexOf('{CURSOR_PREFIX}')===0;}});"
+        "if(!i)return;"
+        "var s=Object.getOwnPropertyDescriptor(HTMLInputElement.prototype,'value').set;"
+        "s.call(i,t.toFixed(1));i.dispatchEvent(new Event('input',{bubbles:true}));"
+        "i.dispatchEvent(new Event('change',{bubbles:true}));i.blur();"
+    )

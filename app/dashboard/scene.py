@@ -39,6 +39,9 @@ SLOT: Final[RGB] = (235, 235, 230)
 PATH: Final[RGB] = (30, 55, 153)
 GOAL: Final[RGB] = (255, 60, 200)
 CAMERA: Final[RGB] = (20, 20, 20)
+CARRIED: Final[RGB] = (255, 140, 0)
+TARGET: Final[RGB] = (0, 200, 255)
+IN_HAND: Final[RGB] = (255, 0, 0)
 
 
 ROBOT_CAMERA_LINK: Final = "camera_link"
@@ -111,6 +114,9 @@ class SceneView:
         self._path: viser.SceneNodeHandle | None = None
         self._goal: viser.SceneNodeHandle | None = None
         self._base_goal: viser.SceneNodeHandle | None = None
+        self.labels: dict[str, viser.LabelHandle] = {}
+        """Scene labels by node name: one per part, storage box and slot."""
+        self._marks: dict[str, tuple[str | None, viser.SceneNodeHandle | None]] = {}
         self.scene.set_up_direction("+z")
         self._room()
         self._tables()
@@ -122,6 +128,9 @@ class SceneView:
         self._robot(robot)
         self._initial = {
             name: (tuple(h.position), tuple(h.wxyz)) for name, h in self.bodies.items()
+        }
+        self._markable = {f"/boxes/{b.part}" for b in world.storage.boxes} | {
+            f"/parts/{name}" for name in self.bodies if name in world.hotel.part_names
         }
 
     # -- static things --------------------------------------------------------------------
@@ -193,6 +202,7 @@ class SceneView:
                 (spot.x, spot.y, top + 0.001),
                 yaw_wxyz(spot.yaw),
             )
+            self._label(f"/world/slots/{role}/label", f"slot {role}", (0.0, 0.0, 0.01), 0.6)
 
     def _storage(self) -> None:
         w = self.world
@@ -227,6 +237,7 @@ class SceneView:
                 colour,
                 (0.0, 0.0, sz + handle.rise),
             )
+            self._label(f"{name}/label", f"box {box.part}", (0.0, 0.0, sz + 0.12), 0.7)
             part = w.hotel.parts[w.hotel.index(box.part)]
             self._box(
                 f"{name}/tag",
@@ -258,6 +269,8 @@ class SceneView:
                 self.bodies[key] = self._box(
                     f"/parts/{key}", part.size, rgb(part.colour), (x, y, z), yaw_wxyz(yaw)
                 )
+            if copies:  # one label per part, on its first copy (it moves with it)
+                self._label(f"/parts/{part.name}/label", part.name, (0.0, 0.0, half + 0.05), 0.7)
 
     def _worker(self) -> None:
         spec = self.world.worker
@@ -361,7 +374,64 @@ class SceneView:
                 wxyz=wxyz,
             )
 
+    def _label(self, name: str, text: str, position: Vec3, scale: float = 1.0) -> None:
+        self.labels[name] = self.scene.add_label(
+            name, text, position=position, font_screen_scale=scale
+        )
+
     # -- updates --------------------------------------------------------------------------
+
+    def highlight(self, *, carried: str | None, target: str | None, in_hand: str | None) -> None:
+        """Mark the box the robot carries, the box it is after and the worker's part in hand
+        (a coloured ball above each; moved only when one changes)."""
+        wanted = {
+            "carried": (f"/boxes/{carried}" if carried else None, CARRIED, 0.35),
+            "target": (f"/boxes/{target}" if target and target != carried else None, TARGET, 0.3),
+            "in_hand": (f"/parts/{in_hand}" if in_hand else None, IN_HAND, 0.12),
+        }
+        for role, (wanted_parent, colour, height) in wanted.items():
+            parent = wanted_parent if wanted_parent in self._markable else None
+            current, old = self._marks.get(role, (None, None))
+            if current == parent:
+                continue
+            if old is not None:
+                old.remove()
+            self._marks.pop(role, None)
+            if parent is None:
+                continue
+            handle = self.scene.add_icosphere(
+                f"{parent}/{role}_mark", radius=0.045, color=colour, position=(0.0, 0.0, height)
+            )
+            self._marks[role] = (parent, handle)
+
+    def views(self) -> dict[str, tuple[Vec3, Vec3]]:
+        """Camera presets: name → (eye, look-at); ``FOLLOW`` follows the robot instead."""
+        w = self.world
+        ws, inv, st = w.tables.workspace, w.tables.inventory, w.storage.pose
+        return {
+            "overview": ((-1.0, -8.0, 6.5), (-0.6, -0.6, 0.4)),
+            "workspace": (
+                (ws.pose.x - 1.6, ws.pose.y - 1.6, ws.height + 1.6),
+                (ws.pose.x, ws.pose.y, ws.height),
+            ),
+            "inventory": (
+                (inv.pose.x - 1.4, inv.pose.y - 1.4, inv.height + 1.4),
+                (inv.pose.x, inv.pose.y, inv.height),
+            ),
+            "storage": ((st.x - 2.0, st.y - 2.5, 2.5), (st.x, st.y, w.storage.height)),
+        }
+
+    def follow_view(self, robot: Sequence[float]) -> tuple[Vec3, Vec3]:
+        """The follow-cam: behind and above the robot's base, looking at it."""
+        x, y = float(robot[0]), float(robot[1])
+        qx, qy, qz, qw = (float(v) for v in robot[3:7])
+        yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+        eye = (x - 2.2 * math.cos(yaw), y - 2.2 * math.sin(yaw), 1.8)
+        return eye, (x, y, 0.5)
+
+    def marked(self) -> dict[str, str]:
+        """What is highlighted now: role (carried, target, in_hand) → node path."""
+        return {role: parent for role, (parent, _) in self._marks.items() if parent}
 
     def reset_poses(self) -> None:
         """Put every body back where the world file has it and the joints at zero (a

@@ -7,13 +7,30 @@ section changed. All scene nodes and widgets are server-wide, so every open tab 
 the same page and a tab opened (or reopened) late gets the current scene, tree, plots'
 history and timeline from viser's own state; the state itself starts from the bus's
 ``history`` and ``last_poses``.
+
+Failures are shown, not swallowed: if folding or drawing fails, the update thread
+reports it (a red banner on the page, one line on the console, a ``log`` event of
+level ``error`` in the run's log) and carries on with the next event.
+
+One time cursor serves the whole page: in a replay the slider, the "Time cursor"
+field and a click on the timeline all seek (:meth:`Dashboard.seek`, from the nearest
+snapshot of the replay); in a live run they show that past moment until "Back to
+live".
+
+On an address other than loopback anyone on the network can open the page, so the
+controls then need the token printed at start-up (viewing stays open):
+:meth:`Dashboard.request` refuses a control from a browser that has not entered it.
 """
 
 from __future__ import annotations
 
 import math
+import secrets
+import sys
 import threading
 import time
+from collections import deque
+from collections.abc import Callable
 from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Any, Final
@@ -22,18 +39,26 @@ import numpy as np
 import viser
 
 from agr.app.control import RunControl
-from agr.app.events import Event, EventBus, Subscription
+from agr.app.events import Event, EventBus, LogMessage, Poses, RunStarted, Subscription
 from agr.worlds.world import World
 
 from . import panels
 from .controls import SPEEDS, Controls, Settings, pending_note, speed_label
-from .replay import Replay
+from .replay import Replay, replay_of
 from .scene import SceneView
 from .state import DashboardState
 from .tree_svg import legend_html, render_tree_svg
 from .urdf import Robot, load_robot
 
+LOOPBACK: Final = frozenset({"127.0.0.1", "localhost", "::1"})
 RENDER_HZ: Final = 20.0
+SPEED_WINDOW_S: Final = 3.0
+"""Wall seconds over which the achieved speed is measured."""
+LATEST: Final = "latest decision"
+VIEWS: Final = ("overview", "workspace", "inventory", "storage")
+FOLLOW: Final = "follow the robot"
+RECORD_POSE_S: Final = 0.5
+"""Simulated seconds between the pose updates kept for looking back in a live run."""
 TIMELINE_REDRAW_S: Final = 0.5
 """Simulated seconds between redraws of growing timeline bars."""
 TYPE_COLOURS: Final = ("#1e3799", "#e55039", "#38ada9", "#f6b93b", "#8e44ad", "#2d3436")
@@ -76,6 +101,32 @@ def set_value(handle: Any, value: object) -> None:
     handle.value = value
 
 
+class SpeedMeter:
+    """The achieved speed: simulated seconds per wall second over the last few seconds."""
+
+    def __init__(self, window: float = SPEED_WINDOW_S) -> None:
+        self.window = window
+        self._samples: deque[tuple[float, float]] = deque()
+
+    def sample(self, wall: float, sim: float) -> None:
+        if self._samples and sim < self._samples[-1][1]:
+            self._samples.clear()  # a new run
+        self._samples.append((wall, sim))
+        while len(self._samples) > 2 and wall - self._samples[1][0] >= self.window:
+            self._samples.popleft()
+
+    def speed(self) -> float | None:
+        """None until a second of wall time has been seen."""
+        if len(self._samples) < 2:
+            return None
+        (w0, s0), (w1, s1) = self._samples[0], self._samples[-1]
+        return (s1 - s0) / (w1 - w0) if w1 - w0 >= 1.0 else None
+
+
+def is_loopback(host: str) -> bool:
+    return host in LOOPBACK or host.startswith("127.")
+
+
 class Dashboard:
     """One viser server for one world; feed it with :meth:`attach` or a :class:`Replay`."""
 
@@ -90,16 +141,29 @@ class Dashboard:
         base_dir: Path | None = None,
         robot: Robot | None = None,
         light: bool = False,
+        token: str | None = None,
     ) -> None:
         """``light`` trades looks for speed in software-rendered browsers (headless
-        Chromium, remote desktops): coarse robot meshes and no shadows."""
+        Chromium, remote desktops): coarse robot meshes and no shadows. ``token`` guards
+        the controls; on a non-loopback ``host`` one is made when none is given."""
         self.world = world
         self.replay = replay
+        self.token = token if token is not None or is_loopback(host) else secrets.token_urlsafe(9)
+        self._allowed: set[int] = set()
+        self.speed = SpeedMeter()
+        self.failures = 0
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.server.gui.configure_theme(show_share_button=False, control_width="large")
         self.server.initial_camera.position = (-1.0, -8.0, 6.5)
         self.server.initial_camera.look_at = (-0.6, -0.6, 0.4)
         self.state = DashboardState(base_dir or (replay.run_dir if replay else None))
+        self._live = self.state
+        """The state folded from the bus; ``state`` is what the page shows (a past moment)."""
+        self._past: Replay | None = None
+        self._record: list[Event] = []
+        """What the live run has shown so far (poses thinned), for looking back."""
+        self._record_pose_t = -math.inf
+        self._followed: object = None
         self._lock = threading.RLock()
         self._rendered: dict[str, int] = {}
         self._timeline_t = -math.inf
@@ -109,13 +173,20 @@ class Dashboard:
         self._bus: EventBus | None = None
         self._staged: Any = None
         self._next_widgets: dict[str, Any] = {}
+        self._selected: str = LATEST
+        self.controls = Controls(control) if control is not None else None
+        self._build_gui()  # first: a page opened now says "starting…"
         if light:
             self.server.scene.configure_default_lights(cast_shadow=False)
         if robot is None:
             robot = load_default_robot(collision=light)
         self.scene = SceneView(self.server, world, robot)
-        self.controls = Controls(control) if control is not None else None
-        self._build_gui()
+        if self.token is not None:
+            self.server.on_client_connect(self._ask_token)
+        if self.replay is not None:
+            self.seek(self.replay.end_time)  # a replay opens at the end of the run
+        else:
+            self.render()
 
     # -- addresses and life cycle ---------------------------------------------------------
 
@@ -127,7 +198,7 @@ class Dashboard:
         """Follow ``bus`` on a thread of our own, starting from what already happened."""
         self._bus = bus
         self._subscription = bus.subscribe()
-        thread = threading.Thread(target=self._consume, name="agr-dashboard", daemon=True)
+        thread = threading.Thread(target=self._follow, name="agr-dashboard", daemon=True)
         self._threads.append(thread)
         thread.start()
 
@@ -148,20 +219,68 @@ class Dashboard:
 
     # -- following the bus ----------------------------------------------------------------
 
-    def _consume(self) -> None:
-        """Fold the bus's history, then every new event; redraw at most RENDER_HZ."""
-        bus, sub = self._bus, self._subscription
-        assert bus is not None and sub is not None
+    def _follow(self) -> None:
+        """Catch up with the bus's history, then fold new events until closed.
+
+        A failure while folding or drawing is reported (:meth:`report`) and the loop
+        starts again with the next event: the update thread never stays dead.
+        """
+        already = self._guarded(self._catch_up) or set()
+        while not self._stop.is_set():
+            self._guarded(lambda: self._consume(already))
+
+    def _guarded(self, step: Callable[[], Any]) -> Any:
+        try:
+            return step()
+        except Exception as exc:  # shown to the user; the loop goes on
+            self.report(f"the dashboard's update failed ({type(exc).__name__}: {exc}); it goes on")
+            time.sleep(0.1)
+            return None
+
+    def report(self, message: str) -> None:
+        """A failure of the dashboard: the console, the page's banner and the run's log."""
+        self.failures += 1
+        print(f"error: {message}", file=sys.stderr, flush=True)
+        with self._lock:
+            t = self._live.t
+        if self._bus is not None:
+            # Through the bus: the run's log records it and the state shows it.
+            self._bus.publish(LogMessage(t, "error", message, source="dashboard"))
+        else:
+            with self._lock:
+                self._live.add_error(message)
+
+    def _catch_up(self) -> set[int]:
+        bus = self._bus
+        assert bus is not None
         snapshot = list(bus.history)
         last_poses = bus.last_poses
         already = {id(e) for e in snapshot}
         with self._lock:
             for old in snapshot:
-                self.state.apply(old)
+                self._live.apply(old)
+                self._remember(old)
             if last_poses is not None:
-                self.state.apply(last_poses)
+                self._live.apply(last_poses)
+                self._remember(last_poses)
                 already.add(id(last_poses))
         self.render()
+        return already
+
+    def _remember(self, event: Event) -> None:
+        if isinstance(event, RunStarted):
+            self._record = []
+            self._record_pose_t = -math.inf
+        if isinstance(event, Poses):
+            if event.t - self._record_pose_t < RECORD_POSE_S:
+                return
+            self._record_pose_t = event.t
+        self._record.append(event)
+
+    def _consume(self, already: set[int]) -> None:
+        """Fold every new event; redraw at most RENDER_HZ (returns when closed)."""
+        sub = self._subscription
+        assert sub is not None
         period = 1.0 / RENDER_HZ
         while not self._stop.is_set():
             deadline = time.monotonic() + period
@@ -174,9 +293,17 @@ class Dashboard:
                     already.discard(id(event))  # both in the snapshot and the queue
                     continue
                 batch.append(event)
+            failed: list[str] = []
             with self._lock:
                 for new in batch:
-                    self.state.apply(new)
+                    self._remember(new)
+                    try:
+                        self._live.apply(new)
+                    except Exception as exc:  # skip that event, keep the others
+                        failed.append(f"{new.kind} at {new.t:.1f} s: {type(exc).__name__}: {exc}")
+                self.speed.sample(time.monotonic(), self._live.t)
+            for what in failed:
+                self.report(f"the dashboard could not show an event ({what})")
             self.render()
 
     # -- the page -------------------------------------------------------------------------
@@ -184,12 +311,22 @@ class Dashboard:
     def _build_gui(self) -> None:
         gui = self.server.gui
         gui.main_panel.dock_left()
+        self._banner = gui.add_html("")
         self._run = gui.add_html(panels.run_html(self.state))
         self._clock: viser.GuiHtmlHandle | None = None
         if self.replay is not None:
             self._build_replay(self.replay)
         elif self.controls is not None:
             self._build_controls(self.controls)
+        self._cursor = gui.add_text(
+            "Time cursor",
+            panels.cursor_text(None),
+            hint="a simulated time in seconds (or click the timeline); 'live' to follow the run",
+        )
+        self._cursor.on_update(lambda _e: self._cursor_moved())
+        self._summary = gui.add_html("")
+        self._view = gui.add_dropdown("View", (*VIEWS, FOLLOW), initial_value=VIEWS[0])
+        self._view.on_update(lambda _e: self._set_view())
         with gui.add_folder("Behaviour tree"):
             self._task = gui.add_html(panels.task_html(self.state))
             gui.add_html(legend_html())
@@ -209,8 +346,10 @@ class Dashboard:
                 aspect=2.2,
             )
             self._belief = gui.add_html(panels.belief_html(self.state.belief, {}))
-        with side.add_tab("Planner", viser.Icon.BRAIN):
-            self._planner = gui.add_html(panels.planner_html(None, None))
+        with side.add_tab("Inspector", viser.Icon.BRAIN):
+            self._choice = gui.add_dropdown("Decision", (LATEST,), initial_value=LATEST)
+            self._choice.on_update(lambda _e: self._choose(str(self._choice.value)))
+            self._planner = gui.add_html(panels.planner_html(None))
         with side.add_tab("Timeline", viser.Icon.TIMELINE):
             self._timeline = gui.add_html(panels.timeline_svg(self.state.timeline, 0.0, {}))
         self._camera_tab = side.add_tab("Cameras", viser.Icon.CAMERA)
@@ -218,17 +357,45 @@ class Dashboard:
             self._camera_note = gui.add_html(NO_FRAMES)
         self._cameras: dict[str, viser.GuiHtmlHandle] = {}
         with side.add_tab("Log", viser.Icon.LIST):
-            self._log = gui.add_html("")
+            self._log = gui.add_html(panels.log_html([]))
         side.dock_right()
         side.set_width(440)
-        if self.replay is not None:
-            self.seek(self.replay.end_time)  # a replay opens at the end of the run
+
+    # -- who may steer ----------------------------------------------------------------------
+
+    def _ask_token(self, client: viser.ClientHandle) -> None:
+        """Each browser gets its own token field (a shared one would show the token)."""
+        field = client.gui.add_text("Control token", "", hint="printed where the dashboard runs")
+
+        @field.on_update
+        def _(_: Any) -> None:
+            self.authorise(client.client_id, str(field.value))
+
+    def authorise(self, client_id: int, token: str) -> bool:
+        """Let browser ``client_id`` use the controls if ``token`` is right."""
+        ok = self.token is None or secrets.compare_digest(token.strip(), self.token)
+        if ok:
+            self._allowed.add(client_id)
+        return ok
+
+    def request(self, client_id: int | None, action: Callable[[], object], what: str) -> bool:
+        """Run a control ``action`` for a browser, if it may steer; False when refused."""
+        if self.token is not None and (client_id is None or client_id not in self._allowed):
+            print(f"warning: refused '{what}' from a browser without the token", file=sys.stderr)
+            client = self.server.get_clients().get(client_id) if client_id is not None else None
+            if client is not None:
+                client.add_notification(
+                    "Control refused", "enter the control token first", color="red"
+                )
+            return False
+        action()
+        return True
 
     def _build_controls(self, controls: Controls) -> None:
         gui = self.server.gui
         control = controls.control
         with gui.add_folder("Simulation"):
-            buttons = gui.add_button_group("Run", ("Pause", "Resume", "Step"))
+            buttons = gui.add_button_group("Run", ("Pause", "Resume", "Next decision"))
             speed = gui.add_dropdown(
                 "Speed", tuple(SPEEDS), initial_value=speed_label(control.real_time_factor)
             )
@@ -237,13 +404,14 @@ class Dashboard:
             @buttons.on_click
             def _(event: viser.GuiEvent[viser.GuiButtonGroupHandle]) -> None:
                 actions = {"Pause": controls.pause, "Resume": controls.resume}
-                actions.get(event.target.value, controls.step)()
+                name = str(event.target.value)
+                self.request(event.client_id, actions.get(name, controls.step), name)
                 with self._lock:
                     self._render_run()
 
             @speed.on_update
-            def _(_: Any) -> None:
-                controls.set_speed(speed.value)
+            def _(event: viser.GuiEvent[Any]) -> None:
+                self.request(event.client_id, lambda: controls.set_speed(speed.value), "speed")
 
         with gui.add_folder("Next run", expand_by_default=False):
             types = list(self.world.hotel.type_names)
@@ -274,7 +442,7 @@ class Dashboard:
             pending = controls.stage(
                 seed=int(seed.value),
                 hotel_type=None if hotel_type.value == "(random)" else hotel_type.value,
-                inventory=tuple(p for p, box in inventory.items() if box.value),
+                inventory=tuple(sorted(p for p, box in inventory.items() if box.value)),
                 planner=planner.value,
                 simulations=int(budget.value),
                 perception=perception.value,
@@ -292,14 +460,19 @@ class Dashboard:
             set_value(seed, controls.new_seed())  # runs staged() through on_update
 
         @restart.on_click
-        def _(_: Any) -> None:
-            staged()
-            controls.restart()
-            note.content = "Restarting…"
+        def _(event: viser.GuiEvent[Any]) -> None:
+            def go() -> None:
+                staged()
+                controls.restart()
+                note.content = "Restarting…"
+
+            self.request(event.client_id, go, "restart")
 
         self._staged = staged
+        self._inventory_boxes = inventory
         self._next_widgets = {
             "seed": seed,
+            "hotel_type": hotel_type,
             "planner": planner,
             "simulations": budget,
             "perception": perception,
@@ -339,15 +512,68 @@ class Dashboard:
         thread.start()
 
     def seek(self, t: float) -> None:
-        """Show the replayed run as it was at simulation time ``t``."""
-        assert self.replay is not None
-        state = self.replay.state_at(t)
+        """Show the run as it was at simulation time ``t``: the replay's moment, or in a
+        live run a past moment (until :meth:`back_to_live`)."""
         with self._lock:
-            state.t = max(state.t, min(t, self.replay.end_time))
+            replay = self.replay
+            if replay is None:
+                replay = self._past = replay_of(list(self._record), self._live.base_dir)
+            state = replay.state_at(t)
+            state.t = max(state.t, min(t, replay.end_time))
             self.state = state
-            self._rendered = {}
-            self._timeline_t = -math.inf
-            self.scene.reset_poses()
+            self._redraw_all()
+            if self.replay is not None and abs(float(self.slider.value) - t) > 0.05:
+                set_value(self.slider, min(max(t, self.slider.min), self.slider.max))
+            cursor = panels.cursor_text(state.t)
+            if self._cursor.value != cursor:
+                set_value(self._cursor, cursor)
+        self.render()
+
+    def back_to_live(self) -> None:
+        """Leave a past moment of a live run and follow the run again."""
+        with self._lock:
+            self._past = None
+            self.state = self._live
+            self._redraw_all()
+            set_value(self._cursor, panels.cursor_text(None))
+        self.render()
+
+    def _cursor_moved(self) -> None:
+        text = str(self._cursor.value)
+        t = panels.parse_cursor(text)
+        if t is None:
+            if self.replay is None and self._past is not None:
+                self.back_to_live()
+            return
+        if text != panels.cursor_text(self.state.t):
+            self.seek(t)
+
+    def _redraw_all(self) -> None:
+        self._rendered = {}
+        self._timeline_t = -math.inf
+        self.scene.reset_poses()
+
+    def _set_view(self) -> None:
+        """Move every browser's camera to the chosen preset (the follow-cam moves on)."""
+        name = str(self._view.value)
+        with self._lock:
+            robot = self.state.bodies.get("robot")
+        if name == FOLLOW:
+            if robot is None:
+                return
+            eye, at = self.scene.follow_view(robot)
+        else:
+            eye, at = self.scene.views()[name]
+        for client in self.server.get_clients().values():
+            client.camera.position = eye
+            client.camera.look_at = at
+
+    def _choose(self, label: str) -> None:
+        if label == self._selected:
+            return  # the page showing what it already shows
+        with self._lock:
+            self._selected = label
+            self._rendered.pop("planner", None)
         self.render()
 
     # -- drawing --------------------------------------------------------------------------
@@ -366,12 +592,19 @@ class Dashboard:
             colours = s.part_colours
             with self.server.atomic():
                 self._render_run()
+                if self._changed("errors"):
+                    self._banner.content = panels.banner_html(s.errors)
                 if self._changed("poses"):
                     self.scene.update_poses(s.bodies, s.joints)
+                    if self._view.value == FOLLOW:
+                        self._set_view()
                 if self._changed("plan"):
                     self.scene.update_plan(s.path, s.arm_goal, s.base_goal)
+                    self.scene.highlight(carried=s.carried, target=s.target, in_hand=s.in_hand)
                 if self._changed("tree"):
-                    self._tree.content = render_tree_svg(s.nodes, s.statuses, s.active_branch())
+                    self._tree.content = render_tree_svg(
+                        s.shown_nodes(), s.statuses, s.active_branch()
+                    )
                     self._task.content = panels.task_html(s)
                 if self._changed("belief"):
                     # Data only: the series are fixed when the plots are made.
@@ -379,7 +612,7 @@ class Dashboard:
                     self._entropy_plot.data = self._entropy_data()[0]
                     self._belief.content = panels.belief_html(s.belief, colours)
                 if self._changed("planner"):
-                    self._planner.content = panels.planner_html(s.decision, s.observation)
+                    self._render_inspector()
                 if self._changed("timeline") or s.t - self._timeline_t >= TIMELINE_REDRAW_S:
                     self._timeline_t = s.t
                     self._timeline.content = panels.timeline_svg(s.timeline, s.t, colours)
@@ -387,18 +620,49 @@ class Dashboard:
                     self._render_cameras()
                 if self._changed("log"):
                     self._log.content = panels.log_html(s.log)
+                summary = panels.summary_html(s.finished)
+                if self._summary.content != summary:
+                    self._summary.content = summary
+
+    def _render_inspector(self) -> None:
+        """The decision list and the chosen decision (the latest, or the one at the cursor
+        when looking at a past moment)."""
+        s = self.state
+        labels = {panels.decision_label(d): d for d in s.decisions}
+        options = (LATEST, *labels)
+        if tuple(self._choice.options) != options:
+            self._choice.options = options
+        chosen = labels.get(self._selected) if self._selected != LATEST else None
+        if chosen is None and self._selected != LATEST:
+            self._selected = LATEST  # not in this run (or not yet, at this moment)
+        if self._choice.value != self._selected:
+            set_value(self._choice, self._selected)
+        self._planner.content = panels.planner_html(chosen or s.decision, s.part_colours)
 
     def _render_run(self) -> None:
         s = self.state
-        text = panels.run_html(s)
+        control = self.controls.control if self.controls is not None else None
+        live = self.replay is None and s is self._live
+        paused = bool(control is not None and control.paused and live)
+        if live:
+            speed = None if s.finished is not None else self.speed.speed()
+        else:
+            factor = (s.finished or {}).get("real_time_factor")
+            speed = float(factor) if isinstance(factor, int | float) else None
+        text = panels.run_html(s, paused=paused, speed=speed)
+        if not live and self.replay is None:
+            text += panels.past_note(s.t)
         if self._run.content != text:
             self._run.content = text
-        if self.controls is None or self._clock is None:
+        if self.controls is None or self._clock is None or control is None:
             return
-        if self._changed("run") and s.run and self._staged is not None:
-            self._follow_run(self.controls, Settings.from_run(s.run))
-        control = self.controls.control
+        if live and s.run is not self._followed and self._staged is not None:
+            self._followed = s.run
+            if s.run is not None:
+                self._follow_run(self.controls, Settings.from_run(s.run))
         status = "<b style='color:#c53030'>paused</b>" if control.paused else "running"
+        if s.finished is not None:
+            status = "finished (restart for another run)"
         clock = (
             f'<div class="agr-clock" style="font:12px sans-serif">{status} · '
             f"{speed_label(control.real_time_factor)}</div>"
@@ -414,6 +678,10 @@ class Dashboard:
             options = getattr(widget, "options", None)
             if value is not None and (options is None or value in options):
                 set_value(widget, value)
+        if reported.inventory is not None:
+            for part, box in self._inventory_boxes.items():
+                if box.value != (part in reported.inventory):
+                    set_value(box, part in reported.inventory)
         self._staged()  # the widgets' values, now including the run's
         staged = controls.staged
         controls.running(

@@ -173,17 +173,19 @@ class Navigate(SkillNode):
         if goal is None:
             self.feedback_message = f"no base pose reaches the {to}"
             return None
-        self.publish(events.PLAN_PATH, points=[[goal.x, goal.y]], goal=[goal.x, goal.y, goal.yaw])
+        self.goal = (goal.x, goal.y, goal.yaw)
+        self.publish(events.PLAN_PATH, points=[(goal.x, goal.y)], goal=self.goal)
         return robot.navigate_to(goal)
 
     shown = 0
+    goal: tuple[float, float, float] | None = None
 
     def report_progress(self) -> None:
         paths = getattr(self.skill, "paths", [])
         if len(paths) > self.shown:  # a new plan (the first, or a re-plan)
             self.shown = len(paths)
-            points = [[p.x, p.y] for p in paths[-1]]
-            self.publish(events.PLAN_PATH, points=points, goal=points[-1] if points else None)
+            points = [(p.x, p.y) for p in paths[-1]]
+            self.publish(events.PLAN_PATH, points=points, goal=self.goal)
 
 
 class PickBox(SkillNode):
@@ -193,7 +195,7 @@ class PickBox(SkillNode):
         part = self.params["part"]
         if part in robot.scene.box_parts():
             grasp = robot.scene.box_grasp_pose(part)
-            self.publish(events.PLAN_PATH, points=[], arm_goal=[grasp.x, grasp.y, grasp.z])
+            self.publish(events.PLAN_PATH, points=[], arm_goal=(grasp.x, grasp.y, grasp.z))
         return robot.pick_box(part)
 
 
@@ -204,7 +206,7 @@ class PlaceBox(SkillNode):
         part = self.params["part"]
         if part in robot.scene.box_parts():
             drop = robot.scene.inventory_drop_pose(part)
-            self.publish(events.PLAN_PATH, points=[], arm_goal=[drop.x, drop.y, drop.z])
+            self.publish(events.PLAN_PATH, points=[], arm_goal=(drop.x, drop.y, drop.z))
         return robot.place_box(part)
 
 

@@ -9,20 +9,17 @@ TYPE_A = ("red", "yellow", "dark_green")
 
 
 def _bring(task_id: int, part: str, decided: float, done: float, ok: bool) -> list[events.Event]:
-    task = {"id": task_id, "name": "bring", "part": part, "label": f"bring:{part}"}
+    task = events.TaskRef(task_id, "bring", 3, f"bring:{part}", part)
     return [
-        events.Event(events.DECISION, decided, {"action": 3, "task": task}),
-        events.Event(events.TASK_STARTED, decided, {"task": "bring", "params": task}),
-        events.Event(
-            events.TASK_FINISHED,
+        events.DecisionMade(decided, 3, f"bring:{part}", task=task),
+        events.TaskStarted(decided, "bring", task),
+        events.TaskFinished(
             done,
-            {
-                "task": "bring",
-                "id": task_id,
-                "label": f"bring:{part}",
-                "outcome": "succeeded" if ok else "failed",
-                "duration": done - decided,
-            },
+            "bring",
+            task_id,
+            f"bring:{part}",
+            "succeeded" if ok else "failed",
+            duration=done - decided,
         ),
     ]
 

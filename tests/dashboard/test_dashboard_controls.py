@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import random
 import threading
 import time
 
 from agr.app.control import AS_FAST_AS_POSSIBLE, RunControl
 from agr.app.dashboard.controls import SPEEDS, Controls, Settings, pending_note, speed_label
+from agr.app.events import RunStarted
 
 
 def _clock(control: RunControl, stop: threading.Event) -> tuple[threading.Thread, list[float]]:
@@ -25,7 +27,7 @@ def _clock(control: RunControl, stop: threading.Event) -> tuple[threading.Thread
     return thread, ticks
 
 
-def test_pause_step_resume_act_on_the_simulation_loop() -> None:
+def test_pause_next_decision_and_resume_act_on_the_simulation_loop() -> None:
     control = RunControl(AS_FAST_AS_POSSIBLE)
     controls = Controls(control)
     stop = threading.Event()
@@ -35,22 +37,35 @@ def test_pause_step_resume_act_on_the_simulation_loop() -> None:
         time.sleep(0.2)
         assert control.paused and len(ticks) <= 1
         before = len(ticks)
-        controls.step(3)
-        time.sleep(0.3)
-        assert len(ticks) == before + 3
+        controls.step()  # run on to the next decision
+        time.sleep(0.2)
+        assert not control.paused and len(ticks) > before
+        control.decision_made()  # the runner reports a decision: it pauses there
+        time.sleep(0.1)
+        assert control.paused
+        held = len(ticks)
+        time.sleep(0.2)
+        assert len(ticks) <= held + 1
+        control.decision_made()  # not stepping: a decision does not pause
         controls.resume()
         time.sleep(0.1)
-        assert len(ticks) > before + 3 and not control.paused
+        assert len(ticks) > held + 1 and not control.paused
+        control.decision_made()
+        assert not control.paused
     finally:
         stop.set()
         control.stop()
         thread.join(2)
 
 
-def test_step_while_running_pauses_first() -> None:
+def test_after_a_run_the_loop_waits_for_a_restart_or_a_stop() -> None:
     control = RunControl()
-    Controls(control).step()
-    assert control.paused
+    assert control.wait_for_restart(timeout=0.05) is False  # nothing asked
+    threading.Timer(0.05, control.request_restart).start()
+    assert control.wait_for_restart(timeout=5.0) is True
+    assert control.take_restart() is False  # taken once
+    threading.Timer(0.05, control.stop).start()
+    assert control.wait_for_restart(timeout=5.0) is False
 
 
 def test_speed_choices_set_the_real_time_factor() -> None:
@@ -66,14 +81,26 @@ def test_speed_choices_set_the_real_time_factor() -> None:
 
 
 def test_staged_settings_say_they_need_a_restart() -> None:
-    current = Settings.from_run({"seed": 3, "planner": "rage", "perception": "oracle"})
+    run = RunStarted(
+        0.0,
+        "s",
+        "workshop",
+        seed=3,
+        planner="rage",
+        perception="oracle",
+        hotel_type="A",
+        inventory=["red", "orange", "black"],
+    )
+    current = Settings.from_run(run)
+    assert current.hotel_type == "A" and current.inventory == ("black", "orange", "red")
     controls = Controls(RunControl(), current)
     assert controls.pending() == []
-    assert controls.stage(seed=3, planner="rage") == []
+    # The page lists the inventory in the hotel's part order: not a change.
+    assert controls.stage(seed=3, planner="rage", inventory=("black", "orange", "red")) == []
     assert controls.stage(seed=4, faults=True) == ["seed", "faults"]
     assert "Restart needed" in pending_note(controls.pending())
     assert "match" in pending_note([])
-    controls.running(Settings.from_run({"seed": 4, "faults": True}))
+    controls.running(Settings.from_run(dataclasses.replace(run, seed=4, faults=True)))
     assert controls.pending() == []
 
 

@@ -1,57 +1,70 @@
-"""The dashboard follows the real scenario runner's event stream (no browser)."""
+"""Live runs with restarts, on the real runner: mid-run and after the end, each into its own
+folder, every log intact, and no run's log listener left on the bus."""
 
 from __future__ import annotations
 
-import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 
-import numpy as np
-import pytest
+from agr.app import events as ev
+from agr.app.control import AS_FAST_AS_POSSIBLE, RunControl
+from agr.app.dashboard.live import LiveRuns
 
-from agr.app.commands.dashboard import resolve_world
-from agr.app.control import RunControl
-from agr.app.dashboard.server import Dashboard
-from agr.app.events import EventBus
+SHORT = """\
+# The quick scenario cut to 30 simulated seconds: a run that ends on its own, fast.
+scenario: short
+world: workshop
+tree: assist
+planner: {name: rage, simulations: 256, time_limit: 0, charge: 0.5}
+perception: {plugin: oracle}
+hotel_type: A
+inventory: [red, purple, magenta, orange, bright_green]
+seed: 1
+limits: {sim_seconds: 30}
+"""
 
-runner = pytest.importorskip("agr.app.runner", reason="the scenario runner is not there yet")
-SCENARIO = Path(__file__).resolve().parents[2] / "worlds" / "scenarios" / "archetypal.yaml"
+
+def _until(check: Callable[[], bool], timeout: float = 120.0, what: str = "") -> None:
+    deadline = time.monotonic() + timeout
+    while not check():
+        assert time.monotonic() < deadline, f"timed out waiting for {what}"
+        time.sleep(0.05)
 
 
-def test_a_live_run_fills_every_panel(free_port: int, tmp_path: Path) -> None:
-    if not SCENARIO.is_file():
-        pytest.skip(f"{SCENARIO} is missing")
-    bus, control = EventBus(), RunControl()
-    thread = threading.Thread(
-        target=runner.run_scenario,
-        args=(SCENARIO,),
-        kwargs={"bus": bus, "control": control, "out_dir": tmp_path},
-        daemon=True,
-    )
-    thread.start()
+def _decisions(bus: ev.EventBus) -> int:
+    return sum(1 for e in list(bus.history) if isinstance(e, ev.DecisionMade))
+
+
+def test_restarts_mid_run_and_after_the_end_each_get_their_own_folder(tmp_path: Path) -> None:
+    scenario = tmp_path / "short.yaml"
+    scenario.write_text(SHORT)
+    bus, control = ev.EventBus(), RunControl(AS_FAST_AS_POSSIBLE)
+    lines: list[str] = []
+    runs = LiveRuns(scenario, "short", bus, control, out=tmp_path / "run", say=lines.append)
+    runs.start()
     try:
-        deadline = time.monotonic() + 60
-        while not any(e.kind == "run_started" for e in list(bus.history)):
-            assert thread.is_alive() and time.monotonic() < deadline
-            time.sleep(0.05)
-        world = next(e for e in bus.history if e.kind == "run_started").data["world"]
-        with Dashboard(resolve_world(world), port=free_port, control=control, light=True) as dash:
-            dash.attach(bus)
-            s = dash.state
-            while not (s.belief.t and s.decision and s.task and s.bodies and s.running):
-                assert time.monotonic() < deadline, "no belief, decision and task within 60 s"
-                time.sleep(0.1)
-            control.pause()
-            time.sleep(0.3)
-            assert s.nodes and 'data-status="RUNNING"' in dash._tree.content
-            assert s.decision.actions and "<table" in dash._planner.content
-            assert s.belief.p_type and len(dash._belief_plot.data[0]) == len(s.belief.t)
-            assert any(seg.lane == "robot" for seg in s.timeline.segments)
-            names = [n for n in s.bodies if n.startswith("part/")]
-            assert names and all(n.split("/")[1] in dash.world.hotel.part_names for n in names)
-            pose = s.bodies["part/red/0"]
-            assert np.allclose(dash.scene.bodies["red"].position, pose[:3], atol=1e-6)
-            assert set(s.joints) & set(dash.scene.joints)
+        _until(lambda: _decisions(bus) >= 1, what="the first decision")
+        control.request_restart()  # mid-run
+        _until(lambda: runs.finished >= 2, what="the restarted run to end on its own")
+        assert runs.alive  # waiting for a restart, not gone
+        control.request_restart()  # after the run ended
+        _until(lambda: len(runs.folders) == 3 and _decisions(bus) >= 1, what="a third run")
     finally:
-        control.stop()
-        thread.join(30)
+        runs.stop()
+    assert not runs.alive and runs.failures == []
+    assert [f.name for f in runs.folders] == ["run", "run-2", "run-3"]
+    for folder in runs.folders:
+        log = ev.read_log(folder / "events.jsonl")
+        assert log.problems == [], (folder, log.problems[:2])
+        assert isinstance(log.events[0], ev.RunStarted)
+        assert log.events[0].run_dir == str(folder)
+        assert isinstance(log.events[-1], ev.RunFinished), folder
+        assert (folder / "summary.json").is_file()
+        errors = [e for e in log.events if isinstance(e, ev.LogMessage) and e.level == "error"]
+        assert errors == [], errors
+    first = ev.read_log(runs.folders[0] / "events.jsonl").events
+    assert any(isinstance(e, ev.LogMessage) and e.message == "run stopped" for e in first)
+    second = ev.read_log(runs.folders[1] / "events.jsonl").events
+    assert second[-1].t >= 30.0 - 0.01  # ran to its limit
+    assert bus._listeners == []  # every run removed its log listener

@@ -1,4 +1,4 @@
-"""The pure renderers: the behaviour tree as SVG and the panels' HTML."""
+"""The pure renderers: the behaviour tree as SVG and the panels' HTML, on a real run."""
 
 from __future__ import annotations
 
@@ -6,11 +6,11 @@ import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from dashboard_events import ev, scripted
+from conftest import RecordedRun
 
+from agr.app import events as ev
 from agr.app.dashboard import panels
 from agr.app.dashboard.state import CameraFrame, DashboardState, TreeNode
-from agr.app.dashboard.synthetic import png
 from agr.app.dashboard.tree_svg import STATUS_FILL, glyph, ordered, render_tree_svg
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -58,55 +58,114 @@ def test_failure_status_and_empty_tree() -> None:
     assert glyph("Sequence") == "→" and glyph("Selector") == "?" and glyph("Mystery") == "•"
 
 
-def test_planner_table_sorted_by_visits_with_the_choice_highlighted() -> None:
-    state = DashboardState.from_events(scripted()[:4])
-    html = panels.planner_html(state.decision, None)
-    assert html.index("bring yellow</td>") < html.index("perceive</td>")
-    assert "4,000 sims/s" in html and "2000 simulations" in html and "1000 particles" in html
-    assert "font-weight:bold;background:#fff3cd" in html
-    assert "no decision yet" in panels.planner_html(None, None)
+def _at(recorded: RecordedRun, predicate: object) -> DashboardState:
+    state = DashboardState(recorded.run_dir)
+    for event in recorded.events:
+        state.apply(event)
+        if predicate(event):  # type: ignore[operator]
+            return state
+    raise AssertionError("no such event")
 
 
-def test_belief_bars_use_the_part_colours() -> None:
-    state = DashboardState.from_events(scripted())
+def test_the_tree_panel_shows_bring_with_its_part_filled_in(recorded: RecordedRun) -> None:
+    state = _at(recorded, lambda e: isinstance(e, ev.TaskStarted) and e.task == "bring")
+    part = state.current_task.part if state.current_task else ""
+    svg = render_tree_svg(state.shown_nodes(), state.statuses, state.active_branch())
+    ET.fromstring(svg)
+    assert f"bring {part}</text>" in svg and "{task.part}" not in svg
+    assert f"part={part}" in svg
+
+
+def test_the_inspector_shows_a_recorded_decision(recorded: RecordedRun) -> None:
+    state = DashboardState.from_events(recorded.events, recorded.run_dir)
+    d = state.decisions[5]
+    html = panels.planner_html(d, state.part_colours)
+    chosen = next(a for a in d.actions if a.action == d.action)
+    most = max(d.actions, key=lambda a: a.visits)
+    assert html.index(f"{most.name}</td>") < html.index("</table>")
+    assert f"<td>{chosen.name}</td>" in html and "font-weight:bold;background:#fff3cd" in html
+    assert f"{d.simulations} simulations" in html and f"#{d.index}" in html
+    assert "belief then: P(A)" in html and "P(part assembled) then" in html
+    assert f'class="agr-observation">{d.observation}' in html
+    assert "no decision yet" in panels.planner_html(None)
+    assert panels.decision_label(d).startswith(f"#{d.index} {d.t:.1f} s {d.name}")
+
+
+def test_the_summary_card_has_every_figure(recorded: RecordedRun) -> None:
+    html = panels.summary_html(recorded.summary)
+    ET.fromstring(html)
+    fields = re.findall(r'data-field="([^"]+)"', html)
+    for wanted in (
+        "completion",
+        "worker waiting",
+        "robot bringing",
+        "deliveries wrong",
+        "deliveries redundant",
+        "deliveries needed",
+        "decisions",
+        "real-time factor",
+    ):
+        assert wanted in fields
+    s = recorded.summary
+    assert f"completed in {s['completion_time']:.1f} s" in html
+    assert f"{s['real_time_factor']:.1f}×" in html
+    assert f"<b>{s['deliveries']['needed']}</b>" in html
+    assert panels.summary_html(None) == ""
+
+
+def test_belief_bars_use_the_part_colours(recorded: RecordedRun) -> None:
+    state = DashboardState.from_events(recorded.events, recorded.run_dir)
     html = panels.belief_html(state.belief, state.part_colours)
     assert "P(part assembled)" in html and "P(container empty)" in html
-    assert panels.hex_colour((0.9, 0.1, 0.1)) in html  # red
-    assert 'type <b class="agr-assumed">A</b> assumed at step 2' in html
+    assert panels.hex_colour(state.colour("red")) in html
+    assert "no belief yet" in panels.belief_html(DashboardState().belief, {})
 
 
-def test_timeline_svg_draws_both_lanes_and_grows_open_bars() -> None:
-    state = DashboardState.from_events(scripted()[:7])
-    svg = panels.timeline_svg(state.timeline, 5.0, state.part_colours)
+def test_timeline_svg_draws_both_lanes_grows_open_bars_and_seeks(recorded: RecordedRun) -> None:
+    state = _at(recorded, lambda e: isinstance(e, ev.TaskStarted) and e.task == "bring")
+    svg = panels.timeline_svg(state.timeline, state.t, state.part_colours)
     ET.fromstring(svg)
-    kinds = re.findall(r'data-kind="(\w+)"', svg)
-    assert kinds == ["assemble", "bring"]
-    later = panels.timeline_svg(state.timeline, 50.0, state.part_colours)
+    kinds = set(re.findall(r'data-kind="(\w+)"', svg))
+    assert {"bring", "waiting"} <= kinds
+    later = panels.timeline_svg(state.timeline, state.t + 30.0, state.part_colours)
     assert later != svg  # open bars are drawn up to "now"
-    assert panels.hex_colour(state.colour("yellow")) in svg  # bring yellow in yellow
+    assert 'onclick="' in svg and panels.CURSOR_PREFIX in svg
 
 
-def test_camera_frame_draws_detection_boxes(tmp_path: Path) -> None:
-    path = tmp_path / "f.png"
-    path.write_bytes(png(4, 3, bytes(36)))
-    assert panels.png_size(path.read_bytes()) == (4, 3)
-    frame = CameraFrame(
-        "workspace", 2.0, path, ({"part": "red", "confidence": 0.5, "box": [0, 0, 2, 2]},)
+def test_the_time_cursor_reads_what_people_type() -> None:
+    assert panels.parse_cursor(panels.cursor_text(12.34)) == 12.3
+    assert panels.parse_cursor("40") == 40.0
+    assert panels.parse_cursor(panels.cursor_text(None)) is None
+    assert panels.parse_cursor("-3") is None and panels.parse_cursor("nan") is None
+
+
+def test_camera_frame_draws_detection_boxes(recorded: RecordedRun, tmp_path: Path) -> None:
+    state = DashboardState.from_events(recorded.events, recorded.run_dir)
+    frame = next(iter(state.cameras.values()))
+    size = panels.png_size(frame.path.read_bytes())
+    assert size is not None
+    boxed = CameraFrame(
+        frame.name, 2.0, frame.path, ({"part": "red", "confidence": 0.5, "box": [0, 0, 2, 2]},)
     )
-    html = panels.camera_html(frame)
-    assert 'viewBox="0 0 4 3"' in html and "data:image/png;base64," in html
+    html = panels.camera_html(boxed)
+    assert f'viewBox="0 0 {size[0]} {size[1]}"' in html and "data:image/png;base64," in html
     assert "red 0.50" in html and "<rect" in html
     missing = panels.camera_html(CameraFrame("x", 1.0, tmp_path / "nope.png", ()))
     assert "no image" in missing
 
 
-def test_header_and_task_lines() -> None:
-    state = DashboardState.from_events(scripted()[:7])
-    assert "waiting for a run" in panels.run_html(DashboardState())
-    header = panels.run_html(state)
-    assert "rage" in header and 'class="agr-sim-time">1.0<' in header
+def test_header_banner_and_task_lines(recorded: RecordedRun) -> None:
+    assert "starting…" in panels.run_html(DashboardState())
+    state = _at(recorded, lambda e: isinstance(e, ev.SkillStarted) and e.skill == "navigate")
+    header = panels.run_html(state, paused=True, speed=12.5)
+    assert "rage" in header and f'class="agr-sim-time">{state.t:.1f}<' in header
+    assert "paused" in header and 'class="agr-speed">12.5×' in header
+    assert "running" in panels.run_html(state)
     task = panels.task_html(state)
-    assert "bring" in task and "part=yellow" in task and "running" in task
+    assert "bring" in task and "running" in task and "navigate" in task
+    assert panels.banner_html([]) == ""
+    banner = panels.banner_html(["first", "the planner crashed"])
+    assert "the planner crashed" in banner and "+1 earlier" in banner
 
 
 def test_detections_without_an_image_are_drawn_on_a_blank_frame() -> None:
@@ -119,7 +178,9 @@ def test_detections_without_an_image_are_drawn_on_a_blank_frame() -> None:
         "camera": "inventory",
     }
     state.apply(
-        ev("observation", 3.0, action="inventory", value=1, detections=[det], camera="inventory")
+        ev.ObservationMade(
+            3.0, "inventory", value=1, bits=[True], detections=[det], camera="inventory"
+        )
     )
     frame = state.seen["inventory"]
     html = panels.camera_html(frame, size=(320, 240))
@@ -127,9 +188,10 @@ def test_detections_without_an_image_are_drawn_on_a_blank_frame() -> None:
     assert "no image" in panels.camera_html(frame)  # no size known: said in words
 
 
-def test_the_task_line_says_how_a_tree_edit_went() -> None:
-    state = DashboardState.from_events(scripted()[:7])
-    state.apply(ev("reload", 9.0, file="assist.yaml", accepted=False, error="line 3: bad"))
+def test_the_task_line_says_how_a_tree_edit_went(recorded: RecordedRun) -> None:
+    state = DashboardState.from_events(recorded.events[:50], recorded.run_dir)
+    state.apply(ev.TreeReloaded(9.0, "assist.yaml", accepted=False, error="line 3: bad"))
     assert "tree edit rejected at 9.0 s: line 3: bad" in panels.task_html(state)
-    state.apply(ev("reload", 10.0, file="assist.yaml", accepted=True, error=None))
+    state.apply(ev.TreeReloaded(10.0, "assist.yaml", accepted=True))
     assert "tree reloaded at 10.0 s" in panels.task_html(state)
+    assert "reload assist.yaml: rejected (line 3: bad)" in panels.log_html(state.log)

@@ -1,131 +1,171 @@
-"""The dashboard server without a browser: scene nodes, late joining, live panels, replay."""
+"""The dashboard server without a browser, fed a real recorded run: scene, labels, late
+joining, replay seeking, failures shown and the control token."""
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
-from dashboard_events import scripted
+import pytest
+from conftest import RecordedRun
 
+from agr.app import events as ev
 from agr.app.control import RunControl
 from agr.app.dashboard.replay import load_replay
-from agr.app.dashboard.server import Dashboard
+from agr.app.dashboard.server import Dashboard, SpeedMeter
 from agr.app.dashboard.state import DashboardState
-from agr.app.dashboard.synthetic import SyntheticRun
-from agr.app.events import EventBus, JsonlLog
 from agr.worlds.world import World
 
 
-def _until(check: Callable[[], bool], timeout: float = 10.0) -> None:
+def _until(check: Callable[[], bool], timeout: float = 20.0) -> None:
     deadline = time.monotonic() + timeout
     while not check():
         assert time.monotonic() < deadline, "timed out"
         time.sleep(0.02)
 
 
-def test_scene_mirrors_the_world_and_poses_move_it(
-    world: World, free_port: int, tmp_path: Path
+def _publish_all(bus: ev.EventBus, events: list[ev.Event]) -> None:
+    for e in events:
+        bus.publish(e)
+
+
+def test_scene_mirrors_the_world_with_one_label_per_part_box_and_slot(
+    world: World, free_port: int
 ) -> None:
-    bus, control = EventBus(), RunControl()
-    with Dashboard(world, port=free_port, control=control, base_dir=tmp_path) as dash:
+    with Dashboard(world, port=free_port, control=RunControl(), light=True) as dash:
         nodes = dash.server.scene._handle_from_node_name
-        for name in (
-            "/robot",
-            "/worker",
-            "/world/floor",
-            "/world/table_workspace/top",
-            "/cameras/workspace",
-        ):
+        for name in ("/robot", "/worker", "/world/floor", "/world/table_workspace/top"):
             assert name in nodes, name
         for part in world.hotel.part_names:
             assert f"/parts/{part}" in nodes and f"/boxes/{part}" in nodes
+        labels = dash.scene.labels
+        part_labels = [n for n in labels if n.startswith("/parts/")]
+        box_labels = [n for n in labels if n.startswith("/boxes/")]
+        slot_labels = [n for n in labels if n.startswith("/world/slots/")]
+        assert sorted(part_labels) == sorted(f"/parts/{p}/label" for p in world.hotel.part_names)
+        assert sorted(box_labels) == sorted(f"/boxes/{b.part}/label" for b in world.storage.boxes)
+        assert sorted(slot_labels) == sorted(f"/world/slots/{r}/label" for r in world.slots)
         assert {f"panda_joint{i}" for i in range(1, 8)} <= set(dash.scene.joints)
-        assert any(n.startswith("/robot/") and "/v" in n for n in nodes)  # link visuals
+        assert set(dash.scene.views()) >= {"overview", "workspace", "storage"}
+
+
+def test_the_page_follows_a_real_runs_events_from_a_late_start(
+    world: World, free_port: int, recorded: RecordedRun
+) -> None:
+    bus = ev.EventBus()
+    half = len(recorded.events) // 2
+    _publish_all(bus, recorded.events[:half])  # before the page exists
+    with Dashboard(world, port=free_port, control=RunControl(), light=True) as dash:
         dash.attach(bus)
-        producer = SyntheticRun(world, bus, control, seed=2, out_dir=tmp_path)
-        producer.run()  # as fast as possible; the dashboard follows on its own thread
+        _publish_all(bus, recorded.events[half:])
         _until(lambda: dash.state.finished is not None)
         time.sleep(0.2)
-        last = bus.last_poses.data["bodies"]  # type: ignore[union-attr]
+        expected = DashboardState.from_events(recorded.events, recorded.run_dir)
+        s = dash.state
+        assert s.statuses == expected.statuses and len(s.decisions) == len(expected.decisions)
+        assert s.belief.t == expected.belief.t  # nothing twice, nothing lost
+        assert len(dash._belief_plot.data[0]) == len(s.belief.t)
+        assert s.bodies == expected.bodies
+        last = recorded.all(ev.Poses)[-1].bodies
         assert np.allclose(dash.scene.bodies["robot"].position, last["robot"][:3])
-        moved = [n for n in last if n.startswith("part/")]
-        assert moved  # the runner's names: part/NAME/K and box/NAME
-        for name in moved:
-            part, copy = name.split("/")[1:]
-            key = part if copy == "0" else f"{part}@{copy}"
-            assert np.allclose(dash.scene.bodies[key].position, last[name][:3])
-        for name in (n for n in last if n.startswith("box/")):
-            assert np.allclose(dash.scene.bodies["box:" + name[4:]].position, last[name][:3])
-        joint = dash.scene.joints["panda_joint2"]
-        assert not np.allclose(joint.handle.wxyz, (1.0, 0.0, 0.0, 0.0))
-        assert 'data-node="assist"' in dash._tree.content
-        beliefs = [e for e in bus.history if e.kind == "belief"]
-        assert len(dash._belief_plot.data[0]) == len(beliefs)
+        assert "{task.part}" not in dash._tree.content and "data-node" in dash._tree.content
+        assert 'class="agr-summary"' in dash._summary.content
+        assert "finished" in dash._run.content
         assert 'data-kind="bring"' in dash._timeline.content
-        assert "<table" in dash._planner.content
-        assert set(dash._cameras) == {"workspace", "inventory"}
-        assert "data:image/png;base64," in dash._cameras["workspace"].content
+        assert 'class="agr-inspector"' in dash._planner.content
+        assert len(dash._choice.options) == 1 + len(s.decisions)
+        assert "run finished" in dash._log.content
+        assert dash.failures == 0 and dash._banner.content == ""
 
 
-def test_a_late_dashboard_starts_from_the_bus_history(world: World, free_port: int) -> None:
-    bus = EventBus()
-    events = scripted()
-    for e in events[:9]:
-        bus.publish(e.kind, e.t, **e.data)
-    with Dashboard(world, port=free_port, control=RunControl()) as dash:
-        dash.attach(bus)
-        for e in events[9:]:
-            bus.publish(e.kind, e.t, **e.data)
-        _until(lambda: dash.state.t >= events[-1].t and len(dash.state.log) > 0)
-        expected = DashboardState.from_events(events)
-        assert dash.state.statuses == expected.statuses
-        assert dash.state.belief.t == expected.belief.t  # nothing twice, nothing lost
-        assert len(dash.state.timeline.segments) == len(expected.timeline.segments)
-        assert dash.state.bodies == expected.bodies
-
-
-def test_controls_and_pending_restart_note(world: World, free_port: int) -> None:
-    control = RunControl()
-    with Dashboard(world, port=free_port, control=control) as dash:
-        bus = EventBus()
-        dash.attach(bus)
-        bus.publish(
-            "run_started",
-            0.0,
-            seed=0,
-            planner="rage",
-            perception="oracle",
-            parts=[],
-            types=["A", "B"],
-        )
-        _until(lambda: bool(dash.state.run))
-        time.sleep(0.15)
-        assert dash.controls is not None
-        dash.controls.stage(seed=99)
-        assert dash.controls.pending() == ["seed"]
-        dash.controls.pause()
-        dash.render()
-        assert dash._clock is not None and "paused" in dash._clock.content
-
-
-def test_replay_dashboard_seeks_with_the_slider(
-    world: World, free_port: int, tmp_path: Path
+def test_replay_seeks_the_scene_and_the_inspector(
+    world: World, free_port: int, recorded: RecordedRun
 ) -> None:
-    bus = EventBus()
-    log = JsonlLog(tmp_path / "events.jsonl")
-    bus.listen(log)
-    SyntheticRun(world, bus, RunControl(), seed=4, out_dir=tmp_path, world_name="workshop").run()
-    log.close()
-    replay = load_replay(tmp_path)
-    with Dashboard(world, port=free_port, replay=replay) as dash:
+    replay = load_replay(recorded.run_dir)
+    with Dashboard(world, port=free_port, replay=replay, light=True) as dash:
         assert dash.state.finished is not None  # opens at the end of the run
-        dash.seek(10.0)
-        assert dash.state.t == 10.0 and dash.state.finished is None
-        assert dash.state.belief.t == replay.state_at(10.0).belief.t
-        assert dash.slider.value == replay.end_time
+        decisions = dash.state.decisions
+        target = decisions[len(decisions) // 2]
+        dash.seek(target.t)
+        assert dash.state.finished is None and dash.state.t == target.t
+        assert dash.state.decision is not None and dash.state.decision.index == target.index
+        assert f"#{target.index}</b>" in dash._planner.content
+        pose = replay.state_at(target.t).bodies["robot"]
+        assert np.allclose(dash.scene.bodies["robot"].position, pose[:3])
+        assert abs(float(dash.slider.value) - target.t) < 0.11  # the slider follows
+        assert dash._cursor.value == f"t = {target.t:.1f} s"
+        # Typing a time into the cursor (what a click on the timeline does) seeks too.
+        dash._cursor.value = "20"
+        assert dash.state.t == 20.0 and dash._cursor.value == "t = 20.0 s"
         dash.seek(-1.0)  # before anything happened: the world file's poses
         start = world.robot.start
         assert np.allclose(dash.scene.bodies["robot"].position, (start.x, start.y, 0.0))
-        assert dash.state.nodes == []
+        assert dash.state.decisions == [] and dash.state.belief.t == []
+
+
+def test_a_live_run_can_be_looked_back_on(
+    world: World, free_port: int, recorded: RecordedRun
+) -> None:
+    bus = ev.EventBus()
+    with Dashboard(world, port=free_port, control=RunControl(), light=True) as dash:
+        dash.attach(bus)
+        _publish_all(bus, recorded.events)
+        _until(lambda: dash.state.finished is not None)
+        dash.seek(30.0)
+        assert dash.state is not dash._live and dash.state.t == 30.0
+        assert "showing the run at 30.0 s" in dash._run.content
+        dash._cursor.value = "live"
+        assert dash.state is dash._live
+
+
+def test_a_failure_in_the_update_thread_is_shown_and_the_thread_goes_on(
+    world: World, free_port: int, recorded: RecordedRun, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    broken = recorded.all(ev.BeliefUpdated)[0]
+    real_apply = DashboardState.apply
+
+    def apply(self: DashboardState, event: ev.Event) -> set[str]:
+        if event is broken:
+            raise IndexError("list index out of range")
+        return real_apply(self, event)
+
+    monkeypatch.setattr(DashboardState, "apply", apply)  # a unit test: one event fails
+    bus = ev.EventBus()
+    with Dashboard(world, port=free_port, control=RunControl(), light=True) as dash:
+        dash.attach(bus)
+        _publish_all(bus, recorded.events)
+        _until(lambda: dash.state.finished is not None)  # the thread went on
+        time.sleep(0.2)
+        assert dash.failures == 1
+        assert "IndexError" in dash._banner.content and 'class="agr-error"' in dash._banner.content
+        logged = [e for e in bus.history if isinstance(e, ev.LogMessage) and e.level == "error"]
+        assert len(logged) == 1 and logged[0].source == "dashboard"  # in the run's log
+        assert "(with errors)" in dash._run.content
+
+
+def test_off_loopback_the_controls_need_the_token(world: World, free_port: int) -> None:
+    control = RunControl()
+    with Dashboard(world, port=free_port, control=control, token="s3cret") as dash:
+        assert dash.controls is not None
+        refused = dash.request(7, dash.controls.pause, "Pause")
+        assert refused is False and not control.paused  # a request without the token
+        assert not dash.authorise(7, "guess")
+        assert dash.request(7, dash.controls.pause, "Pause") is False
+        assert dash.authorise(7, "s3cret")
+        assert dash.request(7, dash.controls.pause, "Pause") and control.paused
+        assert dash.request(8, dash.controls.resume, "Resume") is False  # another browser
+    with Dashboard(world, port=free_port + 1, host="0.0.0.0", control=RunControl()) as open_:
+        assert open_.token is not None and len(open_.token) >= 10  # made up at start-up
+    with Dashboard(world, port=free_port + 2, control=RunControl()) as local:
+        assert local.token is None and local.request(None, lambda: None, "x")
+
+
+def test_the_achieved_speed_is_measured_over_wall_time() -> None:
+    meter = SpeedMeter(window=3.0)
+    assert meter.speed() is None
+    for k in range(11):
+        meter.sample(100.0 + 0.5 * k, 10.0 * k)  # 10 simulated s per 0.5 wall s
+    assert meter.speed() == pytest.approx(20.0)
+    meter.sample(106.0, 1.0)  # a new run starts again from 0
+    assert meter.speed() is None

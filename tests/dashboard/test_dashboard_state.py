@@ -1,172 +1,167 @@
-"""The dashboard's state follows a scripted event stream, section by section."""
+"""The dashboard's state follows a real run's recorded events, section by section."""
 
 from __future__ import annotations
 
-import math
+import dataclasses
 from pathlib import Path
 
-from dashboard_events import NODES, ev, scripted
+from conftest import RecordedRun
 
-from agr.app.dashboard.panels import task_html
-from agr.app.dashboard.state import DashboardState
-from agr.app.dashboard.timeline import ROBOT_LANE, WORKER_LANE, Timeline, task_kind, task_label
-
-
-def test_tree_nodes_statuses_and_active_branch() -> None:
-    state = DashboardState.from_events(scripted()[:5])
-    assert [n.id for n in state.nodes] == ["root", "decide", "bring", "nav", "pick"]
-    assert state.nodes[1].params == {"planner": "rage"}
-    assert state.status("nav") == "RUNNING"
-    assert state.status("pick") == "INVALID"
-    assert state.tick == 4
-    assert state.active_branch() == {"nav", "bring", "root"}
+from agr.app import events as ev
+from agr.app.dashboard.inspector import describe_observation
+from agr.app.dashboard.state import DashboardState, fill_in
+from agr.app.dashboard.timeline import ROBOT_LANE, WORKER_LANE
 
 
-def test_statuses_change_and_task_is_followed() -> None:
-    state = DashboardState.from_events(scripted()[:14])
-    assert state.status("nav") == "SUCCESS"
-    assert state.status("pick") == "RUNNING"
-    assert state.active_branch() == {"pick", "bring", "root"}
-    assert state.task is not None
-    assert (state.task.name, state.task.params, state.task.outcome) == (
-        "bring",
-        {"part": "yellow"},
-        None,
-    )
-    done = DashboardState.from_events(scripted()[:16])
-    assert done.task is not None and done.task.outcome == "succeeded"
-    assert done.task.params == {"part": "yellow"}
-
-
-def test_a_new_tree_event_replaces_the_tree() -> None:
-    events = scripted()[:5]
-    reloaded = [{"id": "root", "name": "assist v2", "type": "Selector", "parent": None}]
-    state = DashboardState.from_events([*events, ev("tree", 2.0, nodes=reloaded)])
-    assert [n.name for n in state.nodes] == ["assist v2"]
-    assert set(state.statuses) <= {"root"}
-    assert state.running == []
-    assert state.tree_generation == 2
-
-
-def test_belief_series_and_the_step_the_type_was_assumed() -> None:
-    state = DashboardState.from_events(scripted())
-    b = state.belief
-    assert b.t == [1.0, 8.5]
-    assert b.p_type == {"A": [0.6, 0.95], "B": [0.4, 0.05]}
-    assert b.entropy == [0.97, 0.29]
-    assert b.step == [1, 2]  # the decision count when the belief came
-    assert b.p_assembled == {"red": 1.0, "yellow": 0.1}
-    assert b.p_empty["yellow"] == 0.0
-    assert (b.assumed_type, b.assumed_step, b.assumed_t) == ("A", 2, 8.5)
-    assert b.particles == 900
-    assert any(m.kind == "assumed" and m.t == 8.5 for m in state.timeline.marks)
-
-
-def test_planner_table_is_the_last_decision() -> None:
-    first = DashboardState.from_events(scripted()[:4]).decision
-    assert first is not None
-    assert first.name == "bring yellow"
-    assert [(a.name, a.visits, a.value) for a in first.actions] == [
-        ("perceive", 300, 1.5),
-        ("bring yellow", 1500, 4.25),
-    ]
-    assert first.sims_per_second == 4000.0
-    last = DashboardState.from_events(scripted()).decision
-    assert last is not None and last.fallback and last.particles == 900
-
-
-def test_timeline_segments_of_both_lanes() -> None:
-    state = DashboardState.from_events(scripted())
-    worker = [
-        (s.kind, s.part, s.start, s.end, s.outcome)
-        for s in state.timeline.segments
-        if s.lane == WORKER_LANE
-    ]
-    assert worker == [
-        ("assemble", "red", 1.0, 3.0, "assembled"),
-        ("assemble", "yellow", 3.5, 4.0, "failed"),
-        ("waiting", "yellow", 4.0, 8.0, "appeared"),
-    ]
-    robot = [
-        (s.kind, s.label, s.start, s.end) for s in state.timeline.segments if s.lane == ROBOT_LANE
-    ]
-    assert robot == [("bring", "bring yellow", 1.0, 8.0)]
-    assert [m.kind for m in state.timeline.marks] == ["failed", "assumed"]
-
-
-def test_open_segments_have_no_end_and_a_bare_assembled_gets_a_bar() -> None:
-    line = Timeline()
-    line.apply(ev("task_started", 2.0, task="perceive", params={}))
-    assert line.segments[-1].end is None
-    line.apply(ev("worker", 10.0, event="assembled", part="red"))
-    seg = line.segments[-1]
-    assert (seg.kind, seg.start, seg.end) == ("assemble", 8.0, 10.0)
-    assert line.end_time() == 10.0
-
-
-def test_task_names_map_to_the_figure_categories() -> None:
-    assert task_kind("bring") == "bring" and task_label("bring", {"part": "red"}) == "bring red"
-    assert (
-        task_kind("inspect_inventory") == "search"
-        and task_label("inspect_inventory", {}) == "search"
-    )
-    assert task_label("perceive", {}) == "recognise intentions"
-    assert task_label("inspect_type", {}) == "inspect type"
-    assert task_kind("wave") == "task"
-
-
-def test_cameras_poses_plan_and_log(tmp_path: Path) -> None:
-    state = DashboardState.from_events(scripted(), base_dir=tmp_path)
-    assert list(state.cameras) == ["workspace"]
-    frame = state.cameras["workspace"]
-    assert frame.path == tmp_path / "cameras" / "ws.png"
-    assert frame.detections[0]["part"] == "red"
-    assert state.bodies["robot"][:3] == [1.0, 2.0, 0.0]
-    assert state.joints == {"panda_joint1": 0.3}
-    assert state.path == [(0.0, 0.0), (1.0, 1.0), (2.0, 1.0)]
-    assert state.arm_goal == (2.0, 1.0, 0.5)
-    assert state.log[-1].endswith("[warning] hello")
-    assert state.colour("red") == (0.9, 0.1, 0.1)
-    assert state.colour("unknown") == (0.6, 0.6, 0.6)
-
-
-def test_versions_count_changes_and_a_new_run_starts_afresh() -> None:
-    state = DashboardState()
-    events = scripted()
-    changed = state.apply(events[1])
-    assert changed == {"tree"}
-    tree_version = state.versions["tree"]
-    state.apply(events[7])  # poses only
-    assert state.versions["tree"] == tree_version
-    for event in events[2:]:
+def _until(recorded: RecordedRun, predicate: object) -> DashboardState:
+    """The state just after the first event for which ``predicate(event)`` holds."""
+    state = DashboardState(recorded.run_dir)
+    for event in recorded.events:
         state.apply(event)
+        if predicate(event):  # type: ignore[operator]
+            return state
+    raise AssertionError("no such event in the recorded run")
+
+
+def test_the_whole_run_folds_without_a_gap(recorded: RecordedRun) -> None:
+    state = DashboardState.from_events(recorded.events, recorded.run_dir)
+    assert state.run is not None and state.run.scenario == "quick"
+    assert state.finished == recorded.summary
+    assert len(state.decisions) == recorded.summary["decisions"]
+    assert state.nodes and state.belief.t and state.bodies and state.joints
+    assert state.cameras and all(c.path.is_file() for c in state.cameras.values())
+    assert any(s.lane == WORKER_LANE for s in state.timeline.segments)
+    assert any(s.lane == ROBOT_LANE and s.kind == "bring" for s in state.timeline.segments)
+    assert state.errors == []
+
+
+def test_no_status_stays_running_after_the_run(recorded: RecordedRun) -> None:
+    before_end = DashboardState.from_events(recorded.events[:-1], recorded.run_dir)
+    assert "RUNNING" in before_end.statuses.values()
+    state = DashboardState.from_events(recorded.events, recorded.run_dir)
+    assert "RUNNING" not in state.statuses.values() and state.running == []
+
+
+def test_tree_names_and_parameters_are_filled_in_from_the_task(recorded: RecordedRun) -> None:
+    state = _until(recorded, lambda e: isinstance(e, ev.TaskStarted) and e.task == "bring")
+    part = state.current_task.part if state.current_task else None
+    assert part
+    raw = [n.name for n in state.nodes]
+    shown = [n.name for n in state.shown_nodes()]
+    assert "bring {task.part}" in raw and f"bring {part}" in shown
+    assert not any("{task." in n for n in shown)
+    navigate = [n for n in state.shown_nodes() if n.type == "navigate"]
+    assert navigate and all(n.params["part"] == part for n in navigate)
+    assert fill_in("no {placeholder}", state.current_task) == "no {placeholder}"
+
+
+def test_every_decision_has_its_belief_candidates_and_what_followed(
+    recorded: RecordedRun,
+) -> None:
+    state = DashboardState.from_events(recorded.events, recorded.run_dir)
+    beliefs = recorded.all(ev.BeliefUpdated)
+    first, later = state.decisions[0], state.decisions[1:]
+    assert first.belief is None  # the prior: no update before the first decision
+    for d in later:
+        assert d.belief is not None and d.belief.t <= d.t
+        assert d.belief == max((b for b in beliefs if b.t <= d.t), key=lambda b: b.t)
+    for d in state.decisions:
+        assert (d.actions and any(a.action == d.action for a in d.actions)) or d.fallback
+        assert d.seconds > 0 and d.simulations > 0
+    finished = [d for d in state.decisions if d.outcome is not None]
+    assert len(finished) == len(recorded.all(ev.TaskFinished))
+    looks = [d for d in finished if d.part is None and d.outcome == "succeeded"]
+    assert looks and all(d.observation and ":" in d.observation for d in looks)
+    brings = [d for d in finished if d.part is not None]
+    assert brings and all(d.observation in ("delivered", "not delivered") for d in brings)
+
+
+def test_verdicts_of_the_inspector_are_the_summarys(recorded: RecordedRun) -> None:
+    state = DashboardState.from_events(recorded.events, recorded.run_dir)
+    delivered = [d for d in state.decisions if d.part is not None and d.observation == "delivered"]
+    assert [(d.part, d.verdict) for d in delivered] == [
+        (b["part"], b["verdict"]) for b in recorded.summary["parts_brought"]
+    ]
+
+
+def test_observations_are_decoded_into_words(recorded: RecordedRun) -> None:
+    run = recorded.first(ev.RunStarted)
+    parts, types = [p.name for p in run.parts], list(run.types)
+    texts = {
+        o.action: describe_observation(o, parts, types) for o in recorded.all(ev.ObservationMade)
+    }
+    assert texts["inventory"].startswith("inventory: ")
+    assert texts["workspace"].startswith("workspace: ")
+    assert texts["type"].startswith("type: ")
+    first_inventory = recorded.first(ev.ObservationMade)
+    named = describe_observation(first_inventory, parts, types).split(": ")[1].split(", ")
+    assert named == [p for p, bit in zip(parts, first_inventory.bits, strict=True) if bit]
+    assert describe_observation(
+        dataclasses.replace(first_inventory, action="type", value=1), parts, types
+    ) == (f"type: {types[0]}")
+    assert "failed (dark)" in describe_observation(
+        dataclasses.replace(first_inventory, ok=False, reason="dark"), parts, types
+    )
+
+
+def test_the_log_has_every_tasks_outcome_and_warnings(recorded: RecordedRun) -> None:
+    state = DashboardState.from_events(recorded.events, recorded.run_dir)
+    finished = recorded.all(ev.TaskFinished)
+    outcomes = [line for line in state.log if " succeeded in " in line or " failed in " in line]
+    assert len(outcomes) == len(finished)
+    assert state.log[-1].endswith("run finished")
+    warned = DashboardState.from_events(
+        [*recorded.events, ev.LogMessage(500.0, "warning", "planner slow")]
+    )
+    assert warned.log[-1].endswith("[warning] planner slow") and not warned.errors
+    failed = DashboardState.from_events(
+        [*recorded.events, ev.LogMessage(500.0, "error", "plugin broke")]
+    )
+    assert failed.errors == ["plugin broke"] and failed.versions["errors"] > 0
+
+
+def test_carried_box_target_and_part_in_hand_follow_the_run(recorded: RecordedRun) -> None:
+    picked = _until(
+        recorded,
+        lambda e: (
+            isinstance(e, ev.SkillFinished) and e.skill == "pick_box" and e.outcome == "succeeded"
+        ),
+    )
+    assert picked.carried == picked.target and picked.carried is not None
+    placed = _until(
+        recorded,
+        lambda e: (
+            isinstance(e, ev.SkillFinished) and e.skill == "place_box" and e.outcome == "succeeded"
+        ),
+    )
+    assert placed.carried is None
+    assembling = _until(
+        recorded,
+        lambda e: (
+            isinstance(e, ev.WorkerActivity)
+            and e.event == "step_started"
+            and e.action == "assemble"
+        ),
+    )
+    assert assembling.in_hand is not None
+
+
+def test_a_camera_path_outside_the_run_folder_is_not_read(
+    recorded: RecordedRun, tmp_path: Path
+) -> None:
+    state = DashboardState(recorded.run_dir)
+    state.apply(recorded.first(ev.RunStarted))
+    state.apply(ev.CameraImage(1.0, "workspace", "../../../../etc/passwd"))
+    state.apply(ev.CameraImage(1.0, "other", str(tmp_path / "x.png")))
+    assert state.cameras == {}
+    assert sum("outside the run folder" in line for line in state.log) == 2
+
+
+def test_a_new_run_starts_afresh_and_every_panel_redraws(recorded: RecordedRun) -> None:
+    state = DashboardState.from_events(recorded.events, recorded.run_dir)
     before = dict(state.versions)
-    state.apply(ev("run_started", 20.0, scenario="again", parts=[], types=["A"]))
-    assert state.nodes == [] and state.belief.t == [] and state.timeline.segments == []
-    assert all(state.versions[k] > before[k] for k in before)  # every panel redraws
-    assert state.run["scenario"] == "again"
-
-
-def test_unknown_kinds_and_missing_fields_do_not_break_the_state() -> None:
-    state = DashboardState()
-    assert state.apply(ev("something_new", 1.0, x=1)) == set()
-    state.apply(ev("decision", 2.0))
-    state.apply(ev("belief", 2.0, p_type={"C": 1.0}))
-    assert state.decision is not None and state.decision.sims_per_second == 0.0
-    assert state.belief.p_type == {"C": [1.0]}
-    assert math.isnan(state.belief.entropy[0])
-    assert NODES[0]["id"] == "root"
-
-
-def test_the_runners_spellings_of_assumed_type_goal_and_task() -> None:
-    """The runner sends type_assumed as a flag, a lone goal point, the task as params."""
-    state = DashboardState.from_events(scripted()[:8])  # the robot's pose is known
-    state.apply(ev("plan_path", 2.0, points=[[3.0, 4.0]], goal=[3.0, 4.0, 1.5]))
-    assert state.path == [(1.0, 2.0), (3.0, 4.0)]  # drawn from where the robot is
-    assert state.base_goal == (3.0, 4.0, 1.5) and state.arm_goal is None
-    state.apply(ev("belief", 3.0, p_type={"A": 0.2, "B": 0.8}, type_assumed=True))
-    assert state.belief.assumed_type == "B"
-    task = {"id": 7, "name": "bring", "action": 5, "part": "red", "label": "bring:red"}
-    state.apply(ev("task_started", 4.0, task="bring", params=task))
-    html = task_html(state)
-    assert "bring:red" in html and "part=red" in html and "id=7" not in html
+    state.apply(dataclasses.replace(recorded.first(ev.RunStarted), t=0.0, seed=2))
+    assert state.nodes == [] and state.belief.t == [] and state.decisions == []
+    assert state.finished is None and state.timeline.segments == []
+    assert all(state.versions[k] > before[k] for k in before)
+    assert state.run is not None and state.run.seed == 2
