@@ -1,17 +1,17 @@
-"""The dashboard in a real browser (Debian Chromium driven by Python playwright).
+"""The dashboard in a real browser (Debian Chromium driven by Python playwright), following
+the real runner on the short ``worlds/scenarios/quick.yaml`` live.
 
-Against the scripted producer (paced by ``RunControl.wait_turn`` like the runner): the
-page loads with the robot and the parts in the scene, the tree panel shows the running
-node, Pause stops the simulation clock and Resume restarts it, a reopened tab shows the
-run so far, and a screenshot is saved to ``tests/e2e/artifacts/dashboard.png``.
+The page follows the run past two navigations and a delivery (tree status, belief plot,
+path drawn); Pause, Resume and Next decision act on the simulation; a restart mid-run
+writes a second run folder and both logs stay intact; the first folder replayed moves
+the scene and the inspector to the moment a click on the timeline (or the slider)
+chose; nothing the server prints is a traceback. A screenshot is saved to
+``tests/e2e/artifacts/dashboard.png``.
 """
 
 from __future__ import annotations
 
-import re
-import socket
 import tempfile
-import threading
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -19,15 +19,16 @@ from typing import Any
 
 import pytest
 
-from agr.app.control import RunControl
+from agr.app import events as ev
+from agr.app.commands.dashboard import resolve_world
+from agr.app.control import AS_FAST_AS_POSSIBLE, RunControl
+from agr.app.dashboard.live import LiveRuns
+from agr.app.dashboard.replay import load_replay
 from agr.app.dashboard.server import Dashboard
-from agr.app.dashboard.synthetic import SyntheticRun
-from agr.app.events import EventBus
-from agr.worlds.hotel import builtin_world
-from agr.worlds.loader import load_world
 
-pytestmark = pytest.mark.browser
+pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
+QUICK = Path(__file__).resolve().parents[2] / "worlds" / "scenarios" / "quick.yaml"
 CHROMIUM = Path("/usr/bin/chromium")
 ARTIFACTS = Path(__file__).resolve().parent / "artifacts"
 SCREENSHOT = ARTIFACTS / "dashboard.png"
@@ -51,49 +52,19 @@ sync_api = pytest.importorskip("playwright.sync_api", reason="python playwright 
 
 
 def _free_port() -> int:
+    import socket
+
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return int(s.getsockname()[1])
 
 
-def _until(check: Callable[[], bool], timeout: float = 20.0, what: str = "condition") -> None:
+def _until(check: Callable[[], bool], timeout: float = 60.0, what: str = "condition") -> None:
     deadline = time.monotonic() + timeout
     while not check():
         if time.monotonic() > deadline:
             raise AssertionError(f"timed out waiting for {what}")
         time.sleep(0.05)
-
-
-class Live:
-    """A dashboard following a synthetic run on a background thread."""
-
-    def __init__(self, out_dir: Path) -> None:
-        world = load_world(builtin_world("workshop"))
-        self.bus = EventBus()
-        self.control = RunControl(2.0)  # twice real time: the run lasts ~45 s
-        # light: coarse robot meshes and no shadows; software WebGL on two shared cores
-        # renders the full visual meshes at a few frames per second.
-        self.dashboard = Dashboard(
-            world, port=_free_port(), control=self.control, base_dir=out_dir, light=True
-        )
-        self.dashboard.attach(self.bus)
-        self.producer = SyntheticRun(world, self.bus, self.control, seed=3, out_dir=out_dir)
-        self.thread = threading.Thread(target=self.producer.run, daemon=True)
-        self.thread.start()
-
-    def close(self) -> None:
-        self.control.stop()
-        self.thread.join(5)
-        self.dashboard.close()
-
-
-@pytest.fixture
-def live(tmp_path: Path) -> Iterator[Live]:
-    run = Live(tmp_path)
-    try:
-        yield run
-    finally:
-        run.close()
 
 
 @pytest.fixture
@@ -121,60 +92,125 @@ def _click_button(page: Any, name: str) -> None:
     page.get_by_role("button", name=name, exact=True).first.click()
 
 
-def test_dashboard_in_a_real_browser(live: Live, browser: Any) -> None:
-    dash = live.dashboard
-    page = browser.new_page()
-    page.goto(dash.url)
+def _count(bus: ev.EventBus, kind: type[ev.Event], since: int = 0) -> int:
+    return sum(1 for e in list(bus.history)[since:] if isinstance(e, kind))
 
-    # The scene: the robot (with its arm's links) and every part, server-side.
-    page.wait_for_selector("canvas", timeout=30_000)
-    nodes = dash.server.scene._handle_from_node_name
-    assert "/robot" in nodes and any(n.startswith("/robot/") for n in nodes)
-    assert all(f"/parts/{p}" in nodes for p in dash.world.hotel.part_names)
-    _until(lambda: len(dash.server.get_clients()) == 1, what="the page to connect")
 
-    # The tree panel shows the running node.
-    page.wait_for_selector('svg.agr-tree g[data-status="RUNNING"]', timeout=30_000)
-    running = page.locator('svg.agr-tree g[data-status="RUNNING"][data-active="1"]')
-    assert running.count() >= 1
-    names = {n.name for n in dash.state.nodes if n.id in dash.state.active_branch()}
-    assert any(name in (running.first.text_content() or "") for name in names)
+def _navigations(bus: ev.EventBus) -> int:
+    return sum(
+        1
+        for e in list(bus.history)
+        if isinstance(e, ev.SkillFinished) and e.skill == "navigate" and e.outcome == "succeeded"
+    )
 
-    # Pause stops the simulation clock (the producer's and the page's); Resume restarts it.
-    _until(lambda: _sim_time(page) > 0.5, what="the clock to run")
-    _click_button(page, "Pause")
-    _until(lambda: live.control.paused, what="pause")
-    time.sleep(0.3)
-    t_paused, page_paused = live.producer.t, _sim_time(page)
-    time.sleep(1.0)
-    assert live.producer.t == t_paused
-    assert _sim_time(page) == page_paused
-    assert "paused" in page.locator(".agr-clock").inner_text()
-    _click_button(page, "Resume")
-    _until(lambda: live.producer.t > t_paused + 0.5, what="the clock to run again")
-    _until(lambda: _sim_time(page) > page_paused, what="the page's clock to move")
 
-    # A second tab, then closing and reopening one: it shows the run so far.
-    other = browser.new_page()
-    other.goto(dash.url)
-    other.wait_for_selector("svg.agr-tree g[data-node]", timeout=30_000)
-    page.close()
-    page = browser.new_page()
-    page.goto(dash.url)
-    page.wait_for_selector("svg.agr-tree g[data-node]", timeout=30_000)
-    page.get_by_role("tab", name="Timeline").click()
-    page.wait_for_selector("svg.agr-timeline rect[data-kind]", timeout=10_000)
-    bars = page.locator("svg.agr-timeline rect[data-kind]").count()
-    assert bars >= len([s for s in dash.state.timeline.segments if s.start <= 20.0])
-    page.get_by_role("tab", name="Belief").click()
-    assert re.search(r"P\(A\) \d\.\d\d", page.locator("body").inner_text())
+def _deliveries(bus: ev.EventBus) -> int:
+    return sum(
+        1
+        for e in list(bus.history)
+        if isinstance(e, ev.TaskFinished) and e.task == "bring" and e.outcome == "succeeded"
+    )
 
-    # A screenshot for people to look at (the notification about software WebGL hidden).
-    for close in page.locator(".mantine-Notification-closeButton").all():
-        close.click()
-    time.sleep(1.0)
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    (ARTIFACTS / ".gitignore").write_text("*\n")
-    page.screenshot(path=str(SCREENSHOT))
-    assert SCREENSHOT.stat().st_size > 10_000
-    other.close()
+
+def test_a_real_run_live_in_a_browser_then_replayed(
+    browser: Any, tmp_path: Path, capfd: pytest.CaptureFixture[str]
+) -> None:
+    bus, control = ev.EventBus(), RunControl(AS_FAST_AS_POSSIBLE)
+    runs = LiveRuns(QUICK, "quick", bus, control, out=tmp_path / "run")
+    runs.start()
+    try:
+        _until(lambda: _count(bus, ev.RunStarted) > 0, what="the run to start")
+        world = resolve_world(next(e for e in bus.history if isinstance(e, ev.RunStarted)).world)
+        with Dashboard(world, port=_free_port(), control=control, light=True) as dash:
+            dash.attach(bus)
+            page = browser.new_page()
+            page.goto(dash.url)
+            page.wait_for_selector("canvas", timeout=60_000)
+            _until(lambda: len(dash.server.get_clients()) == 1, what="the page to connect")
+
+            # The page follows the run: tree status, belief plot, a path, deliveries.
+            page.wait_for_selector('svg.agr-tree g[data-status="RUNNING"]', timeout=60_000)
+            drawn: list[bool] = []
+
+            def followed() -> bool:
+                if "/plan/path" in dash.server.scene._handle_from_node_name:
+                    drawn.append(True)  # a base path is in the scene right now
+                return _navigations(bus) >= 2 and _deliveries(bus) >= 1 and bool(drawn)
+
+            _until(followed, 180, "two navigations, a drawn path and a delivery")
+            page.get_by_role("tab", name="Log").click()
+            page.wait_for_selector("text=/bring:\\w+ succeeded in/", timeout=30_000)
+            page.get_by_role("tab", name="Belief").click()
+            assert page.locator("canvas").count() >= 2  # the scene and the belief plots
+            assert "P(A)" in page.locator("body").inner_text()
+
+            # Pause stops the simulation clock and the page's; Next decision runs to the
+            # next decision and pauses there; Resume goes on.
+            _click_button(page, "Pause")
+            _until(lambda: control.paused, what="pause")
+            time.sleep(0.5)
+            t_paused, page_paused = dash._live.t, _sim_time(page)
+            time.sleep(1.0)
+            assert dash._live.t == t_paused and _sim_time(page) == page_paused
+            assert "paused" in page.locator(".agr-status").inner_text()
+            decided = _count(bus, ev.DecisionMade)
+            _click_button(page, "Next decision")
+            _until(lambda: _count(bus, ev.DecisionMade) > decided, what="the next decision")
+            _until(lambda: control.paused, what="the pause at the decision")
+            assert _count(bus, ev.DecisionMade) == decided + 1
+            _click_button(page, "Resume")
+            _until(lambda: dash._live.t > t_paused + 1.0, what="the clock to run again")
+            page.get_by_role("tab", name="Inspector").click()
+            assert page.locator(".agr-inspector").count() == 1
+
+            # A screenshot for people to look at.
+            for close in page.locator(".mantine-Notification-closeButton").all():
+                close.click()
+            ARTIFACTS.mkdir(parents=True, exist_ok=True)
+            (ARTIFACTS / ".gitignore").write_text("*\n")
+            page.screenshot(path=str(SCREENSHOT))
+            assert SCREENSHOT.stat().st_size > 10_000
+
+            # Restart mid-run: a second folder; the first run's log is intact.
+            page.get_by_text("Next run", exact=True).first.click()
+            _click_button(page, "Restart with these settings")
+            _until(lambda: len(runs.folders) == 2, what="the second run")
+            _until(lambda: _count(bus, ev.DecisionMade, 0) > 0 and dash._live.decisions, 60)
+            page.close()
+    finally:
+        runs.stop()
+    first, second = runs.folders
+    for folder in (first, second):
+        log = ev.read_log(folder / "events.jsonl")
+        assert log.problems == [] and isinstance(log.events[-1], ev.RunFinished), folder
+
+    # The first folder replayed: a click on the timeline and the slider both move the
+    # scene and the inspector to that moment.
+    replay = load_replay(first)
+    with Dashboard(world, port=_free_port(), replay=replay, light=True) as dash:
+        page = browser.new_page()
+        page.goto(dash.url)
+        page.wait_for_selector("canvas", timeout=60_000)
+        page.get_by_role("tab", name="Timeline").click()
+        timeline = page.locator("svg.agr-timeline").first
+        timeline.wait_for(timeout=30_000)
+        box = timeline.bounding_box()
+        assert box is not None
+        end = dash.state.t
+        timeline.click(position={"x": box["width"] * 0.5, "y": box["height"] / 2})
+        _until(lambda: dash.state.t < end - 1.0, 30, "the click on the timeline to seek")
+        clicked = dash.state.t
+        assert 0.0 < clicked < end
+        robot = replay.state_at(clicked).bodies["robot"]
+        assert abs(dash.scene.bodies["robot"].position[0] - robot[0]) < 1e-6
+        decision = dash.state.decision
+        assert decision is not None and decision.t <= clicked
+        assert f"#{decision.index}</b>" in dash._planner.content
+        assert abs(float(dash.slider.value) - clicked) < 0.11  # the slider followed
+        slider = page.get_by_role("slider").first
+        slider.focus()
+        page.keyboard.press("Home")
+        _until(lambda: dash.state.t <= replay.start_time + 0.2, 30, "the slider to seek")
+        page.close()
+    out, err = capfd.readouterr()
+    assert "Traceback" not in out + err
