@@ -27,8 +27,8 @@ from __future__ import annotations
 import dataclasses
 import functools
 import json
-import os
 import math
+import os
 import queue
 import sys
 import threading
