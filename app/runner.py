@@ -38,7 +38,7 @@ from agr.app.timeline import draw_timeline
 from agr.app.tree.context import BuildContext
 from agr.app.tree.loader import LoadedTree, build_tree, load_tree
 from agr.app.tree.render import describe_nodes
-from agr.plugins.pomdp import TrueState, make_problem, rules_of
+from agr.plugins.pomdp import TrueState, make_problem, world_storage
 from agr.worlds.yamlio import ConfigError
 
 Progress = Callable[[str], None]
@@ -202,9 +202,7 @@ class ScenarioRun:
             )
         self.perception.setup(hotel, s.seed)
         # Under 'assist' the model knows that a delivery takes the part's only box.
-        finite = rules_of(hotel.model).finite_storage
-        storage = [b.part for b in world.storage.boxes] if finite else []
-        self.problem = make_problem(hotel, storage=storage)
+        self.problem = make_problem(hotel, storage=world_storage(world))
         self.accuracy = hotel.model.accuracy
 
         def robot_camera(part: str) -> tuple[Any, str | None]:
