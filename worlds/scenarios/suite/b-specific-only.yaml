@@ -1,0 +1,13 @@
+# Suite scenario: only parts specific to type B missing (black, orange).
+# Type B; missing: black, orange.
+scenario: b-specific-only
+world: ../../workshop.yaml
+tree: assist
+# Load-independent planner setting (issue 15): a budget in simulations, a fixed charge.
+planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}
+perception: {plugin: oracle}
+hotel_type: B
+inventory: [bright_green, dark_green, magenta, purple, red, yellow]
+seed: 1
+faults: false
+limits: {sim_seconds: 1500}
