@@ -22,7 +22,9 @@ and ``AGR_*`` environment variables of the driver are passed on.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
 import time
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -103,6 +105,18 @@ class RayBackend:
         on_outcome: OnOutcome,
         on_note: OnNote,
         working_dir: str | None = None,
+    ) -> None:
+        # Ray's driver threads print worker deaths on stdout; stdout is for --json.
+        with contextlib.redirect_stdout(sys.stderr):
+            self._run(items, keep_dir, on_outcome, on_note, working_dir)
+
+    def _run(
+        self,
+        items: Sequence[WorkItem],
+        keep_dir: str | None,
+        on_outcome: OnOutcome,
+        on_note: OnNote,
+        working_dir: str | None,
     ) -> None:
         ray = self.ray
         from .worker import execute

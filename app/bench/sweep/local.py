@@ -124,6 +124,7 @@ class LocalBackend:
                             assign(slot)
                             continue
                     if slot.process.sentinel in ready or not slot.process.is_alive():
+                        slot.process.join(timeout=5)  # the pipe closes before the exit code is set
                         code = slot.process.exitcode
                         self._stop(slot, kill=True)
                         slots[index] = slot = self._start()

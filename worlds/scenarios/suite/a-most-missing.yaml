@@ -1,7 +1,7 @@
 # Suite scenario: most parts missing: of type A only red is on the table.
 # Type A; missing: bright_green, dark_green, magenta, purple, yellow.
 scenario: a-most-missing
-world: ../../workshop.yaml
+world: workshop
 tree: assist
 # Load-independent planner setting (issue 15): a budget in simulations, a fixed charge.
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}

@@ -1,7 +1,7 @@
 # Suite scenario: nothing is missing: every part of type A is on the table; a good assistant brings nothing.
 # Type A; missing: none.
 scenario: a-nothing-missing
-world: ../../workshop.yaml
+world: workshop
 tree: assist
 # Load-independent planner setting (issue 15): a budget in simulations, a fixed charge.
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}

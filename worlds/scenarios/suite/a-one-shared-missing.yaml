@@ -1,7 +1,7 @@
 # Suite scenario: one part missing, a shared one (yellow, used by A and B): it can be brought before the type is known.
 # Type A; missing: yellow.
 scenario: a-one-shared-missing
-world: ../../workshop.yaml
+world: workshop
 tree: assist
 # Load-independent planner setting (issue 15): a budget in simulations, a fixed charge.
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}

@@ -1,7 +1,7 @@
 # Suite scenario: one part missing, specific to type B (black): bring it only once the type is known.
 # Type B; missing: black.
 scenario: b-one-specific-missing
-world: ../../workshop.yaml
+world: workshop
 tree: assist
 # Load-independent planner setting (issue 15): a budget in simulations, a fixed charge.
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}

@@ -1,7 +1,7 @@
 # Suite scenario: type B, orange and yellow missing, sensor α = 0.85.
 # Type B; missing: yellow, orange.
 scenario: b-sensor-0.85
-world: ../../workshop.yaml
+world: workshop
 tree: assist
 # Load-independent planner setting (issue 15): a budget in simulations, a fixed charge.
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}

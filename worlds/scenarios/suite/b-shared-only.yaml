@@ -1,7 +1,7 @@
 # Suite scenario: only shared parts missing (purple, bright green).
 # Type B; missing: bright_green, purple.
 scenario: b-shared-only
-world: ../../workshop.yaml
+world: workshop
 tree: assist
 # Load-independent planner setting (issue 15): a budget in simulations, a fixed charge.
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}

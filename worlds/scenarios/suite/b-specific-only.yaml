@@ -1,7 +1,7 @@
 # Suite scenario: only parts specific to type B missing (black, orange).
 # Type B; missing: black, orange.
 scenario: b-specific-only
-world: ../../workshop.yaml
+world: workshop
 tree: assist
 # Load-independent planner setting (issue 15): a budget in simulations, a fixed charge.
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}
