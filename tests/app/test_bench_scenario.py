@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -26,8 +27,9 @@ def test_the_published_model_keeps_only_accuracy_and_expertise() -> None:
 
 
 @pytest.mark.slow
-def test_one_run_is_summarised(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["bench", "scenario", "--runs", "1", "--jobs", "1", "--seed", "13", "--json"]) == 0
+def test_one_run_is_summarised(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    args = ["bench", "scenario", "--runs", "1", "--jobs", "1", "--seed", "13", "--json"]
+    assert main([*args, "--quiet", "--out", str(tmp_path)]) == 0
     result = json.loads(capsys.readouterr().out)
     assert (result["runs"], result["model"]) == (1, "world")
     (run,) = result["per_run"]
@@ -35,4 +37,6 @@ def test_one_run_is_summarised(capsys: pytest.CaptureFixture[str]) -> None:
     assert result["mean_completion_time"] == run["completion_time"]
     assert result["mean_worker_waiting_time"] == run["worker_waiting_time"]
     wrong = 1 if run["wrong_parts_brought"] else 0
-    assert result["runs_with_wrong_part"] == wrong
+    assert result["runs_with_wrong"] == wrong
+    (row,) = result["rows"]
+    assert row["completed"] == 1 and row["needs_missed"] == 0
