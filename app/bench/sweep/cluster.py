@@ -71,12 +71,15 @@ class RayBackend:
         self.runtime_env: dict[str, Any] = dict(runtime_env or {})
         self.ray = import_ray()
         self._cpus = 0
+        self._startup = 0.0
 
     def describe(self) -> dict[str, Any]:
         return {
             "backend": self.name,
             "address": self.address or "local instance",
             "cpus": self._cpus,
+            "slots": self._cpus,
+            "startup_seconds": self._startup,
             "ray": self.ray.__version__,
         }
 
@@ -123,9 +126,10 @@ class RayBackend:
 
         started_at = time.monotonic()
         self._init(working_dir)
+        self._startup = time.monotonic() - started_at
         on_note(
             f"ray: {self._cpus} CPUs ({self.address or 'local instance'}), "
-            f"started in {time.monotonic() - started_at:.1f} s"
+            f"started in {self._startup:.1f} s"
         )
         # A remote worker cannot write into this machine's folders.
         keep = keep_dir if self.address is None else None

@@ -40,6 +40,7 @@ class SweepReport:
     reused: int
     wall_seconds: float
     backend: dict[str, Any]
+    overhead: dict[str, float] = field(default_factory=dict)
 
     @property
     def failures(self) -> list[Outcome]:
@@ -60,6 +61,7 @@ class SweepReport:
             "failed": self.failure_rows(),
             "wall_seconds": self.wall_seconds,
             **self.backend,
+            **self.overhead,
         }
 
 
@@ -111,10 +113,13 @@ def run_sweep(
     backend = make_backend(options) if todo else None
 
     def arrived(outcome: Outcome) -> None:
+        ran.append(outcome)
         journal.append(outcome)
         by_key[outcome.key] = outcome
         progress.item(outcome)
 
+    ran: list[Outcome] = []
+    run_started = time.monotonic()
     try:
         if backend is not None:
             backend.run(
@@ -124,14 +129,22 @@ def run_sweep(
                 progress.note,
                 None if working_dir is None else str(working_dir.resolve()),
             )
+    except KeyboardInterrupt:
+        progress.note(
+            f"interrupted: {len(by_key)} of {len(items)} items done, journaled in "
+            f"{journal.path}; the same command with --resume runs the rest"
+        )
+        raise
     finally:
         journal.close()
     reused = len(items) - len(todo)
+    described = backend.describe() if backend is not None else {"backend": options.backend}
     report = SweepReport(
         outcomes=[by_key[k] for k in keys],
         reused=reused,
         wall_seconds=time.monotonic() - started,
-        backend=backend.describe() if backend is not None else {"backend": options.backend},
+        backend=described,
+        overhead=_overhead(ran, time.monotonic() - run_started, described),
     )
     for outcome in report.failures:
         progress.note(
@@ -139,3 +152,23 @@ def run_sweep(
             f"{outcome.error}"
         )
     return report
+
+
+def _overhead(ran: Sequence[Outcome], run_wall: float, backend: dict[str, Any]) -> dict[str, float]:
+    """What the backend cost beyond the items' own work.
+
+    ``startup_seconds``: starting the backend (Ray: ``ray.init``); ``overhead_per_item``:
+    the slots' busy wall time after start-up, less the time the items ran inside their
+    workers, per item (dispatch, transfer, worker start, idle slots at the end).
+    """
+    startup = float(backend.get("startup_seconds", 0.0))
+    slots = int(backend.get("slots", 1))
+    if not ran:
+        return {}
+    inside = sum(o.seconds for o in ran)
+    per_item = ((run_wall - startup) * slots - inside) / len(ran)
+    return {
+        "startup_seconds": startup,
+        "item_seconds": inside,
+        "overhead_per_item": per_item,
+    }

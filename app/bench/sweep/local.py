@@ -52,9 +52,10 @@ class LocalBackend:
     def __init__(self, limits: Limits) -> None:
         self.limits = limits
         self._context = multiprocessing.get_context("spawn")
+        self._slots = 0
 
     def describe(self) -> dict[str, Any]:
-        return {"backend": self.name, "jobs": self.limits.jobs}
+        return {"backend": self.name, "jobs": self.limits.jobs, "slots": self._slots}
 
     def _start(self) -> _Slot:
         parent, child = self._context.Pipe()
@@ -89,6 +90,7 @@ class LocalBackend:
         queue: deque[WorkItem] = deque(items)
         attempts: dict[str, int] = {}
         slots = [self._start() for _ in range(min(self.limits.jobs, len(items)))]
+        self._slots = len(slots)
         timeout = self.limits.timeout
 
         def assign(slot: _Slot) -> None:
