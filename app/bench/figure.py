@@ -103,7 +103,7 @@ def _plugin_episodes(
 def run_chunk(params: Mapping[str, Any], context: ItemContext) -> dict[str, Any]:
     """Work item: ``count`` episodes of one planner, accuracy and budget."""
     from agr import _native
-    from agr.app.pomdp import load_problem
+    from agr.plugins.pomdp import load_problem
 
     problem = load_problem(params["world"], accuracy=params["accuracy"])
     seeds = episode_seeds(params["seed"], params["first"], params["count"])
