@@ -116,8 +116,8 @@ def folder_check(folder: Path) -> dict[str, Any]:
                     break
     summary = folder / "summary.json"
     try:
-        ended = "completed" in json.loads(summary.read_text())
-        if not ended:
+        data = json.loads(summary.read_text())
+        if "ended" not in data or "completed" not in data:
             problems.append("summary.json does not say how the run ended")
     except (OSError, json.JSONDecodeError):
         problems.append("summary.json missing or unreadable")
@@ -135,18 +135,18 @@ def run_scenario(params: Mapping[str, Any], context: ItemContext) -> dict[str, A
 
 
 def deliveries(summary: Mapping[str, Any]) -> dict[str, int]:
-    """Counts of the run's successful deliveries by class.
+    """Counts of the run's successful deliveries by verdict, and the needs missed.
 
-    wrong: a part the true type does not use; redundant: a part the type uses that
-    was already at hand; needed: a missing part of the type.
+    The verdicts (wrong / redundant / needed) are the summary's own, defined once in
+    :mod:`agr.app.summary`; ``missed``: parts the type needed that were never brought.
     """
+    from agr.app.summary import VERDICTS
+
     brought = summary.get("parts_brought") or []
-    wrong = sum(1 for b in brought if not b["in_type"])
-    needed = sum(1 for b in brought if b["in_type"] and b["needed"])
-    redundant = sum(1 for b in brought if b["in_type"] and not b["needed"])
-    got = {b["part"] for b in brought if b["needed"]}
-    missed = len(set(summary.get("needed_parts") or []) - got)
-    return {"wrong": wrong, "redundant": redundant, "needed": needed, "missed": missed}
+    counts: dict[str, int] = {v: sum(1 for b in brought if b.get("verdict") == v) for v in VERDICTS}
+    got = {b["part"] for b in brought if b.get("verdict") == "needed"}
+    counts["missed"] = len(set(summary.get("needed_parts") or []) - got)
+    return counts
 
 
 def _mean(values: Iterable[float | None]) -> float | None:
