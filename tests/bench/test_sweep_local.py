@@ -110,3 +110,16 @@ def test_sweep_flags_are_checked(tmp_path: Path, capsys: pytest.CaptureFixture[s
     assert "error: --runtime-env: not JSON" in capsys.readouterr().err
     assert main([*base, "--scenario", "nowhere.yaml"]) == 2
     assert "error: --scenario" in capsys.readouterr().err
+
+
+def test_without_ray_the_command_says_how_to_install_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import sys
+
+    monkeypatch.setitem(sys.modules, "ray", None)  # as if Ray were not installed
+    args = [*FIGURE, "--runs", "2", "--backend", "ray", "--out", str(tmp_path)]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "error: --backend ray needs Ray" in err
+    assert "pip install 'agr-assist[cluster]'" in err and "2.60.0" in err

@@ -7,10 +7,10 @@ machine belongs to, e.g. started with ``ray start --head``) or ``ray://host:port
 
 Each item is one task running :func:`~.worker.execute` with one CPU. Ray retries a
 task whose worker died (``max_retries``); an exception inside the task is already an
-outcome (see :mod:`.worker`), so it is never retried. At most as many tasks as the
-cluster has CPUs are in flight, so an item's wall-clock timeout counts from close to
-its start; an item past it is cancelled with ``force=True`` (its worker is killed)
-and reported failed.
+outcome (see :mod:`.worker`), so it is never retried. With a timeout, at most as many
+tasks as the cluster has CPUs are in flight, so an item's wall-clock timeout counts
+from close to its start (without one, two per CPU); an item past it is cancelled
+with ``force=True`` (its worker is killed) and reported failed.
 
 What a worker needs besides the item's parameters comes with the job, not from a
 shared file system: the code, world files, assets, trees and the shipped weights are
@@ -140,9 +140,13 @@ class RayBackend:
         pending.reverse()  # pop() from the end takes them in order
         flight: dict[Any, tuple[WorkItem, float]] = {}
         timeout = self.limits.timeout
+        # With a timeout, only as many tasks as CPUs are in flight, so that a task's
+        # clock starts close to its start; without, a second one per CPU waits queued,
+        # so that a worker never idles for a round trip to this driver.
+        depth = self._cpus if timeout is not None else 2 * self._cpus
         try:
             while pending or flight:
-                while pending and len(flight) < self._cpus:
+                while pending and len(flight) < depth:
                     item = pending.pop()
                     ref = remote.remote(item.task, dict(item.params), item.key, keep)
                     flight[ref] = (item, time.monotonic())
