@@ -107,6 +107,8 @@ class ScenarioRun:
         self._wall_start = time.perf_counter()
         self._finished = threading.Event()
         self._folder_lock = threading.Lock()
+        self.max_tick_seconds = 0.0
+        self._reload_warning: str | None = None
 
     # --- interruption ------------------------------------------------------------
     def interrupt(self, why: str) -> None:
@@ -149,8 +151,8 @@ class ScenarioRun:
         message = f"interrupted at t = {now:.1f} s ({why}); the run folder was closed at once"
         summary = self._summary(ended="interrupted")
         for event in (
-            events.Event(events.LOG, now, {"level": "warning", "message": message}),
-            events.Event(events.RUN_FINISHED, now, {"summary": summary}),
+            events.LogMessage(t=now, level="warning", message=message, source="runner"),
+            events.RunFinished(t=now, summary=summary),
         ):
             self._log.write_now(event)
         self._log.close()
@@ -166,8 +168,6 @@ class ScenarioRun:
             summary["interrupted_by"] = self._interrupted
         summary.update(self._decision_summary())
         return summary
-        self.max_tick_seconds = 0.0
-        self._reload_warning: str | None = None
 
     # --- set-up ------------------------------------------------------------------
     def _setup(self) -> None:
