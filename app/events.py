@@ -137,6 +137,8 @@ class TaskRef:
     action: int
     label: str
     part: str | None = None
+    kind: str | None = None
+    """The task kind (``agr.app.tasks.TaskKind``); the same as ``name``."""
 
 
 # -- the kinds ------------------------------------------------------------------------
@@ -197,6 +199,9 @@ class DecisionMade(Event):
     name: str
     simulations: int = 0
     seconds: float = 0.0
+    """Wall seconds of planning as the decision node measured them (what is charged)."""
+    planner_seconds: float = 0.0
+    """What the planner itself reported (a plugin may under-report; see ``seconds``)."""
     simulations_per_second: float = 0.0
     particles: int = 0
     tree_nodes: int = 0
@@ -347,6 +352,8 @@ class TreeReloaded(Event):
     file: str
     accepted: bool
     error: str | None = None
+    warning: str | None = None
+    """Set when an accepted tree drops a decision node's belief (a renamed node)."""
 
 
 @_declare
@@ -367,6 +374,8 @@ class LogMessage(Event):
     level: LogLevel
     message: str
     source: str | None = None
+    traceback: str | None = None
+    """A plugin's traceback, kept in the log (the console gets the message only)."""
 
 
 RUN_STARTED: Final = RunStarted.kind
