@@ -79,6 +79,7 @@ def describe(
     d.expertise = m.expertise
     d.pause = m.pause
     d.bring_success = m.bring_success
+    d.bring_lost = m.bring_lost
     d.discount = m.discount
     d.horizon = m.horizon
     d.entropy_threshold = m.entropy_threshold

@@ -25,10 +25,15 @@ from pathlib import Path
 from agr.worlds.hotel import builtin_world
 from agr.worlds.loader import world_from_document
 from agr.worlds.schema import build, spec
-from agr.worlds.world import World
+from agr.worlds.world import MAX_SEED, World
 from agr.worlds.yamlio import Document, Path_, did_you_mean, load_yaml
 
 from .tree.loader import trees_root
+
+MAX_CHARGE_S = 3600.0
+"""The longest fixed planning charge of one decision (simulated seconds)."""
+MAX_SIM_SECONDS = 1e6
+"""The longest run (simulated seconds, about eleven days)."""
 
 
 @dataclass(frozen=True)
@@ -36,10 +41,17 @@ class PlannerChoice:
     """The planner and its budget (override the tree's agr_decision parameters)."""
 
     name: str | None = spec("planner plugin name", default=None)
-    simulations: int | None = spec("simulations per decision", default=None, ge=1)
-    time_limit: float | None = spec("seconds per decision", default=None, ge=0)
+    simulations: int | None = spec(
+        "simulations per decision", default=None, limit="planner.simulations"
+    )
+    time_limit: float | None = spec(
+        "seconds per decision", default=None, limit="planner.time_limit"
+    )
     charge: float | None = spec(
-        "simulated seconds per decision instead of the measured planning time", default=None, ge=0
+        "simulated seconds per decision instead of the measured planning time",
+        default=None,
+        ge=0,
+        le=MAX_CHARGE_S,
     )
 
 
@@ -61,7 +73,9 @@ class PerceptionChoice:
 class Limits:
     """When a run stops without a completed hotel."""
 
-    sim_seconds: float = spec("simulated seconds before the run gives up", default=1800.0, gt=0)
+    sim_seconds: float = spec(
+        "simulated seconds before the run gives up", default=1800.0, gt=0, le=MAX_SIM_SECONDS
+    )
 
 
 @dataclass(frozen=True)
@@ -75,10 +89,14 @@ class ScenarioSpec:
     planner: PlannerChoice = spec("planner overrides", default_factory=PlannerChoice)
     perception: PerceptionChoice = spec("perception", default_factory=PerceptionChoice)
     inventory: list[str] | None = spec("parts on the inventory table at the start", default=None)
-    seed: int = spec("the run seed: every random source derives from it", default=1, ge=0)
+    seed: int = spec(
+        "the run seed: every random source derives from it", default=1, ge=0, le=MAX_SEED
+    )
     faults: bool = spec("inject the world's faults", default=False)
     tick_hz: float = spec("behaviour tree ticks per simulated second", default=10.0, gt=0, le=200)
-    pose_hz: float = spec("pose updates per simulated second (dashboard)", default=10.0, gt=0)
+    pose_hz: float = spec(
+        "pose updates per simulated second (dashboard)", default=10.0, gt=0, le=200
+    )
     limits: Limits = spec("stop conditions", default_factory=Limits)
 
 

@@ -1,7 +1,8 @@
 """Fault injection for the skills, seeded per skill so a faulty run repeats exactly.
 
 Faults come from the world file's ``faults`` section (``navigate``, ``pick``, ``place``,
-each with ``grasp_slip``, ``path_blocked`` and ``extra_delay``) or are given directly.
+``look``, each with ``grasp_slip``, ``path_blocked`` and ``extra_delay``, and
+``perception.dropout``) or are given directly.
 Every run of a skill draws from its own generator, seeded from the run seed, the skill's
 name and how many times that skill has run, so adding a navigate never changes what a
 later pick draws.
@@ -40,14 +41,26 @@ class FaultInjector:
 
     seed: int = 0
     faults: Mapping[str, SkillFaults] = field(default_factory=dict)
+    dropout: float = 0.0
+    """Probability that a camera frame is lost (``faults.perception.dropout``)."""
     _runs: dict[str, int] = field(default_factory=dict)
 
     @staticmethod
     def from_world(world: Any, seed: int | None = None) -> FaultInjector:
         """From a loaded world: its ``faults`` section and its ``simulation.seed``."""
-        spec = getattr(world, "faults", {}) or {}
+        spec = getattr(world, "faults", None)
         base = seed if seed is not None else int(getattr(world.simulation, "seed", 0))
-        return FaultInjector(base, {k: SkillFaults.of(v) for k, v in spec.items()})
+        if spec is None:
+            return FaultInjector(base)
+        skills = {k: SkillFaults.of(v) for k, v in spec.skills().items()}
+        return FaultInjector(base, skills, float(spec.perception.dropout))
+
+    def frame_lost(self) -> bool:
+        """Whether the next camera frame is lost (drawn from its own seeded generator)."""
+        if self.dropout <= 0.0:
+            return False
+        _, rng, _ = self.next_run("perception")
+        return rng.random() < self.dropout
 
     def for_skill(self, skill: str) -> SkillFaults:
         return self.faults.get(skill, SkillFaults())

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
+from . import limits
 from .schema import build, spec
 from .yamlio import Document, Path_, did_you_mean, load_yaml
 
@@ -30,7 +31,10 @@ class PartSpec:
     colour: Colour = spec("RGB colour, each channel in [0, 1]", ge=0.0, le=1.0)
     role: str = spec("which place of the hotel it fills, e.g. 'right_wall'", default="")
     size: tuple[float, float, float] = spec(
-        "box size in metres (x, y, z) of the physical part", default=(0.12, 0.08, 0.02), gt=0.0
+        "box size in metres (x, y, z) of the physical part",
+        default=(0.12, 0.08, 0.02),
+        gt=0.0,
+        le=1.0,
     )
 
 
@@ -38,38 +42,64 @@ class PartSpec:
 class RewardSpec:
     """Reward values of the AGR-POMDP (spec §6); the defaults are the published ones."""
 
-    perceive: float = spec("PERCEIVE", default=-0.5)
-    inspect_type: float = spec("INSPECT_TYPE with an informative answer", default=-0.5)
-    inspect_type_ambiguous: float = spec("INSPECT_TYPE answered 'ambiguous'", default=-1.0)
-    inspect_inventory: float = spec("INSPECT_INVENTORY", default=-0.5)
-    bring_failed: float = spec("a delivery that failed", default=-2.0)
+    perceive: float = spec("PERCEIVE", default=-0.5, limit="hotel.model.rewards")
+    inspect_type: float = spec(
+        "INSPECT_TYPE with an informative answer", default=-0.5, limit="hotel.model.rewards"
+    )
+    inspect_type_ambiguous: float = spec(
+        "INSPECT_TYPE answered 'ambiguous'", default=-1.0, limit="hotel.model.rewards"
+    )
+    inspect_inventory: float = spec("INSPECT_INVENTORY", default=-0.5, limit="hotel.model.rewards")
+    bring_failed: float = spec("a delivery that failed", default=-2.0, limit="hotel.model.rewards")
     bring_uninformed: float = spec(
         "a delivery without enough information, of a part already there, or of a part "
         "the believed type does not use",
         default=-10.0,
+        limit="hotel.model.rewards",
     )
-    bring_needed: float = spec("a delivery of a part the worker found missing", default=2.0)
-    bring_anticipated: float = spec("a correct delivery before it was needed", default=-2.0)
+    bring_needed: float = spec(
+        "a delivery of a part the worker found missing", default=2.0, limit="hotel.model.rewards"
+    )
+    bring_anticipated: float = spec(
+        "a correct delivery before it was needed", default=-2.0, limit="hotel.model.rewards"
+    )
     bring_unused: float = spec(
         "added to a delivery of a part the worker's true type does not use (beyond the "
         "published model, where it is 0)",
         default=0.0,
+        limit="hotel.model.rewards",
     )
-    assemble_ok: float = spec("the worker mounts a part", default=2.0)
-    assemble_failed: float = spec("the worker finds a part missing", default=-2.0)
-    complete: float = spec("the hotel is complete", default=5.0)
+    assemble_ok: float = spec("the worker mounts a part", default=2.0, limit="hotel.model.rewards")
+    assemble_failed: float = spec(
+        "the worker finds a part missing", default=-2.0, limit="hotel.model.rewards"
+    )
+    complete: float = spec("the hotel is complete", default=5.0, limit="hotel.model.rewards")
 
 
 @dataclass(frozen=True)
 class ShapingSpec:
     """Potential-based goal shaping of RAGE (spec §8); the defaults are the published ones."""
 
-    weight: float = spec("α_PGS: weight of the shaping term inside search", default=10.0, ge=0.0)
-    goal: float = spec("potential of a satisfied goal term", default=1.0)
-    not_goal: float = spec("potential of a violated goal term", default=-1.0)
-    uncertain: float = spec("potential of an uncertain term", default=-0.5)
-    done_bonus: float = spec("Δ when the worker finishes the hotel", default=1.5)
-    needed_bonus: float = spec("Δ when a delivery targets a needed part", default=1.0)
+    weight: float = spec(
+        "α_PGS: weight of the shaping term inside search",
+        default=10.0,
+        limit="hotel.model.shaping.weight",
+    )
+    goal: float = spec(
+        "potential of a satisfied goal term", default=1.0, limit="hotel.model.shaping"
+    )
+    not_goal: float = spec(
+        "potential of a violated goal term", default=-1.0, limit="hotel.model.shaping"
+    )
+    uncertain: float = spec(
+        "potential of an uncertain term", default=-0.5, limit="hotel.model.shaping"
+    )
+    done_bonus: float = spec(
+        "Δ when the worker finishes the hotel", default=1.5, limit="hotel.model.shaping"
+    )
+    needed_bonus: float = spec(
+        "Δ when a delivery targets a needed part", default=1.0, limit="hotel.model.shaping"
+    )
 
 
 @dataclass(frozen=True)
@@ -81,11 +111,35 @@ class TimingSpec:
     published model) the worker takes one step of its chain per robot action.
     """
 
-    pace: float = spec("seconds between two decisions of the worker", gt=0.0)
-    perceive: float = spec("seconds a PERCEIVE takes, planning included", ge=0.0)
-    inspect_type: float = spec("seconds an INSPECT_TYPE takes", ge=0.0)
-    inspect_inventory: float = spec("seconds an INSPECT_INVENTORY takes", ge=0.0)
-    bring: float = spec("seconds a delivery takes, from the decision to the box set down", ge=0.0)
+    pace: float = spec(
+        "seconds between two decisions of the worker", limit="hotel.model.timing.pace"
+    )
+    perceive: float = spec(
+        "seconds a PERCEIVE takes, planning included", limit="hotel.model.timing"
+    )
+    inspect_type: float = spec("seconds an INSPECT_TYPE takes", limit="hotel.model.timing")
+    inspect_inventory: float = spec(
+        "seconds an INSPECT_INVENTORY takes", limit="hotel.model.timing"
+    )
+    bring: float = spec(
+        "seconds a delivery takes, from the decision to the box set down",
+        limit="hotel.model.timing",
+    )
+
+    def check(self, doc: Document, path: Path_) -> None:
+        """An action may last at most so many worker decisions (the core's limit)."""
+        most = limits.limit("hotel.model.timing.decisions")
+        if most is None:
+            return
+        for name in ("perceive", "inspect_type", "inspect_inventory", "bring"):
+            seconds = float(getattr(self, name))
+            if not most.contains(seconds / self.pace):
+                raise doc.error(
+                    (*path, name),
+                    f"{name} lasts {seconds / self.pace:.0f} worker decisions ({seconds} s at "
+                    f"a pace of {self.pace} s); at most {most.hi:.0f} are allowed",
+                    "shorten the action or lengthen the pace",
+                )
 
 
 @dataclass(frozen=True)
@@ -98,17 +152,35 @@ class ModelSpec:
         "reinvigorated particles that explain the last observation and allows 'timing'",
         default="ecmr2025",
     )
-    accuracy: float = spec("sensor accuracy α, in [0.5, 1]", default=0.85, ge=0.5, le=1.0)
-    expertise: float = spec("worker expertise e, in [0, 1]", default=0.9, ge=0.0, le=1.0)
-    pause: float = spec("probability that an idle worker pauses a step", default=0.25, ge=0, le=1)
-    bring_success: float = spec("probability that a delivery succeeds", default=1.0, ge=0, le=1)
-    discount: float = spec("discount factor γ", default=0.99, gt=0.0, le=1.0)
-    horizon: int = spec("steps per episode", default=100, ge=1)
+    accuracy: float = spec(
+        "sensor accuracy α, in [0.5, 1]", default=0.85, limit="hotel.model.accuracy"
+    )
+    expertise: float = spec(
+        "worker expertise e, in [0, 1]", default=0.9, limit="hotel.model.expertise"
+    )
+    pause: float = spec(
+        "probability that an idle worker pauses a step", default=0.25, limit="hotel.model.pause"
+    )
+    bring_success: float = spec(
+        "probability that a delivery succeeds", default=1.0, limit="hotel.model.bring_success"
+    )
+    bring_lost: float = spec(
+        "profile 'assist': probability that a delivery loses the box for good (dropped where "
+        "the robot cannot find or reach it; the part is then unavailable)",
+        default=0.0,
+        limit="hotel.model.bring_lost",
+    )
+    discount: float = spec("discount factor γ", default=0.99, limit="hotel.model.discount")
+    horizon: int = spec("steps per episode", default=100, limit="hotel.model.horizon")
     entropy_threshold: float = spec(
-        "ε of the entropy test: an estimate is reliable when H(p) ≤ ε", default=0.5, gt=0, lt=1
+        "ε of the entropy test: an estimate is reliable when H(p) ≤ ε",
+        default=0.5,
+        limit="hotel.model.entropy_threshold",
     )
     assembled_floor: float = spec(
-        "lower clamp of the PERCEIVE likelihoods", default=0.001, gt=0.0, lt=1.0
+        "lower clamp of the PERCEIVE likelihoods",
+        default=0.001,
+        limit="hotel.model.assembled_floor",
     )
     rewards: RewardSpec = spec("reward values", default_factory=RewardSpec)
     shaping: ShapingSpec = spec("RAGE shaping parameters", default_factory=ShapingSpec)
@@ -169,6 +241,12 @@ class HotelSpec:
                 (*path, "model", "timing"),
                 "timing goes beyond the published model",
                 "set 'profile: assist' or remove 'timing'",
+            )
+        if self.model.bring_lost > 0 and self.model.profile != "assist":
+            raise doc.error(
+                (*path, "model", "bring_lost"),
+                "bring_lost goes beyond the published model (it never loses a box)",
+                "set 'profile: assist', or remove bring_lost",
             )
         self._indices.update(seen)
 

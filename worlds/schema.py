@@ -15,6 +15,7 @@ import types
 import typing
 from typing import Any, Literal, TypeVar, Union, get_args, get_origin, get_type_hints
 
+from . import limits
 from .yamlio import ConfigError, Document, Path_, did_you_mean
 
 T = TypeVar("T")
@@ -34,9 +35,15 @@ def spec(
     min_items: int | None = None,
     max_items: int | None = None,
     key: str | None = None,
+    limit: str | None = None,
 ) -> Any:
-    """A dataclass field with documentation and bounds (``key`` renames it in YAML)."""
+    """A dataclass field with documentation and bounds (``key`` renames it in YAML).
+
+    ``limit`` names a range of the planning core (:mod:`agr.worlds.limits`): the field is
+    checked against the core's own bounds instead of bounds written here.
+    """
     meta = {
+        "limit": limit,
         "doc": doc,
         "ge": ge,
         "le": le,
@@ -90,12 +97,26 @@ def _describe(value: Any) -> str:
     return f"{type(value).__name__} {value!r}"
 
 
+def bounds_of(meta: Any) -> dict[str, float]:
+    """The bounds of a field (``ge``, ``gt``, ``le``, ``lt``), from ``spec`` or its limit."""
+    if not meta:
+        return {}
+    out = {k: meta[k] for k in ("ge", "gt", "le", "lt") if meta.get(k) is not None}
+    name = meta.get("limit")
+    found = limits.limit(name) if isinstance(name, str) else None
+    if found is not None:
+        out["gt" if found.lo_open else "ge"] = found.lo
+        out["lt" if found.hi_open else "le"] = found.hi
+    return out
+
+
 def _check_bounds(doc: Document, path: Path_, value: float, meta: Any) -> None:
     if meta is None:
         return
+    bounds = bounds_of(meta)
     rules = [("ge", "at least"), ("gt", "greater than"), ("le", "at most"), ("lt", "less than")]
     for name, words in rules:
-        bound = meta.get(name)
+        bound = bounds.get(name)
         if bound is None:
             continue
         bad = {
@@ -293,9 +314,9 @@ def _schema_of(tp: Any, meta: Any, defs: dict[str, Any]) -> dict[str, Any]:
             "gt": "exclusiveMinimum",
             "lt": "exclusiveMaximum",
         }
-        for name, keyword in mapping.items():
-            if meta.get(name) is not None and out.get("type") in ("number", "integer"):
-                out[keyword] = meta[name]
+        for name, bound in bounds_of(meta).items():
+            if out.get("type") in ("number", "integer"):
+                out[mapping[name]] = bound
         if meta.get("min_items") is not None and out.get("type") == "array":
             out["minItems"] = meta["min_items"]
         if meta.get("doc"):

@@ -27,6 +27,10 @@ hotel:
     # its published pause of 0.25.
     timing: {pace: 12.5, perceive: 2.1, inspect_type: 2.1, inspect_inventory: 2.1, bring: 39.0}
     bring_success: 1.0
+    # A dropped box that the robot cannot find or pick up again is lost for good (the
+    # BRING observation 'lost', the part unavailable). Rare: most dropped boxes are
+    # picked up again (trees/tasks/bring_part.yaml), so the planner barely weighs it.
+    bring_lost: 0.02
     rewards:
       # A look takes ~2 s here, a delivery ~39 s: at the published −0.5 per look,
       # watching the worker for the length of one delivery would cost as much as a
@@ -118,6 +122,7 @@ faults:
   navigate: {path_blocked: 0.0, extra_delay: 0.0}
   pick: {grasp_slip: 0.0, extra_delay: 0.0}
   place: {extra_delay: 0.0}
+  perception: {dropout: 0.0}   # probability that an observation's camera frame is lost
 
 simulation:
   time_step: 0.005          # 200 physics steps per simulated second

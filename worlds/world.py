@@ -26,13 +26,23 @@ REQUIRED_CAMERAS = ("inventory", "workspace")
 """Cameras every world has: perception looks at the inventory and at the hotel."""
 
 
+MAX_EXTENT = 100.0
+"""Metres: every position lies within ±this of the origin (a room at most 200 m wide)."""
+MAX_YAW = 2 * math.pi
+"""Radians: headings lie within ±one turn."""
+MAX_SEED = 2**63 - 1
+"""The largest run seed (seeds are 64-bit in the native core)."""
+
+
 @dataclass(frozen=True)
 class PoseSpec:
     """A planar pose: metres and radians."""
 
-    x: float = spec("x position in metres")
-    y: float = spec("y position in metres")
-    yaw: float = spec("heading in radians, counter-clockwise from +x", default=0.0)
+    x: float = spec("x position in metres", ge=-MAX_EXTENT, le=MAX_EXTENT)
+    y: float = spec("y position in metres", ge=-MAX_EXTENT, le=MAX_EXTENT)
+    yaw: float = spec(
+        "heading in radians, counter-clockwise from +x", default=0.0, ge=-MAX_YAW, le=MAX_YAW
+    )
 
     def planar(self) -> Pose2D:
         return Pose2D(self.x, self.y, self.yaw)
@@ -42,15 +52,17 @@ class PoseSpec:
 class WallSpec:
     """The walls around the room's floor."""
 
-    height: float = spec("wall height in metres (0: no walls)", default=1.0, ge=0.0)
-    thickness: float = spec("wall thickness in metres", default=0.1, gt=0.0)
+    height: float = spec("wall height in metres (0: no walls)", default=1.0, ge=0.0, le=5.0)
+    thickness: float = spec("wall thickness in metres", default=0.1, gt=0.0, le=1.0)
 
 
 @dataclass(frozen=True)
 class RoomSpec:
     """The floor, centred on the origin, and its walls."""
 
-    size: Vec2 = spec("floor size (x, y) in metres; the room spans ±x/2, ±y/2", gt=0.0)
+    size: Vec2 = spec(
+        "floor size (x, y) in metres; the room spans ±x/2, ±y/2", gt=0.0, le=2 * MAX_EXTENT
+    )
     walls: WallSpec = spec("the walls", default_factory=WallSpec)
 
 
@@ -59,7 +71,7 @@ class TableSpec:
     """A table: a solid block whose top is at ``height``."""
 
     pose: PoseSpec = spec("centre of the table on the floor and its heading")
-    size: Vec2 = spec("table top size (x, y) in metres, in the table's frame", gt=0.0)
+    size: Vec2 = spec("table top size (x, y) in metres, in the table's frame", gt=0.0, le=10.0)
     height: float = spec("height of the table top in metres", default=0.75, gt=0.0, le=1.5)
     colour: Colour = spec("RGB colour", default=(0.62, 0.45, 0.28), ge=0.0, le=1.0)
 
@@ -85,16 +97,16 @@ class HandleSpec:
         gt=0.0,
         le=0.07,
     )
-    thickness: float = spec("bar thickness in metres", default=0.015, gt=0.0)
-    rise: float = spec("height of the bar's centre above the rim", default=0.05, gt=0.0)
+    thickness: float = spec("bar thickness in metres", default=0.015, gt=0.0, le=0.1)
+    rise: float = spec("height of the bar's centre above the rim", default=0.05, gt=0.0, le=0.5)
 
 
 @dataclass(frozen=True)
 class BoxShapeSpec:
     """The open-top storage box every part colour has, with a handle bar across its top."""
 
-    size: Vec3 = spec("outer size (x, y, z) in metres", default=(0.24, 0.16, 0.10), gt=0.0)
-    wall: float = spec("wall and bottom thickness in metres", default=0.008, gt=0.0)
+    size: Vec3 = spec("outer size (x, y, z) in metres", default=(0.24, 0.16, 0.10), gt=0.0, le=1.0)
+    wall: float = spec("wall and bottom thickness in metres", default=0.008, gt=0.0, le=0.1)
     mass: float = spec("mass in kg", default=1.0, gt=0.0, le=10.0)
     colour: Colour = spec("RGB colour", default=(0.55, 0.57, 0.62), ge=0.0, le=1.0)
     handle: HandleSpec = spec("the handle bar", default_factory=HandleSpec)
@@ -120,7 +132,7 @@ class StorageSpec:
     """The storage area: a rack (or floor area) holding one box per part colour."""
 
     pose: PoseSpec = spec("centre of the storage area and its heading")
-    size: Vec2 = spec("area size (x, y) in metres", gt=0.0)
+    size: Vec2 = spec("area size (x, y) in metres", gt=0.0, le=2 * MAX_EXTENT)
     boxes: list[BoxSpec] = spec("one box per part", min_items=1)
     height: float = spec(
         "height the boxes stand at: 0 puts them on the floor, more builds a rack",
@@ -136,8 +148,10 @@ class InventorySpec:
     """The parts on the inventory table at the start, and its two rows of spots."""
 
     parts: list[str] = spec("names of the parts on the inventory table at the start")
-    part_spacing: float = spec("distance between part spots in metres", default=0.2, gt=0.0)
-    box_spacing: float = spec("distance between delivered-box spots in metres", default=0.2, gt=0)
+    part_spacing: float = spec("distance between part spots in metres", default=0.2, gt=0.0, le=2.0)
+    box_spacing: float = spec(
+        "distance between delivered-box spots in metres", default=0.2, gt=0, le=2.0
+    )
 
 
 @dataclass(frozen=True)
@@ -145,14 +159,14 @@ class CameraSpec:
     """A pinhole camera: pose by position, target and up; intrinsics by fov and image size."""
 
     name: str = spec("unique camera name; 'inventory' and 'workspace' are required")
-    position: Vec3 = spec("camera position in metres")
-    target: Vec3 = spec("the point it looks at")
-    up: Vec3 = spec("up direction of the image", default=(0.0, 1.0, 0.0))
+    position: Vec3 = spec("camera position in metres", ge=-MAX_EXTENT, le=MAX_EXTENT)
+    target: Vec3 = spec("the point it looks at", ge=-MAX_EXTENT, le=MAX_EXTENT)
+    up: Vec3 = spec("up direction of the image", default=(0.0, 1.0, 0.0), ge=-1.0, le=1.0)
     width: int = spec("image width in pixels", default=320, ge=16, le=4096)
     height: int = spec("image height in pixels", default=240, ge=16, le=4096)
     fov_deg: float = spec("vertical field of view in degrees", default=60.0, gt=1.0, lt=170.0)
-    near: float = spec("near clipping distance in metres", default=0.05, gt=0.0)
-    far: float = spec("far clipping distance in metres", default=10.0, gt=0.0)
+    near: float = spec("near clipping distance in metres", default=0.05, gt=0.0, le=10.0)
+    far: float = spec("far clipping distance in metres", default=10.0, gt=0.0, le=1000.0)
 
     def basis(self) -> tuple[Vec3, Vec3, Vec3] | None:
         """(forward, right, up) unit vectors, or None when ``up`` is parallel to the view."""
@@ -195,7 +209,7 @@ class RobotSpec:
 
     model: str = spec("robot model name, resolved by agr.robot")
     start: PoseSpec = spec("start pose of the base")
-    footprint: Vec2 = spec("base size (x, y) in metres", default=(0.6, 0.5), gt=0.0)
+    footprint: Vec2 = spec("base size (x, y) in metres", default=(0.6, 0.5), gt=0.0, le=2.0)
     base: BaseLimitsSpec = spec("base limits", default_factory=BaseLimitsSpec)
 
 
@@ -204,8 +218,12 @@ class WorkerSpec:
     """The simulated worker: where they stand, their pace and how they handle mistakes."""
 
     pose: PoseSpec = spec("where the worker stands, facing the workspace")
-    pace: float = spec("seconds between two steps of the task model", default=30.0, gt=0.0)
-    carry_time: float = spec("seconds a part takes from table to slot", default=2.0, gt=0.0)
+    pace: float = spec(
+        "seconds between two steps of the task model", default=30.0, gt=0.0, le=3600.0
+    )
+    carry_time: float = spec(
+        "seconds a part takes from table to slot", default=2.0, gt=0.0, le=3600.0
+    )
     expertise: float | None = spec(
         "probability of picking a part of the right type and of noticing a wrong part; "
         "default: hotel.model.expertise",
@@ -226,13 +244,55 @@ class WorkerSpec:
     height: float = spec("body height in metres", default=1.75, ge=1.0, le=2.2)
 
 
+MAX_DELAY_S = 600.0
+"""The longest injected delay of one skill run (seconds)."""
+
+
 @dataclass(frozen=True)
 class FaultSpec:
     """Injected faults of one robot skill (all off by default)."""
 
     grasp_slip: float = spec("probability that a grasp slips", default=0.0, ge=0.0, le=1.0)
     path_blocked: float = spec("probability that a path is blocked", default=0.0, ge=0, le=1)
-    extra_delay: float = spec("seconds added to each run of the skill", default=0.0, ge=0.0)
+    extra_delay: float = spec(
+        "seconds added to each run of the skill", default=0.0, ge=0.0, le=MAX_DELAY_S
+    )
+
+
+@dataclass(frozen=True)
+class PerceptionFaultSpec:
+    """Injected faults of the cameras (off by default)."""
+
+    dropout: float = spec(
+        "probability that an observation's camera frame is lost (the observation fails)",
+        default=0.0,
+        ge=0.0,
+        le=1.0,
+    )
+
+
+@dataclass(frozen=True)
+class FaultsSpec:
+    """Fault injection, per robot skill and for the cameras (on when a scenario says so)."""
+
+    navigate: FaultSpec = spec("faults of navigate", default_factory=FaultSpec)
+    pick: FaultSpec = spec(
+        "faults of pick (grasp_slip: the box slips while carried)", default_factory=FaultSpec
+    )
+    place: FaultSpec = spec("faults of place", default_factory=FaultSpec)
+    look: FaultSpec = spec("faults of look (extra_delay)", default_factory=FaultSpec)
+    perception: PerceptionFaultSpec = spec(
+        "faults of the cameras", default_factory=PerceptionFaultSpec
+    )
+
+    def skills(self) -> dict[str, FaultSpec]:
+        """The faults of each robot skill, by skill name."""
+        return {
+            "navigate": self.navigate,
+            "pick": self.pick,
+            "place": self.place,
+            "look": self.look,
+        }
 
 
 @dataclass(frozen=True)
@@ -240,9 +300,12 @@ class SimulationSpec:
     """Physics time step and the run's seed."""
 
     time_step: float = spec("physics time step in seconds", default=1 / 240, gt=0.0, le=0.05)
-    seed: int = spec("seed of every random source of a run", default=0, ge=0)
+    seed: int = spec("seed of every random source of a run", default=0, ge=0, le=MAX_SEED)
     real_time_factor: float | None = spec(
-        "simulated seconds per wall second; null runs as fast as possible", default=None, gt=0.0
+        "simulated seconds per wall second; null runs as fast as possible",
+        default=None,
+        gt=0.0,
+        le=1e4,
     )
 
 
@@ -262,8 +325,8 @@ class World:
     cameras: list[CameraSpec] = spec("cameras; 'inventory' and 'workspace' are required")
     robot: RobotSpec = spec("the mobile manipulator")
     worker: WorkerSpec = spec("the simulated worker")
-    faults: dict[str, FaultSpec] = spec(
-        "injected faults per robot skill name", default_factory=dict
+    faults: FaultsSpec = spec(
+        "injected faults per robot skill and of the cameras", default_factory=FaultsSpec
     )
     simulation: SimulationSpec = spec("time step and seed", default_factory=SimulationSpec)
     _boxes: dict[str, BoxSpec] = field(default_factory=dict, init=False, repr=False, compare=False)

@@ -35,6 +35,7 @@ from agr.app.pomdp import Problem
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
 from agr.plugins.api import BeliefSummary, Budget, Decision, Planner, load_planner
+from agr.worlds import limits
 from agr.worlds.schema import spec
 from agr.worlds.yamlio import Location
 
@@ -52,14 +53,19 @@ class DecisionParams:
     """Parameters of agr_decision (a scenario file may override them)."""
 
     planner: str = spec("planner plugin (agr.planners entry point)", default="rage")
-    simulations: int = spec("simulations per decision", default=4096, ge=1)
-    time_limit: float = spec("seconds per decision (0: no limit)", default=0.0, ge=0.0)
-    particles: int = spec("particles of the initial belief (0: = simulations)", default=0, ge=0)
+    simulations: int = spec("simulations per decision", default=4096, limit="planner.simulations")
+    time_limit: float = spec(
+        "seconds per decision (0: no limit)", default=0.0, limit="planner.time_limit"
+    )
+    particles: int = spec(
+        "particles of the initial belief (0: = simulations)", default=0, limit="planner.particles"
+    )
     charge: float = spec(
         "simulated seconds each decision takes instead of the measured planning time "
         "(0: measured); with no time_limit this makes runs reproducible",
         default=0.0,
         ge=0.0,
+        le=3600.0,
     )
 
 
@@ -161,7 +167,9 @@ def make_state_factory(
         planner = load_planner(str(merged["planner"]), where)
         time_limit = float(merged["time_limit"]) or None
         budget = Budget(simulations=int(merged["simulations"]), time_limit=time_limit)
-        particles = int(merged["particles"]) or int(merged["simulations"])
+        most = limits.limit("planner.particles")  # the core's largest belief
+        default = min(int(merged["simulations"]), int(most.hi) if most else 1 << 20)
+        particles = int(merged["particles"]) or default
         charge = float(merged["charge"])
         return DecisionState(problem, planner, budget, seed, particles, bus, charge)
 

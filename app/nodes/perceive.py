@@ -3,7 +3,8 @@
 ``observe: workspace`` answers PERCEIVE (which parts are on the hotel), ``inventory``
 answers INSPECT_INVENTORY (which containers hold their part) and ``type`` answers
 INSPECT_TYPE. The observation goes to the blackboard key ``observation``; a failed
-observation (black frame, nothing in view) makes the node fail with its reason.
+observation (black frame, nothing in view, a frame lost to the injected camera
+dropout ``faults.perception.dropout``) makes the node fail with its reason.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from py_trees.common import Status
 from agr.app import events
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
+from agr.perception.observations import Observation
 from agr.worlds.schema import spec
 
 from .base import AgrLeaf
@@ -33,7 +35,7 @@ class PerceiveParams:
     observe: Literal["workspace", "inventory", "type"] = spec(
         "workspace: PERCEIVE; inventory: INSPECT_INVENTORY; type: INSPECT_TYPE"
     )
-    seconds: float = spec("simulation seconds the observation takes", default=1.0, ge=0)
+    seconds: float = spec("simulation seconds the observation takes", default=1.0, ge=0, le=3600)
 
 
 class Perceive(AgrLeaf):
@@ -54,6 +56,13 @@ class Perceive(AgrLeaf):
             "type": perception.inspect_type,
         }[self.spec.params.observe]
         self.result = method(view)
+        robot = self.ctx.services.get("robot")
+        faults = getattr(robot, "faults", None)
+        if faults is not None and faults.frame_lost():  # faults.perception.dropout
+            r = self.result
+            self.result = Observation.failed(
+                r.kind, r.parts, "camera dropout: the frame was lost", r.camera
+            )
         self.write("observation", self.result)
         r = self.result
         self.publish(

@@ -1,8 +1,9 @@
 """``report_outcome``: tells the decision node how the current task ended.
 
 ``result: observation`` reports the perception observation on the blackboard;
-``delivered`` and ``not_delivered`` report a delivery (the POMDP's BRING observation
-1 or 0).
+``delivered``, ``not_delivered`` and ``lost`` report a delivery (the POMDP's BRING
+observations 1, 0 and 2). ``lost`` means the box left storage and could not be found
+or picked up again: the model then takes the part as unavailable for good.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from typing import Literal
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
+from agr import _native
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
 from agr.worlds.schema import spec
@@ -24,9 +26,18 @@ from .base import AgrLeaf
 class ReportParams:
     """Parameters of report_outcome."""
 
-    result: Literal["observation", "delivered", "not_delivered"] = spec(
-        "what to report: the perception observation, or a delivery's success"
+    result: Literal["observation", "delivered", "not_delivered", "lost"] = spec(
+        "what to report: the perception observation, or a delivery's outcome (lost: the "
+        "box cannot be found or reached, the part is unavailable from now on)"
     )
+
+
+BRING_OBSERVATION = {
+    "not_delivered": int(_native.BRING_FAILED),
+    "delivered": int(_native.BRING_DELIVERED),
+    "lost": int(_native.BRING_LOST),
+}
+"""The BRING observation of each delivery result (the native model's encoding)."""
 
 
 class ReportOutcome(AgrLeaf):
@@ -45,8 +56,10 @@ class ReportOutcome(AgrLeaf):
             reason = None if ok else getattr(observation, "reason", None) or "no observation"
         else:
             ok = result == "delivered"
-            value = 1 if ok else 0
+            value = BRING_OBSERVATION[result]
             reason = None if ok else self.read("failure") or "delivery failed"
+            if result == "lost":
+                reason = f"box lost ({reason})"
         self.write(
             "task_outcome", {"id": task["id"], "ok": ok, "observation": value, "reason": reason}
         )

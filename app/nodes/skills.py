@@ -1,5 +1,8 @@
 """Tree leaves that drive the robot: navigate, look_at, find_box, pick_box, place_box.
 
+And the leaves of the recovery of a dropped box: ``locate_box`` (look for it with the
+robot's camera), ``navigate: {to: found_box}``, ``holding`` and ``box_lost``.
+
 Each wraps one robot skill (``agr.robot``): the skill starts when the node starts, is
 stepped with every physics step by the run's clock, and its typed outcome decides the
 node's status. A failure writes its reason (``no_path``, ``grasp_slipped``, ...) to
@@ -9,6 +12,7 @@ from above (a timeout, a hot reload) cancels its skill.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -18,7 +22,7 @@ from py_trees.common import Status
 from agr.app import events
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
-from agr.worlds.geometry import Pose2D
+from agr.worlds.geometry import Obstacle2D, Pose2D
 from agr.worlds.schema import spec
 
 from .base import AgrLeaf
@@ -28,8 +32,9 @@ from .base import AgrLeaf
 class NavigateParams:
     """Parameters of navigate."""
 
-    to: Literal["storage", "inventory", "home"] = spec(
-        "storage: in front of the part's box; inventory: at the inventory table; home: start"
+    to: Literal["storage", "inventory", "home", "found_box"] = spec(
+        "storage: in front of the part's box; inventory: at the inventory table; home: start; "
+        "found_box: within reach of where locate_box saw the box (no move if on the deck)"
     )
     part: str = spec("the part whose box is fetched or delivered ({task.part})", default="")
 
@@ -55,6 +60,19 @@ class FindParams:
 
     part: str = spec("the part whose box must be recognised ({task.part})")
     min_confidence: float = spec("the classifier's confidence needed", default=0.5, ge=0, le=1)
+
+
+@dataclass(frozen=True)
+class LocateParams:
+    """Parameters of locate_box."""
+
+    part: str = spec("the part whose box is looked for ({task.part})")
+
+
+ALREADY_THERE = object()
+"""What :meth:`SkillNode.make` returns when there is nothing to do (the node succeeds)."""
+
+FLOOR_REACH = (0.42, 0.5)  # metres from the arm mount at which a box on the floor is picked
 
 
 class _StepWithClock:
@@ -89,7 +107,7 @@ class SkillNode(AgrLeaf):
         self.publish(
             events.SKILL_STARTED, skill=self.skill_name, node=self.name, params=self.params
         )
-        if self.skill is None:
+        if self.skill is None or self.skill is ALREADY_THERE:
             return
         self.skill.start()
         self.skill.step(clock.now)
@@ -99,6 +117,8 @@ class SkillNode(AgrLeaf):
     def update(self) -> Status:
         if self.skill is None:
             return self._finish(False, "target_missing", self.feedback_message)
+        if self.skill is ALREADY_THERE:
+            return self._finish(True, None, self.feedback_message)
         self.report_progress()
         outcome = self.skill.outcome
         if outcome is None:
@@ -127,7 +147,12 @@ class SkillNode(AgrLeaf):
         return Status.SUCCESS if ok else Status.FAILURE
 
     def terminate(self, new_status: Status) -> None:
-        if new_status == Status.INVALID and self.skill is not None and self.skill.outcome is None:
+        if (
+            new_status == Status.INVALID
+            and self.skill is not None
+            and self.skill is not ALREADY_THERE
+            and self.skill.outcome is None
+        ):
             self.skill.cancel()
             self.publish(
                 events.SKILL_FINISHED,
@@ -157,6 +182,15 @@ class Navigate(SkillNode):
         goal: Pose2D | None
         if to == "home":
             goal = scene.world.robot.start.planar()
+        elif to == "found_box":
+            seen = self.read("box_seen")
+            if not seen or seen.get("part") != part:
+                self.feedback_message = f"the box of part '{part}' has not been located"
+                return None
+            if seen.get("on_robot"):
+                self.feedback_message = "the box lies on the robot's deck, within reach"
+                return ALREADY_THERE
+            goal = robot.approach_pose((seen["x"], seen["y"]), FLOOR_REACH)
         else:
             if part not in scene.box_parts():
                 self.feedback_message = f"no box of part '{part}'"
@@ -254,6 +288,157 @@ class FindBox(AgrLeaf):
         return Status.SUCCESS
 
 
+class LocateBox(AgrLeaf):
+    """Looks for the part's box around the robot with its own (mast) camera.
+
+    The head points at the robot's deck and then at the floor around the robot, one
+    spot after another; after each look the camera frame is searched for the box
+    (:func:`agr.perception.locate.locate_body`). The first sighting is written to
+    ``box_seen`` (where, and whether it lies on the robot's deck); when no spot shows
+    it the node fails with ``target_missing``.
+    """
+
+    DECK_SPOT = (0.25, 0.0, 0.45)  # base frame: the deck in front of the arm
+    BEARINGS_DEG = (0, 35, -35, 70, -70, 110, -110, 150, -150, 180)
+    RANGES = (0.75, 1.2)  # metres from the base centre, on the floor
+
+    def __init__(self, ctx: BuildContext, node: NodeSpec) -> None:
+        super().__init__(ctx, node)
+        self.spots: list[tuple[float, float, float]] = []
+        self.look: Any = None
+        self.adapter: _StepWithClock | None = None
+        self.looks = 0
+
+    def initialise(self) -> None:
+        robot = self.ctx.service("robot", self.name)
+        base = robot.model.base_pose()
+        c, s = math.cos(base.yaw), math.sin(base.yaw)
+        dx, dy, z = self.DECK_SPOT
+        self.spots = [(base.x + c * dx - s * dy, base.y + s * dx + c * dy, z)]
+        for r in self.RANGES:
+            for deg in self.BEARINGS_DEG:
+                a = base.yaw + math.radians(deg)
+                self.spots.append((base.x + r * math.cos(a), base.y + r * math.sin(a), 0.05))
+        self.looks = 0
+        self.look = None
+        self.publish(
+            events.SKILL_STARTED,
+            skill="locate_box",
+            node=self.name,
+            params={"part": self.param("part")},
+        )
+
+    def update(self) -> Status:
+        robot = self.ctx.service("robot", self.name)
+        part = self.param("part")
+        if part not in robot.scene.box_parts():
+            return self._end(False, f"no box of part '{part}'")
+        if self.look is not None and self.look.outcome is None:
+            return Status.RUNNING
+        if self.look is not None:  # a look ended: search its frame
+            self._detach()
+            self.look = None
+            seen = self._search(robot, part)
+            if seen is not None:
+                self.write("box_seen", seen)
+                where = "on the robot's deck" if seen["on_robot"] else "on the floor"
+                return self._end(True, f"saw it {where} at ({seen['x']:.2f}, {seen['y']:.2f})")
+        while self.spots:
+            look = robot.look_at(self.spots.pop(0))
+            look.start()
+            clock = self.ctx.service("clock", self.name)
+            look.step(clock.now)
+            if look.outcome is not None and not look.outcome.succeeded:
+                continue  # out of the head's range: the next spot
+            self.look = look
+            self.looks += 1
+            self.adapter = _StepWithClock(look)
+            clock.add(self.adapter)
+            return Status.RUNNING
+        return self._end(False, f"not seen in {self.looks} looks around the robot")
+
+    def _search(self, robot: Any, part: str) -> dict[str, Any] | None:
+        from agr.perception.cameras import mounted_camera, render
+        from agr.perception.locate import locate_body
+
+        pos, orn = robot.model.camera_pose()
+        frame = render(robot.client, mounted_camera("robot", pos, orn), segmentation=True)
+        sighting = locate_body(frame, robot.scene.box_body(part))
+        self.publish(
+            events.OBSERVATION,
+            action="locate_box",
+            part=part,
+            ok=sighting is not None,
+            camera="robot",
+            position=list(sighting.position) if sighting else None,
+            pixels=sighting.pixels if sighting else 0,
+        )
+        if sighting is None:
+            return None
+        x, y, z = sighting.position
+        base = robot.model.base_pose()
+        on_robot = z > 0.2 and not robot.rect_free(base, [Obstacle2D("seen", x, y, 0.01, 0.01)])
+        return {"part": part, "x": x, "y": y, "z": z, "on_robot": on_robot}
+
+    def _end(self, ok: bool, detail: str) -> Status:
+        self._detach()
+        if not ok:
+            self.write("failure", "target_missing")
+        self.feedback_message = detail
+        self.publish(
+            events.SKILL_FINISHED,
+            skill="locate_box",
+            node=self.name,
+            outcome="succeeded" if ok else "failed",
+            reason=None if ok else "target_missing",
+            detail=detail,
+            duration=0.0,
+            params={"part": self.param("part")},
+        )
+        return Status.SUCCESS if ok else Status.FAILURE
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID and self.look is not None and self.look.outcome is None:
+            self.look.cancel()
+        self._detach()
+
+    def _detach(self) -> None:
+        if self.adapter is not None:
+            self.ctx.service("clock", self.name).remove(self.adapter)
+            self.adapter = None
+
+
+class Holding(AgrLeaf):
+    """Succeeds while the robot's hand holds the part's box (a condition)."""
+
+    def update(self) -> Status:
+        robot = self.ctx.service("robot", self.name)
+        part = self.param("part")
+        ok = robot.gripper.held_part == part and robot.gripper.holding()
+        self.feedback_message = f"{'holding' if ok else 'not holding'} the box of {part}"
+        return Status.SUCCESS if ok else Status.FAILURE
+
+
+class BoxLost(AgrLeaf):
+    """Succeeds when the part's box left storage and is not in the hand (a condition).
+
+    After the recovery gave up, such a box lies where the robot could not find it or
+    pick it up again: the bring task reports it lost and the part unavailable.
+    """
+
+    def update(self) -> Status:
+        robot = self.ctx.service("robot", self.name)
+        part = self.param("part")
+        scene = robot.scene
+        lost = (
+            part in scene.box_parts()
+            and not scene.box_in_storage(part)
+            and robot.gripper.held_part != part
+        )
+        self.feedback_message = f"the box of {part} is {'lost' if lost else 'not lost'}"
+        return Status.SUCCESS if lost else Status.FAILURE
+
+
 def _builder(cls: type[AgrLeaf]) -> Any:
     def build(ctx: BuildContext, node: NodeSpec, children: list[Behaviour]) -> Behaviour:
         return cls(ctx, node)
@@ -268,6 +453,7 @@ NODES = [
         "drive the base to the storage box, the inventory table or home",
         _builder(Navigate),
         NavigateParams,
+        optional_reads=("box_seen",),
         writes=("failure",),
         skill=True,
     ),
@@ -305,5 +491,28 @@ NODES = [
         PartParams,
         writes=("failure",),
         skill=True,
+    ),
+    NodeType(
+        "locate_box",
+        "leaf",
+        "look for the part's (dropped) box around the robot with its camera",
+        _builder(LocateBox),
+        LocateParams,
+        writes=("failure", "box_seen"),
+        skill=True,
+    ),
+    NodeType(
+        "holding",
+        "leaf",
+        "succeed while the hand holds the part's box",
+        _builder(Holding),
+        PartParams,
+    ),
+    NodeType(
+        "box_lost",
+        "leaf",
+        "succeed when the part's box left storage and is not in the hand",
+        _builder(BoxLost),
+        PartParams,
     ),
 ]

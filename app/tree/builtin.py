@@ -58,21 +58,25 @@ class ParallelParams:
 class RetryParams:
     """Parameters of retry."""
 
-    attempts: int = spec("how many failures to tolerate before failing", default=3, ge=1)
+    attempts: int = spec(
+        "how many failures to tolerate before failing", default=3, ge=1, le=1_000_000
+    )
 
 
 @dataclass(frozen=True)
 class RepeatParams:
     """Parameters of repeat."""
 
-    times: int = spec("how many successes before succeeding (-1: forever)", default=-1, ge=-1)
+    times: int = spec(
+        "how many successes before succeeding (-1: forever)", default=-1, ge=-1, le=1_000_000
+    )
 
 
 @dataclass(frozen=True)
 class TimeoutParams:
     """Parameters of timeout."""
 
-    seconds: float = spec("simulation seconds before the child is cancelled", gt=0)
+    seconds: float = spec("simulation seconds before the child is cancelled", gt=0, le=1e6)
 
 
 @dataclass(frozen=True)
@@ -97,7 +101,7 @@ class ConditionParams:
 class WaitParams:
     """Parameters of wait."""
 
-    seconds: float = spec("simulation seconds to wait", gt=0)
+    seconds: float = spec("simulation seconds to wait", gt=0, le=1e6)
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,11 @@ PERCEIVE: int
 INSPECT_TYPE: int
 INSPECT_INVENTORY: int
 FIRST_BRING: int
+BRING_FAILED: int
+BRING_DELIVERED: int
+BRING_LOST: int
+
+def limits() -> dict[str, tuple[float, float, bool, bool, bool]]: ...
 
 class Rng:
     def __init__(self, seed: int) -> None: ...
@@ -61,6 +66,7 @@ class HotelDescription:
     expertise: float
     pause: float
     bring_success: float
+    bring_lost: float
     discount: float
     horizon: int
     entropy_threshold: float

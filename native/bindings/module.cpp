@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "agr/agr_model.hpp"
+#include "agr/limits.hpp"
 #include "agr/episodes.hpp"
 #include "agr/pomcp.hpp"
 #include "agr/rocksample.hpp"
@@ -111,11 +112,17 @@ void bind_planner(py::module_& m, const char* name, const char* doc) {
   py::class_<P>(m, name, doc)
       .def(py::init<const D&, SearchParams, uint64_t>(), py::arg("model"), py::arg("params"),
            py::arg("seed"), py::keep_alive<1, 2>())
-      .def("reset", &P::reset, py::arg("particles"),
-           "Draw a fresh initial belief of this many particles.")
+      .def(
+          "reset",
+          [](P& self, long particles) {
+            check_limit("planner.particles", static_cast<double>(particles), "particles");
+            self.reset(particles);
+          },
+          py::arg("particles"), "Draw a fresh initial belief of this many particles.")
       .def(
           "plan",
           [](P& self, long simulations, double time_limit) {
+            check_budget(simulations, time_limit);
             Diagnostics d;
             {
               py::gil_scoped_release release;
@@ -141,6 +148,7 @@ template <class D>
 std::vector<py::dict> run_episodes(const D& domain, const SearchParams& params, long simulations,
                                    double time_limit, const std::vector<uint64_t>& seeds,
                                    int max_steps) {
+  check_budget(simulations, time_limit);
   std::vector<EpisodeResult> results(seeds.size());
   {
     py::gil_scoped_release release;
@@ -162,6 +170,19 @@ PYBIND11_MODULE(_native, m) {
   m.attr("INSPECT_TYPE") = static_cast<int>(kInspectType);
   m.attr("INSPECT_INVENTORY") = static_cast<int>(kInspectInventory);
   m.attr("FIRST_BRING") = static_cast<int>(kFirstBring);
+  m.def(
+      "limits",
+      [] {
+        py::dict out;
+        for (const Limit& l : kLimits)
+          out[py::str(l.name)] = py::make_tuple(l.lo, l.hi, l.lo_open, l.hi_open, l.integer);
+        return out;
+      },
+      "The range of every number the core takes (agr/limits.hpp): name -> (lo, hi, lo_open, "
+      "hi_open, integer). The core raises ValueError outside them.");
+  m.attr("BRING_FAILED") = static_cast<int>(kBringFailed);
+  m.attr("BRING_DELIVERED") = static_cast<int>(kBringDelivered);
+  m.attr("BRING_LOST") = static_cast<int>(kBringLost);
 
   py::class_<Rng>(m, "Rng", "A seeded xoshiro256** random number generator.")
       .def(py::init<uint64_t>(), py::arg("seed"))
@@ -215,6 +236,7 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("expertise", &HotelDescription::expertise)
       .def_readwrite("pause", &HotelDescription::pause)
       .def_readwrite("bring_success", &HotelDescription::bring_success)
+      .def_readwrite("bring_lost", &HotelDescription::bring_lost)
       .def_readwrite("discount", &HotelDescription::discount)
       .def_readwrite("horizon", &HotelDescription::horizon)
       .def_readwrite("entropy_threshold", &HotelDescription::entropy_threshold)

@@ -1,10 +1,13 @@
 // The AGR-POMDP generative model (spec §2–§6, §8). See agr_model.hpp for the design.
 #include "agr/agr_model.hpp"
 
+#include "agr/limits.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace agr {
 namespace {
@@ -52,22 +55,43 @@ void validate(const HotelDescription& d) {
       seen |= bit(p);
     }
   }
-  auto probability = [](double v) { return v >= 0.0 && v <= 1.0; };
-  require(d.accuracy >= 0.5 && d.accuracy <= 1.0, "hotel.model.accuracy",
-          "must lie in [0.5, 1], got " + std::to_string(d.accuracy));
-  require(probability(d.expertise), "hotel.model.expertise", "must lie in [0, 1]");
-  require(probability(d.pause), "hotel.model.pause", "must lie in [0, 1]");
-  require(probability(d.bring_success), "hotel.model.bring_success", "must lie in [0, 1]");
-  require(d.discount > 0.0 && d.discount <= 1.0, "hotel.model.discount", "must lie in (0, 1]");
-  require(d.horizon >= 1, "hotel.model.horizon", "must be at least 1");
-  require(d.entropy_threshold > 0.0 && d.entropy_threshold < 1.0,
-          "hotel.model.entropy_threshold", "must lie in (0, 1)");
-  require(d.assembled_floor > 0.0 && d.assembled_floor < 1.0, "hotel.model.assembled_floor",
-          "must lie in (0, 1)");
+  // Numbers: every field against its range in agr/limits.hpp (the schemas use the same).
+  check_limit("hotel.model.accuracy", d.accuracy);
+  check_limit("hotel.model.expertise", d.expertise);
+  check_limit("hotel.model.pause", d.pause);
+  check_limit("hotel.model.bring_success", d.bring_success);
+  check_limit("hotel.model.bring_lost", d.bring_lost);
+  check_limit("hotel.model.discount", d.discount);
+  check_limit("hotel.model.horizon", d.horizon);
+  check_limit("hotel.model.entropy_threshold", d.entropy_threshold);
+  check_limit("hotel.model.assembled_floor", d.assembled_floor);
+  const Rewards& r = d.rewards;
+  const std::array<std::pair<const char*, double>, 12> rewards{{
+      {"perceive", r.perceive}, {"inspect_type", r.inspect_type},
+      {"inspect_type_ambiguous", r.inspect_type_ambiguous}, {"inspect_inventory", r.inspect_inventory},
+      {"bring_failed", r.bring_failed}, {"bring_uninformed", r.bring_uninformed},
+      {"bring_needed", r.bring_needed}, {"bring_anticipated", r.bring_anticipated},
+      {"bring_unused", r.bring_unused}, {"assemble_ok", r.assemble_ok},
+      {"assemble_failed", r.assemble_failed}, {"complete", r.complete}}};
+  for (const auto& [name, value] : rewards)
+    check_limit("hotel.model.rewards", value, std::string("hotel.model.rewards.") + name);
+  const Shaping& sh = d.shaping;
+  check_limit("hotel.model.shaping.weight", sh.weight);
+  const std::array<std::pair<const char*, double>, 5> terms{{
+      {"goal", sh.goal}, {"not_goal", sh.not_goal}, {"uncertain", sh.uncertain},
+      {"done_bonus", sh.done_bonus}, {"needed_bonus", sh.needed_bonus}}};
+  for (const auto& [name, value] : terms)
+    check_limit("hotel.model.shaping", value, std::string("hotel.model.shaping.") + name);
   const Timing& tm = d.timing;
-  require(tm.pace >= 0.0, "hotel.model.timing.pace", "must not be negative");
-  require(tm.perceive >= 0.0 && tm.inspect_type >= 0.0 && tm.inspect_inventory >= 0.0 && tm.bring >= 0.0,
-          "hotel.model.timing", "action durations must not be negative");
+  if (tm.pace != 0.0) check_limit("hotel.model.timing.pace", tm.pace);
+  const std::array<std::pair<const char*, double>, 4> durations{{
+      {"perceive", tm.perceive}, {"inspect_type", tm.inspect_type},
+      {"inspect_inventory", tm.inspect_inventory}, {"bring", tm.bring}}};
+  for (const auto& [name, value] : durations) {
+    const std::string field = std::string("hotel.model.timing.") + name;
+    check_limit("hotel.model.timing", value, field);
+    if (tm.pace != 0.0) check_limit("hotel.model.timing.decisions", value / tm.pace, field + " / pace");
+  }
   require(tm.pace == 0.0 || d.profile == Profile::Assist, "hotel.model.timing",
           "timing goes beyond the published model: it needs profile 'assist'");
   require(d.storage_parts.empty() || d.profile == Profile::Assist, "storage",
@@ -403,6 +427,14 @@ void AgrModel::sense(State& s, int action, Rng& rng, StepResult& out) const {
 }
 
 void AgrModel::bring(State& s, int part, Rng& rng, StepResult& out) const {
+  // Beyond the published model (no draw when bring_lost is 0, so runs without it repeat):
+  // the box is lost on the way, the part is out of stock and was not delivered.
+  if (d_.bring_lost > 0.0 && rng.bernoulli(d_.bring_lost)) {
+    out.observation = kBringLost;
+    out.reward += d_.rewards.bring_failed;
+    s.stocked &= ~bit(part);
+    return;
+  }
   if (rng.bernoulli(d_.bring_success)) {
     out.observation = 1;
     out.reward += bring_reward(s, part);  // evaluated before the restock
@@ -548,7 +580,13 @@ bool AgrModel::local_move(State& s, int last_action, uint64_t last_obs, Rng& rng
     case kPerceive: return observe_workspace(s, rng) == last_obs;
     case kInspectInventory: return observe_inventory(s, rng) == last_obs;
     case kInspectType: return observe_type(s, rng) == last_obs;
-    default: return true;
+    default: {
+      // A lost box: the particle's delivery must have lost it too (out of stock, and
+      // not delivered), so the belief stops counting on the part.
+      if (last_obs != kBringLost) return true;
+      const uint32_t b = bit(bring_part(last_action));
+      return !(s.stocked & b) && !(s.inv_delivered & b);
+    }
   }
 }
 

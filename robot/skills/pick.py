@@ -9,13 +9,25 @@ hand, and carried to the stowed pose above the deck.
 
 from __future__ import annotations
 
+import math
+import random
 from typing import TYPE_CHECKING
 
 import pybullet as p
 
 from ..arm_planner import Config
 from ..collision import saved_state
-from ..grasp import NotGraspableError, box_geometry, top_grasp_orientations, world_grasp
+from ..grasp import (
+    MAX_TILT_COS,
+    UPRIGHT,
+    NotGraspableError,
+    Quat,
+    Vec3,
+    aligned_grasp_orientations,
+    box_geometry,
+    box_up,
+    world_grasp,
+)
 from ..outcome import FailureReason
 from .arm_motion import execute, plan_arm
 from .base import Behaviour, Skill
@@ -27,6 +39,10 @@ PRE_GRASP = 0.12  # metres above the handle
 LIFT = PRE_GRASP  # the lift goes back up to the pre-grasp pose
 GRASP_DEPTH = 0.004  # how far below the handle's centre the finger centre goes
 CLOSE_TIMEOUT = 2.0  # seconds for the fingers to reach the handle
+CLEARANCE_Z = 0.85  # metres: a held box whose pre-grasp is lower is raised here to clear the deck
+MAX_DESCENT_STEP = 0.6  # rad: the most any joint may turn on the straight way down
+IK_RESTARTS = 40  # joint configurations IK restarts from when the arm's own finds nothing
+IK_RESTART_SEED = 1  # fixed: the same restarts every time, so picks repeat exactly
 
 
 class PickBox(Skill):
@@ -59,26 +75,27 @@ class PickBox(Skill):
         except NotGraspableError as exc:
             return self.fail(FailureReason.TARGET_MISSING, str(exc))
         centre, axis = world_grasp(m.client, body, geometry)
-        grasp_pos = (centre[0], centre[1], centre[2] - GRASP_DEPTH)
-        pre_pos = (centre[0], centre[1], centre[2] + PRE_GRASP)
-        # IK for above and at the handle, for both ways round the hand can close
-        found: tuple[Config, Config] | None = None
-        current = m.arm_positions()
-        with saved_state(m.client):
-            for orn in top_grasp_orientations(axis):
-                pre = m.inverse_kinematics(pre_pos, orn, current)
-                if pre is None:
-                    continue
-                at = m.inverse_kinematics(grasp_pos, orn, pre)
-                if at is None:
-                    continue
-                checker = r.arm_planner.checker
-                if checker.valid(pre) and checker.valid(at, frozenset({body})):
-                    found = (pre, at)
-                    break
-        if found is None:
+        up = box_up(m.client, body)
+        if up[2] >= UPRIGHT:
+            up = (0.0, 0.0, 1.0)  # standing: straight down, as from the storage rack
+        if up[2] < MAX_TILT_COS:
+            return self.fail(
+                FailureReason.NO_PATH,
+                f"the box lies tilted by {math.degrees(math.acos(up[2])):.0f}°",
+            )
+        grasp_pos = _along(centre, up, -GRASP_DEPTH)
+        pre_pos = _along(centre, up, PRE_GRASP)
+        grasp = self._grasp_configs(pre_pos, grasp_pos, aligned_grasp_orientations(axis, up), body)
+        if grasp is None:
             return self.fail(FailureReason.NO_PATH, "the handle is out of the arm's reach")
+        found, found_orn = grasp
         pre, at = found
+        clear_up = None
+        if pre_pos[2] < CLEARANCE_Z:
+            with saved_state(m.client):
+                clear_up = m.inverse_kinematics(
+                    (pre_pos[0], pre_pos[1], CLEARANCE_Z), found_orn, pre
+                )
         r.gripper.open()
         plan = plan_arm(self, pre, seed)
         if not plan.ok:
@@ -91,9 +108,8 @@ class PickBox(Skill):
         if not plan.ok:
             assert plan.failure is not None
             return self.fail(plan.failure, f"down to the handle: {plan.detail}")
-        res = yield from execute(
-            self, plan.waypoints, frozenset({body}), slow=True, trace=self.arm_trace
-        )
+        descent = plan.waypoints
+        res = yield from execute(self, descent, frozenset({body}), slow=True, trace=self.arm_trace)
         if res is not None:
             return res
         # close until both fingers touch the handle
@@ -110,18 +126,22 @@ class PickBox(Skill):
         yield from self.wait(0.2)  # let the grip force build up
         z0 = p.getBasePositionAndOrientation(body, physicsClientId=m.client)[0][2]
         # what the box stands on may touch it while it is lifted off
-        support = frozenset(
-            c[2] for c in p.getContactPoints(bodyA=body, physicsClientId=m.client) if c[2] != m.body
-        )
+        touching = self._support_bodies(body)
+        support = touching - {m.body}
         held = r.gripper.attach(body, self.part)
-        plan = plan_arm(self, pre, seed + 2, ignore=support | {body}, held=held)
-        if not plan.ok:
-            r.gripper.release()
-            assert plan.failure is not None
-            return self.fail(plan.failure, f"lifting: {plan.detail}")
-        res = yield from execute(
-            self, plan.waypoints, frozenset({body}), slow=True, trace=self.arm_trace
-        )
+        if m.body in touching:
+            # A dropped box resting on the robot's own deck: the planner would call the
+            # start a collision (the box touches the base); the hand came straight down
+            # to it, so it goes straight back up the same way.
+            lift = tuple(reversed(descent))
+        else:
+            plan = plan_arm(self, pre, seed + 2, ignore=support | {body}, held=held)
+            if not plan.ok:
+                r.gripper.release()
+                assert plan.failure is not None
+                return self.fail(plan.failure, f"lifting: {plan.detail}")
+            lift = plan.waypoints
+        res = yield from execute(self, lift, frozenset({body}), slow=True, trace=self.arm_trace)
         if res is not None:
             return res
         z1 = p.getBasePositionAndOrientation(body, physicsClientId=m.client)[0][2]
@@ -130,8 +150,16 @@ class PickBox(Skill):
             r.gripper.release()
             return self.fail(FailureReason.GRASP_SLIPPED, "the box did not come up with the hand")
         plan = plan_arm(self, r.stow, seed + 3, held=held)
+        if not plan.ok and clear_up is not None:
+            # A box picked up low (from the floor or the deck) may still touch the base
+            # at the lift's end: raise it straight up, clear of the deck, and plan again.
+            res = yield from execute(self, (pre, clear_up), frozenset({body}), slow=True)
+            if res is not None:
+                return res
+            plan = plan_arm(self, r.stow, seed + 4, held=held)
         if not plan.ok:
             assert plan.failure is not None
+            r.gripper.release()  # put it down where it is rather than carry it badly
             return self.fail(plan.failure, f"to the stowed pose: {plan.detail}")
         res = yield from execute(self, plan.waypoints, trace=self.arm_trace)
         if res is not None:
@@ -142,3 +170,55 @@ class PickBox(Skill):
         if slips:
             r.gripper.schedule_slip(self._now + slip_after)
         return None
+
+    def _support_bodies(self, body: int) -> frozenset[int]:
+        """The bodies touching the box (what it stands on; the robot when on its deck)."""
+        m = self.robot.model
+        gripper = {m.hand_link, *m.finger_links}
+        return frozenset(
+            c[2]
+            for c in p.getContactPoints(bodyA=body, physicsClientId=m.client)
+            if not (c[2] == m.body and c[4] in gripper)
+        )
+
+    def _grasp_configs(
+        self, pre_pos: Vec3, grasp_pos: Vec3, orientations: list[Quat], body: int
+    ) -> tuple[tuple[Config, Config], Quat] | None:
+        """Arm joints above and at the handle, for the first hand orientation that works.
+
+        IK starts from the arm's joints; where that finds nothing (a box on the floor or
+        on the robot's deck, far from the arm's usual poses) it restarts from a fixed,
+        seeded set of joint configurations.
+        """
+        r = self.robot
+        m = r.model
+        checker = r.arm_planner.checker
+        starts: list[Config] = [m.arm_positions()]
+        rng = random.Random(IK_RESTART_SEED)
+        lo, hi = m.arm_lower, m.arm_upper
+        starts += [
+            tuple(rng.uniform(a, b) for a, b in zip(lo, hi, strict=True))
+            for _ in range(IK_RESTARTS)
+        ]
+        with saved_state(m.client):
+            for start in starts:
+                for orn in orientations:
+                    pre = m.inverse_kinematics(pre_pos, orn, start)
+                    if pre is None:
+                        continue
+                    at = m.inverse_kinematics(grasp_pos, orn, pre)
+                    if at is None:
+                        continue
+                    if max(abs(a - b) for a, b in zip(pre, at, strict=True)) > MAX_DESCENT_STEP:
+                        continue  # another IK branch: the way down would not be straight
+                    if checker.valid(pre) and checker.valid(at, frozenset({body})):
+                        return (pre, at), orn
+        return None
+
+
+def _along(point: Vec3, direction: Vec3, distance: float) -> Vec3:
+    return (
+        point[0] + distance * direction[0],
+        point[1] + distance * direction[1],
+        point[2] + distance * direction[2],
+    )

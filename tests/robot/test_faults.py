@@ -54,7 +54,7 @@ def test_faults_come_from_the_world_file(world: World) -> None:
     robot = world.robot()
     spec = world.scene.world.faults
     assert robot.faults.seed == world.scene.world.simulation.seed
-    for skill, fault in spec.items():
+    for skill, fault in spec.skills().items():
         assert robot.faults.for_skill(skill) == SkillFaults.of(fault)
 
 

@@ -1,7 +1,19 @@
 # BRING part: fetch the part's box from storage and put it on the inventory table.
-# Fetching is retried (a slipped grasp or a blocked path re-plans from where the robot
-# is); if it still fails, or the box cannot be delivered, the failure is reported so
-# the planner knows the part did not arrive.
+#
+# Recovery, by the failure reason a skill reports:
+# - no_path, planning_timeout, collision (navigate, pick at the rack): the fetch is
+#   retried from where the robot is (navigate re-plans around a blocked path itself,
+#   and fails with no_path only when no path is left).
+# - target_missing at the rack (find_box saw another part, the fingers closed on
+#   nothing): the fetch is retried, looking again.
+# - grasp_slipped (the box fell while carrying it), or a box that came to rest off its
+#   spot (place reports collision): the box is looked for with the robot's camera
+#   (locate_box), picked up again from where it lies (the deck, the floor), and
+#   delivered; the delivery is tried up to three times.
+# - a box that cannot be found or picked up again is reported lost: the planner then
+#   takes the part as unavailable. Any other failure reports the part not delivered
+#   (its box is still in storage, so it can be brought later).
+# - canceled comes only from above (a timeout, a reload): nothing to recover.
 tree: bring_part
 params: {part: "name of the part to bring"}
 inputs: [task]
@@ -23,12 +35,27 @@ root:
                       - find_box: {part: "{part}"}
                       - pick_box: {part: "{part}"}
             - retry:
-                attempts: 2
+                attempts: 3
                 child:
                   sequence:
                     name: deliver box
                     children:
+                      - selector:
+                          name: box in hand
+                          children:
+                            - holding: {part: "{part}"}
+                            - sequence:
+                                name: pick up the dropped box
+                                children:
+                                  - locate_box: {part: "{part}"}
+                                  - navigate: {to: found_box, part: "{part}"}
+                                  - pick_box: {part: "{part}"}
                       - navigate: {to: inventory, part: "{part}"}
                       - place_box: {part: "{part}"}
             - report_outcome: {result: delivered}
+      - sequence:
+          name: report a lost box
+          children:
+            - box_lost: {part: "{part}"}
+            - report_outcome: {result: lost}
       - report_outcome: {result: not_delivered}

@@ -28,6 +28,10 @@ constexpr int kMaxTypes = 8;
 constexpr uint8_t kNoPart = 0xFF;
 
 enum Action : int { kPerceive = 0, kInspectType = 1, kInspectInventory = 2, kFirstBring = 3 };
+// The observations of a delivery (BRING p). kBringLost: the box left storage and cannot
+// be found or reached again (a dropped box the robot could not pick up), so the part is
+// unavailable from then on (assist profile, with hotel.model.bring_lost > 0).
+enum BringObservation : uint64_t { kBringFailed = 0, kBringDelivered = 1, kBringLost = 2 };
 enum class Activity : uint8_t { None, Wait, Assemble, Remove };
 enum class WorkerResult : uint8_t { Ok, Fail, Done };
 
@@ -89,6 +93,9 @@ struct HotelDescription {
   double expertise = 0.9;
   double pause = 0.25;
   double bring_success = 1.0;
+  // Assist profile: the probability that a delivery loses the box for good (observation
+  // kBringLost, the part out of stock). 0: a delivery never loses it (the published model).
+  double bring_lost = 0.0;
   double discount = 0.99;
   int horizon = 100;
   double entropy_threshold = 0.5;

@@ -38,6 +38,9 @@ MINIMAL = {
     "find_box": "find_box: {part: red}",
     "pick_box": "pick_box: {part: red}",
     "place_box": "place_box: {part: red}",
+    "locate_box": "locate_box: {part: red}",
+    "holding": "holding: {part: red}",
+    "box_lost": "box_lost: {part: red}",
 }
 
 
