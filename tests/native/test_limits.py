@@ -18,9 +18,9 @@ from typing import Any
 import pytest
 
 from agr import _native
-from agr.app.pomdp import describe
 from agr.app.scenario import ScenarioSpec
 from agr.app.tree.registry import default_registry
+from agr.plugins.pomdp import describe
 from agr.worlds import limits
 from agr.worlds.hotel import builtin_world
 from agr.worlds.loader import world_from_document

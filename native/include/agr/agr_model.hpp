@@ -35,6 +35,21 @@ enum BringObservation : uint64_t { kBringFailed = 0, kBringDelivered = 1, kBring
 enum class Activity : uint8_t { None, Wait, Assemble, Remove };
 enum class WorkerResult : uint8_t { Ok, Fail, Done };
 
+// What an idle worker decides to do next (spec §5): the one decision function of the
+// worker's chain, shared by the published chain, the timed chain and (cross-checked
+// step by step in tests/worlds) the simulated worker of worlds/worker.py.
+enum class WorkerMove : uint8_t { Complete, Remove, Pause, Idle, Fetch };
+struct WorkerChoice {
+  WorkerMove move = WorkerMove::Pause;
+  int part = -1;  // Remove, Fetch: the part
+};
+
+// The index of the k-th set bit of m (k < popcount(m)), counting from bit 0.
+inline int nth_bit(uint32_t m, uint32_t k) {
+  for (; k > 0; --k) m &= m - 1;
+  return __builtin_ctz(m);
+}
+
 struct Rewards {
   double perceive = -0.5;
   double inspect_type = -0.5;
@@ -65,8 +80,86 @@ struct Shaping {
 // Behaviour profiles. ecmr2025 is the published model with its quirks; assist goes
 // beyond it where the published rules mislead the planner: RAGE's Δ is the exact
 // potential difference, a reinvigorated particle must explain the last observation
-// whatever it changed, and the model may be timed (Timing).
+// whatever it changed, and the model may be timed (Timing). A profile is nothing but a
+// preset of Rules (rules_for); the model reads the rules, never the profile.
 enum class Profile : uint8_t { Ecmr2025, Assist };
+
+// The model's named rule switches. Each published quirk (spec "quirk" notes) and each
+// change of the assist profile is one switch, so that a world file can turn a single
+// rule on or off (hotel.model.rules) on top of its profile's preset.
+struct Rules {
+  // --- Quirks of the published model; on in both presets. ---
+  // §4: a probability of exactly 0 or 1 fails the entropy test (so a delivery's
+  // P(empty) = 0 is "not enough information" until the next inventory inspection).
+  bool certain_unreliable = true;
+  // §4: PERCEIVE likelihoods are clamped at assembled_floor after every update, which
+  // makes old evidence drift back towards 0.5.
+  bool clamp_assembled = true;
+  // §5: a delivery sets P(empty) of its container to exactly 0 (off: the likelihoods
+  // reset to 1, P(empty) = 0.5).
+  bool delivery_zeroes_empty = true;
+  // §5: the completion reward is paid on the completion step and again on the
+  // terminal step (off: once).
+  bool completion_paid_twice = true;
+  // --- The published rules that the assist profile replaces. ---
+  // §8: RAGE's Δ is the published incremental term, which ignores new `needed` flags
+  // and the P(empty) reset of a delivery (off: the exact Φ(s') − Φ(s)).
+  bool published_delta = true;
+  // RAGE's rollout policy maximises the shaped reward r + α_PGS·Δ instead of Δ alone.
+  bool reward_aware_rollouts = false;
+  // Reinvigoration moves weigh a changed fact by the particle's own evidence counts
+  // (Metropolis–Hastings) instead of proposing any fact uniformly (spec §7 moves).
+  bool evidence_moves = false;
+  // A reinvigorated particle must explain the last observation whatever the move
+  // changed (the published moves check only their own fact).
+  bool explain_last_observation = false;
+  // A world may time the model (Timing): one step is one robot action of its duration.
+  bool timed_steps = false;
+  // A world may give storage one box per part (HotelDescription::storage_parts).
+  bool finite_storage = false;
+};
+
+// Every rule with its name and a one-line description, for bindings and error messages.
+struct RuleInfo {
+  const char* name;
+  bool Rules::*field;
+  const char* description;
+};
+inline constexpr RuleInfo kRuleTable[] = {
+    {"certain_unreliable", &Rules::certain_unreliable,
+     "a probability of exactly 0 or 1 fails the entropy test (published quirk)"},
+    {"clamp_assembled", &Rules::clamp_assembled,
+     "PERCEIVE likelihoods are clamped at assembled_floor after every update (published quirk)"},
+    {"delivery_zeroes_empty", &Rules::delivery_zeroes_empty,
+     "a delivery sets P(empty) of its container to exactly 0 (published quirk)"},
+    {"completion_paid_twice", &Rules::completion_paid_twice,
+     "the completion reward is paid on the completion and the terminal step (published quirk)"},
+    {"published_delta", &Rules::published_delta,
+     "RAGE's delta ignores new needed flags and the P(empty) reset (published; off: exact potential difference)"},
+    {"reward_aware_rollouts", &Rules::reward_aware_rollouts,
+     "RAGE's rollouts maximise r + weight * delta instead of delta alone (assist)"},
+    {"evidence_moves", &Rules::evidence_moves,
+     "reinvigoration moves weigh a changed fact by the particle's evidence (assist)"},
+    {"explain_last_observation", &Rules::explain_last_observation,
+     "a reinvigorated particle must explain the last observation (assist)"},
+    {"timed_steps", &Rules::timed_steps, "the world may time the model with 'timing' (assist)"},
+    {"finite_storage", &Rules::finite_storage,
+     "storage holds one box per part and a delivery takes it (assist)"},
+};
+
+// The preset rules of a profile.
+inline Rules rules_for(Profile profile) {
+  Rules r;
+  if (profile == Profile::Assist) {
+    r.published_delta = false;
+    r.reward_aware_rollouts = true;
+    r.evidence_moves = true;
+    r.explain_last_observation = true;
+    r.timed_steps = true;
+    r.finite_storage = true;
+  }
+  return r;
+}
 
 // Assist profile: how long each robot action takes and how often the worker makes a
 // decision, so that one model step is one robot action of its real duration (a
@@ -85,7 +178,13 @@ struct Timing {
 
 // Everything that defines one hotel instance; built from a world file's hotel section.
 struct HotelDescription {
+  // The profile the rules were preset from (set both with set_profile).
   Profile profile = Profile::Ecmr2025;
+  Rules rules;
+  void set_profile(Profile p) {
+    profile = p;
+    rules = rules_for(p);
+  }
   std::vector<std::string> part_names;
   std::vector<std::string> type_names;
   std::vector<std::vector<int>> types;  // part indices per type (order kept: the worker samples it)
@@ -139,7 +238,24 @@ struct ShapingProbe {
   uint32_t needed = 0;
   bool type_reliable = false;
   int inv_unreliable = 0;
-  double phi = 0.0;  // assist profile: Φ(s), for the exact potential difference
+  double phi = 0.0;  // Φ(s), for the exact potential difference (rule published_delta off)
+};
+
+// What the potential Φ and RAGE's Δ read of a state after a step: a few bits, so a
+// rollout trial can be scored without a copy of the whole state.
+struct Outcome {
+  uint32_t needed = 0;
+  uint32_t inv_reliable = 0;
+  bool complete = false;
+  bool type_reliable = false;
+  Activity activity = Activity::None;
+  WorkerResult result = WorkerResult::Ok;
+};
+
+// One candidate of RAGE's rollout policy and the score of its one-step trial.
+struct RolloutTrial {
+  int action = 0;
+  double score = 0.0;
 };
 
 // Per-part and per-type probabilities of one state's running estimates.
@@ -201,23 +317,40 @@ class AgrModel {
 
   // --- Rewards and shaping (spec §6, §8) ---
   double bring_reward(const State& s, int part) const;
-  double potential(const State& s) const;
+  static Outcome outcome(const State& s) {
+    return {s.needed, s.inv_reliable, s.complete, s.type_reliable, s.activity, s.result};
+  }
+  double potential(const Outcome& o) const;
+  double potential(const State& s) const { return potential(outcome(s)); }
   Probe probe(const State& s) const {
-    const double phi = d_.profile == Profile::Assist ? potential(s) : 0.0;
+    const double phi = d_.rules.published_delta ? 0.0 : potential(s);
     return {s.needed, s.type_reliable, unreliable_containers(s), phi};
   }
-  double shaping_delta(const Probe& before, const State& after, int action) const;
+  double shaping_delta(const Probe& before, const Outcome& after, int action) const;
+  double shaping_delta(const Probe& before, const State& after, int action) const {
+    return shaping_delta(before, outcome(after), action);
+  }
   double shaping_weight() const { return d_.shaping.weight; }
   // What RAGE's rollout policy maximises over the one-step trials: Δ in the published
-  // model; under 'assist' the shaped reward r + α_PGS·Δ, so that rollouts do not make
-  // deliveries that the rewards call guesses (the published rollouts ignore rewards).
+  // model; with rule reward_aware_rollouts the shaped reward r + α_PGS·Δ, so that
+  // rollouts do not make deliveries that the rewards call guesses.
   double pgs_score(const Probe& before, const State& after, int action, double reward) const {
+    return pgs_score(before, outcome(after), action, reward);
+  }
+  double pgs_score(const Probe& before, const Outcome& after, int action, double reward) const {
     const double delta = shaping_delta(before, after, action);
-    return d_.profile == Profile::Assist ? reward + d_.shaping.weight * delta : delta;
+    return d_.rules.reward_aware_rollouts ? reward + d_.shaping.weight * delta : delta;
   }
   // RAGE rollout's legal set: PERCEIVE, INSPECT_TYPE while the type is not assumed,
   // INSPECT_INVENTORY, and BRING p for every active part.
   int pgs_actions(const State& s, uint32_t active_parts, int* out) const;
+  // RAGE's rollout policy (spec §8): one trial of each pgs_actions action on a copy of
+  // s, the maximiser of pgs_score (ties uniformly at random). The search then steps its
+  // rollout state with the chosen action afresh.
+  int rollout_policy(const State& s, uint32_t active_parts, Rng& rng) const;
+  // The one-step trials of the rollout policy: one per candidate, in pgs_actions order
+  // (`out` holds kFirstBring + kMaxParts); returns their count.
+  int rollout_trials(const State& s, uint32_t active_parts, Rng& rng, RolloutTrial* out) const;
 
   // --- Reading the estimates ---
   double p_type(const State& s, int t) const;
@@ -225,9 +358,14 @@ class AgrModel {
   double p_empty(const State& s, int p) const;
   EstimateSummary estimates(const State& s) const;
   bool entropy_reliable(double p) const;  // the published binary entropy test
-  int unreliable_containers(const State& s) const {
-    return __builtin_popcount(~s.inv_reliable & all_);
+  int unreliable_containers(const State& s) const { return unreliable_containers(s.inv_reliable); }
+  int unreliable_containers(uint32_t inv_reliable) const {
+    return __builtin_popcount(~inv_reliable & all_);
   }
+
+  // The worker's next move from idle, drawing its random numbers in the spec's order
+  // (a removal, a pause, a mistaken type, the part).
+  WorkerChoice worker_choice(const State& s, Rng& rng) const;
 
  private:
   void worker_step(State& s, Rng& rng, double& reward, bool& done) const;
@@ -237,14 +375,31 @@ class AgrModel {
   // Timing: one decision of the worker with the bookkeeping moves folded in.
   void worker_decision(State& s, Rng& rng, double& reward) const;
   StepResult timed_step(State& s, int action, Rng& rng) const;
+  // Timing: the worker's decisions during an action (or the terminal step after completion).
+  void advance_worker(State& s, int action, Rng& rng, StepResult& out) const;
   void sense(State& s, int action, Rng& rng, StepResult& out) const;  // a perception action
   void bring(State& s, int part, Rng& rng, StepResult& out) const;     // a delivery
   void deliver(State& s, int part) const;
+  // inv_reliable after a delivery of `part` (rule delivery_zeroes_empty).
+  uint32_t delivered_reliable(uint32_t inv_reliable, int part) const;
+  // inv_reliable after an INSPECT_INVENTORY that saw the parts of `seen`.
+  uint32_t inventory_reliable_after(const State& s, uint32_t seen) const;
+  // The timed trials of rollout_trials (timing on): looks share one sample of the
+  // worker's decisions per duration, deliveries one sample of the trip.
+  int timed_trials(const State& s, const int* actions, int count, Rng& rng, RolloutTrial* out) const;
+  int worker_decisions(int action, Rng& rng) const;
+  void advance_worker_by(State& s, int decisions, StepResult& out, Rng& rng) const;
   bool assembled_reliable(const State& s, int p) const;
+  void assembled_log_likelihoods(const State& s, int p, double& la, double& lna) const;
   void refresh_type(State& s) const;
+  // The type estimate's reliability and believed type from evidence counts.
+  void type_estimate(const std::array<uint16_t, kMaxTypes>& hits, int answers, bool& reliable,
+                     uint8_t& believed) const;
   bool perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) const;  // spec §7 moves
   bool assist_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
   double type_log_likelihoods(const State& s, std::array<double, kMaxTypes>& logl) const;
+  double type_log_likelihoods(const std::array<uint16_t, kMaxTypes>& hits, int answers,
+                              std::array<double, kMaxTypes>& logl) const;
   uint64_t noisy_bits(uint32_t mask, Rng& rng) const;
 
   HotelDescription d_;
@@ -256,6 +411,8 @@ class AgrModel {
   std::array<uint32_t, kMaxTypes> unique_evidence_{};  // assembled parts that point to type t
   std::array<std::array<uint8_t, kMaxParts>, kMaxTypes> type_parts_{};
   std::array<uint8_t, kMaxTypes> type_size_{};
+  // P(all len + 1 draws of the worker hit a mounted part) by type and open parts.
+  std::array<std::array<double, kMaxParts + 1>, kMaxTypes> draw_miss_{};
   // Timing: worker decisions per action kind (perceive, type, inventory, bring).
   bool timed_ = false;
   std::array<int, 4> decisions_whole_{};
