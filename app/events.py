@@ -268,8 +268,9 @@ class ObservationMade(Event):
     """A perception result: a POMDP observation (``value``, ``bits``) or a box check.
 
     ``action`` is what was observed: ``workspace``, ``inventory``, ``type`` (the POMDP's
-    looks) or ``find_box`` (the wrist camera checking a box: ``part`` wanted, ``seen``,
-    ``confidence``).
+    looks), ``find_box`` (the wrist camera checking a box: ``part`` wanted, ``seen``,
+    ``confidence``) or ``locate_box`` (the mast camera looking for a dropped box:
+    ``position``, ``pixels``).
     """
 
     kind: ClassVar[str] = "observation"
@@ -283,6 +284,10 @@ class ObservationMade(Event):
     part: str | None = None
     seen: str | None = None
     confidence: float | None = None
+    position: list[float] | None = None
+    """``locate_box`` (a dropped box looked for with the robot's camera): where it was seen."""
+    pixels: int | None = None
+    """``locate_box``: how many pixels of the box the frame showed (0: not seen)."""
 
 
 @_declare

@@ -72,8 +72,9 @@ class TaskOutcome:
     """How the task ``task_id`` ended.
 
     ``observation`` is the POMDP observation the task produced (a perception result, or
-    1 / 0 for a delivery that arrived / did not), or None when the task produced none
-    (a failed look); then the belief is not updated. ``reason`` says why a task failed.
+    1 / 0 / 2 for a delivery that arrived / did not / lost its box for good), or None
+    when the task produced none (a failed look); then the belief is not updated.
+    ``reason`` says why a task failed.
     """
 
     task_id: int

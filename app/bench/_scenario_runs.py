@@ -60,20 +60,34 @@ def locate(ref: str, files: Path) -> Path:
 
 
 def _with_faults(scenario: Any, faults: Mapping[str, Mapping[str, float]]) -> Any:
-    """``scenario`` with exactly these injected faults (skill → field → value), on."""
-    from agr.worlds.world import FaultSpec
+    """``scenario`` with exactly these injected faults (group → field → value), on.
 
-    known = {f.name for f in dataclasses.fields(FaultSpec)}
-    table = {}
-    for skill, values in faults.items():
+    Groups are the world's ``faults`` sections: a skill (``navigate``, ``pick``, ...) or
+    ``perception`` (``dropout``).
+    """
+    import typing
+
+    from agr.worlds.world import FaultsSpec
+
+    hints = typing.get_type_hints(FaultsSpec)
+    groups = {f.name: hints[f.name] for f in dataclasses.fields(FaultsSpec)}
+    changes = {}
+    for group, values in faults.items():
+        cls = groups.get(group)
+        if cls is None:
+            raise ValueError(
+                f"fault group '{group}' is not in this build's world schema "
+                f"(groups: {', '.join(groups)})"
+            )
+        known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(values) - known)
         if unknown:
             raise ValueError(
-                f"fault field(s) {', '.join(unknown)} of '{skill}' are not supported by this "
+                f"fault field(s) {', '.join(unknown)} of '{group}' are not supported by this "
                 f"build's world schema (fields: {', '.join(sorted(known))})"
             )
-        table[skill] = FaultSpec(**values)
-    world = dataclasses.replace(scenario.world, faults=table)
+        changes[group] = cls(**values)
+    world = dataclasses.replace(scenario.world, faults=FaultsSpec(**changes))
     spec = dataclasses.replace(scenario.spec, faults=True)
     return dataclasses.replace(scenario, world=world, spec=spec)
 

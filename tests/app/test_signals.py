@@ -122,4 +122,4 @@ def test_after_sigkill_the_log_is_valid_up_to_its_last_line(tmp_path: Path) -> N
     warnings: list[str] = []
     events = read_events(log, warn=warnings.append)
     assert len(events) == len(lines)
-    assert len(warnings) == 1 and "torn last line" in warnings[0]
+    assert len(warnings) == 1 and "cut short" in warnings[0]
