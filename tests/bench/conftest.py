@@ -7,9 +7,9 @@ from pathlib import Path
 import pytest
 
 SHORT = """\
-# Only yellow is missing and the budget is small: a run takes seconds.
+# Only yellow is missing, the worker is quick and the budget small: a short run.
 scenario: sweep-test
-world: workshop
+world: scenarios/suite/worlds/workshop-fast-worker.yaml
 tree: assist
 planner: {name: rage, simulations: 256, time_limit: 0, charge: 1.0}
 perception: {plugin: oracle}
