@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 
 def render_table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
@@ -17,3 +18,12 @@ def render_table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str
 
     rule = "  ".join("-" * w for w in widths)
     return "\n".join([line(cells[0]), rule, *(line(r) for r in cells[1:])])
+
+
+def render_failures(sweep: Mapping[str, Any]) -> str:
+    """The failed items of a sweep (its ``--json`` ``sweep`` object), one line each."""
+    rows = []
+    for f in sweep["failed"]:
+        params = ", ".join(f"{k}={v}" for k, v in sorted(f["params"].items()))
+        rows.append(f"  {f['key']}: {f['error']} ({params})")
+    return "\n".join([f"{len(rows)} item(s) FAILED (the table leaves them out):", *rows])

@@ -23,7 +23,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from agr.app.bench._table import render_table
+from agr.app.bench._table import render_failures, render_table
 from agr.app.bench.sweep import (
     SweepReport,
     UsageError,
@@ -264,12 +264,3 @@ def render(result: dict[str, Any]) -> str:
     lines += [render_failures(result["sweep"])] if result["sweep"]["failed"] else []
     lines.append(f"wrote {result['csv']} and {result['png']}")
     return "\n".join(line for line in lines)
-
-
-def render_failures(sweep: Mapping[str, Any]) -> str:
-    """The failed items of a sweep, one line each with their parameters."""
-    rows = []
-    for f in sweep["failed"]:
-        params = ", ".join(f"{k}={v}" for k, v in sorted(f["params"].items()))
-        rows.append(f"  {f['key']}: {f['error']} ({params})")
-    return "\n".join([f"{len(rows)} item(s) FAILED (the table leaves them out):", *rows])

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from agr.app.bench import _scenario_runs as runs
-from agr.app.bench._table import render_table
+from agr.app.bench._table import render_failures, render_table
 from agr.app.bench.sweep import (
     SweepReport,
     UsageError,
@@ -288,8 +288,6 @@ def render_rows(rows: list[dict[str, Any]], first: list[str]) -> str:
 
 
 def render(result: dict[str, Any]) -> str:
-    from agr.app.bench.figure import render_failures
-
     per_run = render_table(
         ["seed", "planner", "sims", "done", "completion s", "waiting s", "brought"],
         [

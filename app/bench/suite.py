@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from agr.app.bench import _scenario_runs as runs
-from agr.app.bench._table import render_table
+from agr.app.bench._table import render_failures, render_table
 from agr.app.bench.scenario import (
     OMNISCIENT,
     check_planners,
@@ -149,8 +149,6 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def render(result: dict[str, Any]) -> str:
-    from agr.app.bench.figure import render_failures
-
     def omni(r: dict[str, Any]) -> list[str]:
         if r.get("omniscient_runs") is None:
             return ["-", "-"]

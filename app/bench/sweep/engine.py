@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from .backend import Backend, Limits
-from .items import JsonDict, Outcome, WorkItem
+from .items import JsonDict, Outcome, WorkItem, describe_params
 from .journal import Journal
 from .progress import Progress
 
@@ -147,10 +147,8 @@ def run_sweep(
         overhead=_overhead(ran, time.monotonic() - run_started, described),
     )
     for outcome in report.failures:
-        progress.note(
-            f"failed: {outcome.key} ({WorkItem(outcome.key, '', outcome.params).describe()}): "
-            f"{outcome.error}"
-        )
+        where = describe_params(outcome.params)
+        progress.note(f"failed: {outcome.key} ({where}): {outcome.error}")
     return report
 
 

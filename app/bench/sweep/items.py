@@ -33,7 +33,12 @@ class WorkItem:
 
     def describe(self) -> str:
         """The item's parameters on one line, for failure reports."""
-        return ", ".join(f"{k}={json.dumps(v)}" for k, v in sorted(self.params.items()))
+        return describe_params(self.params)
+
+
+def describe_params(params: Mapping[str, Any]) -> str:
+    """Parameters on one line (``seed=3, planner="rage"``), for failure reports."""
+    return ", ".join(f"{k}={json.dumps(v)}" for k, v in sorted(params.items()))
 
 
 @dataclass(frozen=True)
