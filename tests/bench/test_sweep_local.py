@@ -61,6 +61,12 @@ def test_an_item_whose_worker_keeps_dying_is_reported_with_its_parameters(
         ("rage", 4),
         ("rage", 32),
     }
+    # --resume runs the failed item again, and only it.
+    monkeypatch.delenv(CRASH_ONCE_ENV)
+    assert main([*args, "--out", str(tmp_path / "out"), "--resume"]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert again["sweep"]["failed"] == [] and again["sweep"]["reused"] == 3
+    assert len(again["rows"]) == 4
 
 
 def test_an_item_past_its_timeout_is_killed_and_reported(
