@@ -72,13 +72,13 @@ def test_an_item_whose_worker_keeps_dying_is_reported_with_its_parameters(
 def test_an_item_past_its_timeout_is_killed_and_reported(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    # 262 144 simulations per decision take seconds per decision: far past 3 s an episode.
+    # 4 episodes at 262 144 simulations per decision take far longer than 8 s.
     args = ["bench", "figure", "--planners", "rage", "--accuracies", "0.85", "--sims", "4,262144"]
-    args += ["--runs", "2", "--chunk", "2", "--timeout", "3", "--out", str(tmp_path / "o")]
+    args += ["--runs", "4", "--chunk", "4", "--timeout", "8", "--out", str(tmp_path / "o")]
     assert main(args) == 0
     text = capsys.readouterr().out
     assert "1 item(s) FAILED" in text
-    assert "rage|0.85|262144|0|1: timed out after 3 s" in text and "seed=1" in text
+    assert "rage|0.85|262144|0|1: timed out after 8 s" in text and "seed=1" in text
     assert "rage     0.85     4" in text  # the other point is in the table
 
 

@@ -83,3 +83,18 @@ def test_a_scenario_sweep_on_ray_equals_the_local_one_and_resumes(
     assert len(lines) == 2 and lines[0] == journal[0]  # the finished run was not redone
     assert json.loads(lines[1])["worker"]["cwd"] == str(elsewhere)
     assert _per_run(tmp_path / "ray") == local
+
+
+@pytest.mark.slow
+def test_a_ray_task_past_its_timeout_is_cancelled_and_reported(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    args = ["bench", "figure", "--planners", "rage", "--accuracies", "0.85", "--sims", "4,262144"]
+    # 4 episodes at 262 144 simulations per decision take far longer than 8 s.
+    args += ["--runs", "4", "--chunk", "4", "--timeout", "8", "--backend", "ray", "--quiet"]
+    assert main([*args, "--out", str(tmp_path), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    (failure,) = result["sweep"]["failed"]
+    assert failure["key"] == "rage|0.85|262144|0|1" and failure["params"]["seed"] == 1
+    assert failure["error"] == "timed out after 8 s"
+    assert [(r["simulations"], r["episodes"]) for r in result["rows"]] == [(4, 4)]
