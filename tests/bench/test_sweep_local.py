@@ -129,3 +129,17 @@ def test_without_ray_the_command_says_how_to_install_it(
     err = capsys.readouterr().err
     assert "error: --backend ray needs Ray" in err
     assert "pip install 'agr-assist[cluster]'" in err and "2.60.0" in err
+
+
+def test_a_scenario_run_past_its_timeout_is_reported_with_its_seed(
+    tmp_path: Path, short_scenario: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # A run of the short scenario takes tens of seconds: killed after 1 s (issue 12).
+    args = ["bench", "scenario", "--scenario", str(short_scenario), "--runs", "2", "--seed", "5"]
+    assert main([*args, "--timeout", "1", "--quiet", "--out", str(tmp_path / "o"), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    failed = result["sweep"]["failed"]
+    assert sorted(f["params"]["seed"] for f in failed) == [5, 6]
+    assert {f["error"] for f in failed} == {"timed out after 1 s"}
+    (row,) = result["rows"]
+    assert (row["runs"], row["failed"], row["completed"]) == (2, 2, 0)
