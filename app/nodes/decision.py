@@ -399,7 +399,8 @@ class DecisionState:
         self.last_seconds = spent
         failed = self._updated(job, now)
         if failed is not None:
-            return self.fallback(*failed, now)
+            why, detail = failed
+            return self.fallback(why, now, detail)
         if job.error is not None:
             return self.fallback(f"planner '{self.name}' failed: {job.error!r}", now, job.traceback)
         try:

@@ -326,3 +326,19 @@ def test_a_planner_without_a_belief_falls_back_once_and_goes_on(small: Problem, 
     report(current_task())
     run_until_decided(node, clock)
     assert node.state.updates == 2 and len(node.state.fallbacks) == 2  # None again
+
+
+class BadUpdate(RagePlanner):
+    def _update(self, action: int, observation: int) -> None:
+        raise KeyError("no such particle")
+
+
+def test_a_failing_update_is_a_fallback_with_its_traceback(small: Problem, clock: Any) -> None:
+    node, bus = node_with(BadUpdate(), small, clock)
+    run_until_decided(node, clock)
+    report(current_task())
+    run_until_decided(node, clock)
+    assert current_task().id == 2 and current_task().action.id == _native.PERCEIVE
+    assert node.state.updates == 0 and "failed to update its belief" in warnings_of(bus)[0]
+    logged = next(e for e in bus.history if e.kind == events.LOG and "traceback" in e.data)
+    assert "KeyError" in logged.data["traceback"]
