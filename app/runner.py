@@ -18,6 +18,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -36,7 +38,7 @@ from agr.app.timeline import draw_timeline
 from agr.app.tree.context import BuildContext
 from agr.app.tree.loader import LoadedTree, build_tree, load_tree
 from agr.app.tree.render import describe_nodes
-from agr.plugins.pomdp import TrueState, make_problem
+from agr.plugins.pomdp import TrueState, make_problem, rules_of
 from agr.worlds.yamlio import ConfigError
 
 Progress = Callable[[str], None]
@@ -102,6 +104,70 @@ class ScenarioRun:
         self._frames = 0
         self.max_tick_seconds = 0.0
         self._reload_warning: str | None = None
+        self._interrupted: str | None = None
+        self._ended = "time_limit"
+        self._wall_start = time.perf_counter()
+        self._finished = threading.Event()
+        self._folder_lock = threading.Lock()
+
+    # --- interruption ------------------------------------------------------------
+    def interrupt(self, why: str) -> None:
+        """End the run at the next simulation step, cleanly (a signal handler calls this).
+
+        The run then logs "interrupted at t = … s", and writes a partial summary marked
+        ``"interrupted": true``.
+        """
+        if self._interrupted is None:
+            self._interrupted = why
+        self.control.stop()
+
+    @property
+    def interrupted(self) -> str | None:
+        """Why the run was interrupted (the signal's name), or None."""
+        return self._interrupted
+
+    def write_partial(self, why: str) -> None:
+        """Close the run folder now, from any thread, whatever the loop is doing.
+
+        For an exit that cannot wait for the loop (a second Ctrl-C, a loop stuck in a
+        plugin): the log gets the interruption and a final event, and ``summary.json``
+        a partial summary marked interrupted. Safe to call while the loop still writes
+        (each log line is one system call); the caller then leaves with ``os._exit``.
+        """
+        got = self._folder_lock.acquire(timeout=1.0)  # the loop may be closing it right now
+        try:
+            if self._finished.is_set() or self._log is None or self._log.closed:
+                return
+            self._write_partial(why)
+            self._finished.set()
+        finally:
+            if got:
+                self._folder_lock.release()
+
+    def _write_partial(self, why: str) -> None:
+        assert self._log is not None
+        self._interrupted = self._interrupted or why
+        now = self._now()
+        message = f"interrupted at t = {now:.1f} s ({why}); the run folder was closed at once"
+        summary = self._summary(ended="interrupted")
+        for event in (
+            events.Event(events.LOG, now, {"level": "warning", "message": message}),
+            events.Event(events.RUN_FINISHED, now, {"summary": summary}),
+        ):
+            self._log.write_now(event)
+        self._log.close()
+        _write_json(self.out_dir / "summary.json", summary)
+        self.progress(f"[{now:7.1f} s] {message}")
+
+    def _summary(self, ended: str) -> dict[str, Any]:
+        history = list(self.bus.history)
+        summary = summarise(history, self.scenario, time.perf_counter() - self._wall_start)
+        summary["interrupted"] = self._interrupted is not None
+        summary["ended"] = "interrupted" if self._interrupted is not None else ended
+        if self._interrupted is not None:
+            summary["interrupted_by"] = self._interrupted
+        summary.update(self._decision_summary())
+        return summary
 
     # --- set-up ------------------------------------------------------------------
     def _setup(self) -> None:
@@ -136,7 +202,8 @@ class ScenarioRun:
             )
         self.perception.setup(hotel, s.seed)
         # Under 'assist' the model knows that a delivery takes the part's only box.
-        storage = [b.part for b in world.storage.boxes] if hotel.model.profile == "assist" else []
+        finite = rules_of(hotel.model).finite_storage
+        storage = [b.part for b in world.storage.boxes] if finite else []
         self.problem = make_problem(hotel, storage=storage)
         self.accuracy = hotel.model.accuracy
 
@@ -244,7 +311,7 @@ class ScenarioRun:
 
     # --- the tree ----------------------------------------------------------------
     def _load(self) -> _Tree:
-        loaded = load_tree(self.scenario.tree_path)
+        loaded = load_tree(self.scenario.tree_path, folders=self.scenario.folders)
         root = build_tree(loaded, self.ctx)
         root.setup_with_descendants()
         return _Tree(loaded, root, _mtimes(loaded.files))
@@ -273,15 +340,19 @@ class ScenarioRun:
         before = {st: name for name, st in self.ctx.services.get("decision_states", {}).items()}
         try:
             fresh = self._load()
-        except ConfigError as exc:
+        except Exception as exc:  # whatever a new tree does, the run goes on
+            # A located ConfigError is the expected case; anything else (a loader bug, a
+            # RecursionError from a self-referencing anchor, a node that fails to build)
+            # is reported the same way, with its type, and the old tree keeps running.
+            error = str(exc) if isinstance(exc, ConfigError) else f"{type(exc).__name__}: {exc}"
             self.bus.publish(
                 events.RELOAD,
                 self.clock.now,
                 file=str(self.scenario.tree_path),
                 accepted=False,
-                error=str(exc),
+                error=error,
             )
-            self.progress(f"[{self.clock.now:7.1f} s] tree edit rejected: {exc}")
+            self.progress(f"[{self.clock.now:7.1f} s] tree edit rejected: {error}")
             return
         self._reload_warning = self._lost_beliefs(fresh, before)
         pending[:] = [fresh]
@@ -308,7 +379,7 @@ class ScenarioRun:
         self._log = events.JsonlLog(self.out_dir / "events.jsonl")
         self.bus.listen(self._log)
         py_trees.blackboard.Blackboard.clear()
-        wall_start = time.perf_counter()
+        self._wall_start = time.perf_counter()
         try:
             self._setup()
             hotel = self.scenario.world.hotel
@@ -334,14 +405,20 @@ class ScenarioRun:
             self._loop(tree)
         except Exception as exc:
             # The run log keeps the reason, whatever went wrong; the caller still sees it.
+            self._ended = "error"
             self.bus.publish(events.LOG, self._now(), level="error", message=str(exc))
             raise
         finally:
-            summary = summarise(self.bus.history, self.scenario, time.perf_counter() - wall_start)
-            summary.update(self._decision_summary())
+            if self._interrupted is not None:
+                message = f"interrupted at t = {self._now():.1f} s ({self._interrupted})"
+                self.bus.publish(events.LOG, self._now(), level="warning", message=message)
+                self.progress(f"[{self._now():7.1f} s] {message}")
+            summary = self._summary(self._ended)
             self.bus.publish(events.RUN_FINISHED, self._now(), summary=summary)
-            self._close()
+            # The folder is complete before anything is shut down: closing may meet a
+            # plugin thread that never returns, and is never waited for.
             result = self._write(summary)
+            self._close()
         return result
 
     def _decision_summary(self) -> dict[str, Any]:
@@ -379,7 +456,11 @@ class ScenarioRun:
         step = 0
         while self.clock.now < s.limits.sim_seconds:
             if not self.control.wait_turn(self.clock.now):
-                self.bus.publish(events.LOG, self.clock.now, level="info", message="run stopped")
+                if self._interrupted is None:
+                    self._ended = "stopped"
+                    self.bus.publish(
+                        events.LOG, self.clock.now, level="info", message="run stopped"
+                    )
                 break
             if step % tick_every == 0:
                 started = time.perf_counter()
@@ -399,6 +480,7 @@ class ScenarioRun:
                     )
                 last_status = statuses
                 if self.worker.complete:
+                    self._ended = "completed"
                     break
                 held = [st for st in self._decision_states() if st.holds_clock(self.clock.now)]
                 if held:  # a plan is due: the simulation waits for it (wall time only)
@@ -460,14 +542,31 @@ class ScenarioRun:
 
     def _write(self, summary: dict[str, Any]) -> RunResult:
         assert self._log is not None
-        self._log.close()
         summary_path = self.out_dir / "summary.json"
-        summary_path.write_text(json.dumps(summary, indent=2, sort_keys=True))
+        with self._folder_lock:
+            if self._finished.is_set():  # write_partial closed the folder already
+                return RunResult(
+                    self.out_dir,
+                    summary,
+                    self._log.path,
+                    self.out_dir / "timeline.png",
+                    summary_path,
+                )
+            self._log.close()
+            _write_json(summary_path, summary)
+            self._finished.set()
         timeline_path = self.out_dir / "timeline.png"
         draw_timeline(events.read_events(self.out_dir / "events.jsonl"), timeline_path)
         return RunResult(
             self.out_dir, summary, self.out_dir / "events.jsonl", timeline_path, summary_path
         )
+
+
+def _write_json(path: Path, data: dict[str, Any]) -> None:
+    """Write ``data`` so that ``path`` is always either absent or complete (rename)."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(data, indent=2, sort_keys=True))
+    os.replace(tmp, path)
 
 
 def apply_next_run(scenario: Scenario, control: RunControl) -> Scenario:
