@@ -38,7 +38,7 @@ from agr.app.timeline import draw_timeline
 from agr.app.tree.context import BuildContext
 from agr.app.tree.loader import LoadedTree, build_tree, load_tree
 from agr.app.tree.render import describe_nodes
-from agr.plugins.pomdp import TrueState, make_problem, rules_of
+from agr.plugins.pomdp import TrueState, make_problem, world_storage
 from agr.worlds.yamlio import ConfigError
 
 Progress = Callable[[str], None]
@@ -102,13 +102,13 @@ class ScenarioRun:
         self.plugin_name = perception_override or scenario.spec.perception.plugin
         self._log: events.JsonlLog | None = None
         self._frames = 0
-        self.max_tick_seconds = 0.0
-        self._reload_warning: str | None = None
         self._interrupted: str | None = None
         self._ended = "time_limit"
         self._wall_start = time.perf_counter()
         self._finished = threading.Event()
         self._folder_lock = threading.Lock()
+        self.max_tick_seconds = 0.0
+        self._reload_warning: str | None = None
 
     # --- interruption ------------------------------------------------------------
     def interrupt(self, why: str) -> None:
@@ -151,8 +151,8 @@ class ScenarioRun:
         message = f"interrupted at t = {now:.1f} s ({why}); the run folder was closed at once"
         summary = self._summary(ended="interrupted")
         for event in (
-            events.Event(events.LOG, now, {"level": "warning", "message": message}),
-            events.Event(events.RUN_FINISHED, now, {"summary": summary}),
+            events.LogMessage(t=now, level="warning", message=message, source="runner"),
+            events.RunFinished(t=now, summary=summary),
         ):
             self._log.write_now(event)
         self._log.close()
@@ -202,9 +202,7 @@ class ScenarioRun:
             )
         self.perception.setup(hotel, s.seed)
         # Under 'assist' the model knows that a delivery takes the part's only box.
-        finite = rules_of(hotel.model).finite_storage
-        storage = [b.part for b in world.storage.boxes] if finite else []
-        self.problem = make_problem(hotel, storage=storage)
+        self.problem = make_problem(hotel, storage=world_storage(world))
         self.accuracy = hotel.model.accuracy
 
         def robot_camera(part: str) -> tuple[Any, str | None]:
@@ -287,8 +285,10 @@ class ScenarioRun:
         folder.mkdir(exist_ok=True)
         path = folder / f"{camera}-{self._frames:04d}.png"
         image.imsave(path, frame.rgb)
+        # Relative to the run folder: a replay reads images inside its folder only.
+        relative = path.relative_to(self.out_dir).as_posix()
         self.bus.publish(
-            events.CAMERA, self.clock.now, name=camera, path=str(path), detections=detections
+            events.CAMERA, self.clock.now, name=camera, path=relative, detections=detections
         )
 
     def _accuracy(self) -> float | None:
@@ -378,6 +378,7 @@ class ScenarioRun:
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self._log = events.JsonlLog(self.out_dir / "events.jsonl")
         self.bus.listen(self._log)
+        self.bus.listen(self._on_event)
         py_trees.blackboard.Blackboard.clear()
         self._wall_start = time.perf_counter()
         try:
@@ -393,12 +394,14 @@ class ScenarioRun:
                 hotel_type=s.hotel_type,
                 planner=self.planner_override or s.planner.name,
                 simulations=s.planner.simulations,
+                charge=s.planner.charge,
                 faults=s.faults,
                 perception=self.plugin_name,
                 accuracy=self.accuracy,
                 inventory=list(self.scenario.world.inventory.parts),
                 parts=[{"name": p.name, "colour": list(p.colour)} for p in hotel.parts],
                 types={k: list(v) for k, v in hotel.types.items()},
+                run_dir=str(self.out_dir),
             )
             tree = self._load()
             self._publish_tree(tree)
@@ -406,7 +409,13 @@ class ScenarioRun:
         except Exception as exc:
             # The run log keeps the reason, whatever went wrong; the caller still sees it.
             self._ended = "error"
-            self.bus.publish(events.LOG, self._now(), level="error", message=str(exc))
+            self.bus.publish(
+                events.LOG,
+                self._now(),
+                level="error",
+                message=f"the run failed: {exc}",
+                source="runner",
+            )
             raise
         finally:
             if self._interrupted is not None:
@@ -418,6 +427,8 @@ class ScenarioRun:
             # The folder is complete before anything is shut down: closing may meet a
             # plugin thread that never returns, and is never waited for.
             result = self._write(summary)
+            self.bus.unlisten(self._log)  # a restarted run on the same bus logs elsewhere
+            self.bus.unlisten(self._on_event)
             self._close()
         return result
 
@@ -440,6 +451,10 @@ class ScenarioRun:
             "belief_resets": sum(st.resets for st in states),
             "plans_left_behind": sum(len(st.left_behind) for st in states),
         }
+
+    def _on_event(self, event: events.Event) -> None:
+        if isinstance(event, events.DecisionMade):
+            self.control.decision_made()  # stepping by decision pauses here
 
     def _now(self) -> float:
         clock = getattr(self, "clock", None)
@@ -600,6 +615,28 @@ def apply_next_run(scenario: Scenario, control: RunControl) -> Scenario:
     return dataclasses.replace(scenario, spec=dataclasses.replace(spec, **changes), world=world)
 
 
+def new_run_dir(name: str, root: Path = Path("runs")) -> Path:
+    """A fresh, empty run folder ``root/NAME-DATE-TIME`` (``-2``, ``-3``… if taken).
+
+    Created here, so two runs started in the same second (a restart) never share a
+    folder and no run's log is ever overwritten.
+    """
+    return fresh_dir(root / time.strftime(f"{name}-%Y%m%d-%H%M%S"))
+
+
+def fresh_dir(wanted: Path) -> Path:
+    """``wanted``, or ``wanted-2``, ``wanted-3``… : the first that did not exist (created)."""
+    wanted.parent.mkdir(parents=True, exist_ok=True)
+    for n in range(1, 10_000):
+        candidate = wanted if n == 1 else wanted.with_name(f"{wanted.name}-{n}")
+        try:
+            candidate.mkdir()
+        except FileExistsError:
+            continue
+        return candidate
+    raise OSError(f"{wanted}: no free run folder name")
+
+
 def run_scenario(
     scenario_path: str | Path,
     *,
@@ -618,11 +655,7 @@ def run_scenario(
     scenario = load_scenario(scenario_path)
     if control is not None:
         scenario = apply_next_run(scenario, control)
-    out = (
-        Path(out_dir)
-        if out_dir is not None
-        else Path("runs") / time.strftime(f"{scenario.spec.scenario}-%Y%m%d-%H%M%S")
-    )
+    out = Path(out_dir) if out_dir is not None else new_run_dir(scenario.spec.scenario)
     return ScenarioRun(
         scenario,
         out,
