@@ -137,8 +137,6 @@ class TaskRef:
     action: int
     label: str
     part: str | None = None
-    kind: str | None = None
-    """The task kind (``agr.app.tasks.TaskKind``); the same as ``name``."""
 
 
 # -- the kinds ------------------------------------------------------------------------
@@ -199,9 +197,6 @@ class DecisionMade(Event):
     name: str
     simulations: int = 0
     seconds: float = 0.0
-    """Wall seconds of planning as the decision node measured them (what is charged)."""
-    planner_seconds: float = 0.0
-    """What the planner itself reported (a plugin may under-report; see ``seconds``)."""
     simulations_per_second: float = 0.0
     particles: int = 0
     tree_nodes: int = 0
@@ -209,6 +204,8 @@ class DecisionMade(Event):
     fallback: str | None = None
     actions: list[CandidateAction] = field(default_factory=list)
     task: TaskRef | None = None
+    planner_seconds: float | None = None
+    """What the planner said its search took (``seconds`` is measured by the node)."""
 
 
 @_declare
@@ -268,9 +265,8 @@ class ObservationMade(Event):
     """A perception result: a POMDP observation (``value``, ``bits``) or a box check.
 
     ``action`` is what was observed: ``workspace``, ``inventory``, ``type`` (the POMDP's
-    looks), ``find_box`` (the wrist camera checking a box: ``part`` wanted, ``seen``,
-    ``confidence``) or ``locate_box`` (the mast camera looking for a dropped box:
-    ``position``, ``pixels``).
+    looks) or ``find_box`` (the wrist camera checking a box: ``part`` wanted, ``seen``,
+    ``confidence``).
     """
 
     kind: ClassVar[str] = "observation"
@@ -284,10 +280,6 @@ class ObservationMade(Event):
     part: str | None = None
     seen: str | None = None
     confidence: float | None = None
-    position: list[float] | None = None
-    """``locate_box`` (a dropped box looked for with the robot's camera): where it was seen."""
-    pixels: int | None = None
-    """``locate_box``: how many pixels of the box the frame showed (0: not seen)."""
 
 
 @_declare
@@ -358,7 +350,7 @@ class TreeReloaded(Event):
     accepted: bool
     error: str | None = None
     warning: str | None = None
-    """Set when an accepted tree drops a decision node's belief (a renamed node)."""
+    """An accepted tree that drops a decision node's belief says so here."""
 
 
 @_declare
@@ -380,7 +372,7 @@ class LogMessage(Event):
     message: str
     source: str | None = None
     traceback: str | None = None
-    """A plugin's traceback, kept in the log (the console gets the message only)."""
+    """The failing plugin's traceback (a planner fallback), for the log only."""
 
 
 RUN_STARTED: Final = RunStarted.kind

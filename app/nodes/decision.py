@@ -68,7 +68,7 @@ from agr.plugins.api import (
     load_planner,
     planner_name,
 )
-from agr.plugins.pomdp import Problem, TrueState
+from agr.plugins.pomdp import Problem, TrueState, rules_of
 from agr.worlds import limits
 from agr.worlds.schema import spec
 from agr.worlds.yamlio import Location
@@ -406,7 +406,8 @@ class DecisionState:
         self.last_seconds = spent
         failed = self._updated(job, now)
         if failed is not None:
-            return self.fallback(*failed, now)
+            why, detail = failed
+            return self.fallback(why, now, detail)
         if job.error is not None:
             return self.fallback(f"planner '{self.name}' failed: {job.error!r}", now, job.traceback)
         try:
@@ -429,11 +430,8 @@ class DecisionState:
     def _illegal(self, decision: Decision) -> str | None:
         """Why the chosen action is illegal in the true world (a box already taken)."""
         action = self.problem.action(decision.action)
-        if (
-            not action.is_bring
-            or self.truth is None
-            or self.problem.hotel.model.profile != "assist"
-        ):
+        finite = rules_of(self.problem.hotel.model).finite_storage  # the model knows it
+        if not action.is_bring or self.truth is None or not finite:
             return None
         if action.part in self.truth().in_storage:
             return None
