@@ -235,7 +235,7 @@ def check_stop(factory: PlannerFactory) -> None:
 
     def run() -> None:
         try:
-            calls.plan(problem, Budget(simulations=10**9))
+            calls.plan(problem, Budget(simulations=1 << 24))
         except BaseException as exc:
             failure.append(exc)
         finally:

@@ -34,7 +34,7 @@ def test_the_suite_spans_types_missing_patterns_paces_sensors_and_faults() -> No
     assert len({s.world.worker.pace for s in scenarios}) >= 3
     assert len({s.spec.perception.accuracy for s in scenarios}) >= 3
     assert any(
-        s.spec.faults and any(f.grasp_slip for f in s.world.faults.values()) for s in scenarios
+        s.spec.faults and any(f.grasp_slip for f in s.world.faults.skills().values()) for s in scenarios
     )
     for s in scenarios:  # the load-independent planner setting
         assert s.spec.planner.time_limit == 0 and s.spec.planner.charge is not None

@@ -230,7 +230,7 @@ def test_a_late_plan_is_abandoned_and_stopped(small: Problem, clock: Any) -> Non
 
 def test_the_native_search_stops_on_request(small: Problem, clock: Any) -> None:
     planner = RagePlanner()
-    node, bus = node_with(planner, small, clock, Budget(simulations=10**9), watchdog=0.2)
+    node, bus = node_with(planner, small, clock, Budget(simulations=1 << 24), watchdog=0.2)
     run_until_decided(node, clock)
     job = node.state.stopping
     assert job is not None and job.done.wait(0.5)  # ended after its current simulation
