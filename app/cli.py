@@ -15,7 +15,7 @@ import sys
 from collections.abc import Sequence
 from types import ModuleType
 
-from agr.worlds.yamlio import ConfigError
+from agr.worlds.yamlio import ConfigError, each_error
 
 from . import commands
 
@@ -40,6 +40,19 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+MAX_ERRORS = 20
+"""Most configuration errors printed at once; the rest are counted."""
+
+
+def print_errors(exc: ConfigError, limit: int = MAX_ERRORS) -> None:
+    """Each problem as one ``error: …`` entry (with its hint), at most ``limit`` of them."""
+    errors = each_error(exc)
+    for error in errors[:limit]:
+        print(f"error: {error}", file=sys.stderr)
+    if len(errors) > limit:
+        print(f"error: … and {len(errors) - limit} more", file=sys.stderr)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``agr`` console script."""
     parser = build_parser()
@@ -47,7 +60,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         code = args.handler(args)
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        print_errors(exc)
         return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

@@ -22,14 +22,16 @@ import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
+from agr.plugins.api import PERCEPTION_GROUP, PLANNER_GROUP
 from agr.worlds import paths
 from agr.worlds.hotel import builtin_world
 from agr.worlds.loader import world_from_document
 from agr.worlds.schema import build, spec
 from agr.worlds.world import World
-from agr.worlds.yamlio import Document, Path_, did_you_mean, load_yaml
+from agr.worlds.yamlio import Collector, Document, Path_, did_you_mean, load_yaml
 
-from .tree.loader import trees_root
+from .checks import check_plugin_name, check_world
+from .tree.loader import load_tree, trees_root
 
 
 @dataclass(frozen=True)
@@ -112,11 +114,23 @@ def scenario_from_document(doc: Document, path: Path_ = ()) -> Scenario:
     if isinstance(found, paths.Refusal):
         raise doc.error((*path, "world"), f"world {found.message}", found.hint)
     world_path = found
-    world = world_from_document(load_yaml(world_path))
+    world_doc = load_yaml(world_path)
+    world = world_from_document(world_doc)
+    check_world(world, world_doc)
     found = paths.resolve_reference(s.tree, file, [trees_root()], folders)
     if isinstance(found, paths.Refusal):
         raise doc.error((*path, "tree"), f"tree {found.message}", found.hint)
     tree_path = found
+    found = Collector()
+    if s.planner.name is not None:
+        with found.check():
+            check_plugin_name(doc, (*path, "planner", "name"), PLANNER_GROUP, s.planner.name)
+    with found.check():
+        where = (*path, "perception", "plugin") if "perception" in _mapping(doc, path) else path
+        check_plugin_name(doc, where, PERCEPTION_GROUP, s.perception.plugin)
+    with found.check():
+        load_tree(tree_path, folders=folders)  # every check a run's tree load makes
+    found.raise_any()
     hotel = world.hotel
     if s.hotel_type not in hotel.types:
         raise doc.error(
@@ -137,6 +151,11 @@ def scenario_from_document(doc: Document, path: Path_ = ()) -> Scenario:
             world, inventory=dataclasses.replace(world.inventory, parts=list(s.inventory))
         )
     return Scenario(s, world, world_path, tree_path, file, folders)
+
+
+def _mapping(doc: Document, path: Path_) -> dict[str, object]:
+    value = doc.sub(path).data if path else doc.data
+    return value if isinstance(value, dict) else {}
 
 
 def load_scenario(path: str | Path) -> Scenario:

@@ -13,9 +13,10 @@ import dataclasses
 import math
 import types
 import typing
+from collections.abc import Iterable
 from typing import Any, Literal, TypeVar, Union, get_args, get_origin, get_type_hints
 
-from .yamlio import ConfigError, Document, Path_, did_you_mean
+from .yamlio import Collector, ConfigError, Document, Path_, did_you_mean
 
 T = TypeVar("T")
 
@@ -188,7 +189,12 @@ def _convert(doc: Document, path: Path_, value: Any, tp: Any, meta: Any = None) 
             if hi is not None and len(value) > hi:
                 raise doc.error(path, f"allows at most {hi} item(s), got {len(value)}", hint)
         inner = _item_meta(meta)
-        items = [_convert(doc, (*path, i), v, item_type, inner) for i, v in enumerate(value)]
+        items: list[Any] = []
+        found = Collector()
+        for i, v in enumerate(value):
+            with found.check():
+                items.append(_convert(doc, (*path, i), v, item_type, inner))
+        found.raise_any()
         return tuple(items) if origin is tuple else items
     if origin is dict:
         if not isinstance(value, dict):
@@ -199,7 +205,13 @@ def _convert(doc: Document, path: Path_, value: Any, tp: Any, meta: Any = None) 
             if lo is not None and len(value) < lo:
                 raise doc.error(path, f"needs at least {lo} entr(ies), got {len(value)}", hint)
         inner = _item_meta(meta)
-        return {k: _convert(doc, (*path, k), v, value_type, inner) for k, v in value.items()}
+        out: dict[Any, Any] = {}
+        found = Collector()
+        for k, v in value.items():
+            with found.check():
+                out[k] = _convert(doc, (*path, k), v, value_type, inner)
+        found.raise_any()
+        return out
     raise TypeError(f"schema type {tp!r} is not supported")  # a bug in a declaration
 
 
@@ -208,30 +220,42 @@ def _build_dataclass(doc: Document, path: Path_, value: Any, cls: type) -> Any:
         raise doc.error(path, f"expected a mapping, got {_describe(value)}")
     hints = get_type_hints(cls)
     by_key = {yaml_key(f): f for f in dataclasses.fields(cls) if f.init}
+    found = Collector()  # every bad field of the mapping, not just the first
     for key in value:
         if key not in by_key:
-            raise doc.error(
-                (*path, key),
-                f"unknown key '{key}'",
-                did_you_mean(key, by_key) or f"allowed keys: {', '.join(by_key)}",
+            found.errors.append(
+                doc.error(
+                    (*path, key),
+                    f"unknown key '{key}'",
+                    _unknown_key_hint(key, by_key),
+                )
             )
     kwargs: dict[str, Any] = {}
     for key, f in by_key.items():
         required = f.default is _MISSING and f.default_factory is _MISSING
         if key not in value:
             if required:
-                raise doc.error(
-                    path,
-                    f"missing required field '{key}'",
-                    f.metadata.get("doc") or f"add '{key}: ...'",
+                found.errors.append(
+                    doc.error(
+                        path,
+                        f"missing required field '{key}'",
+                        f.metadata.get("doc") or f"add '{key}: ...'",
+                    )
                 )
             continue
-        kwargs[f.name] = _convert(doc, (*path, key), value[key], hints[f.name], f.metadata)
+        with found.check():
+            kwargs[f.name] = _convert(doc, (*path, key), value[key], hints[f.name], f.metadata)
+    found.raise_any()
     obj = cls(**kwargs)
     check = getattr(obj, "check", None)
     if callable(check):
         check(doc, path)
     return obj
+
+
+def _unknown_key_hint(key: str, allowed: Iterable[str]) -> str:
+    names = list(allowed)
+    return did_you_mean(key, names) or f"allowed keys: {', '.join(names)}"
 
 
 def build(cls: type[T], doc: Document, path: Path_ = ()) -> T:

@@ -17,7 +17,7 @@ from . import layout
 from .geometry import Obstacle2D, Pose2D
 from .hotel import Colour, HotelSpec
 from .schema import spec
-from .yamlio import Document, Path_, did_you_mean
+from .yamlio import Collector, Document, Path_, did_you_mean
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
@@ -226,6 +226,10 @@ class WorkerSpec:
     height: float = spec("body height in metres", default=1.75, ge=1.0, le=2.2)
 
 
+FAULT_SKILLS = ("navigate", "look", "pick", "place")
+"""The robot skills that draw injected faults (``agr.robot.skills``): keys of ``faults``."""
+
+
 @dataclass(frozen=True)
 class FaultSpec:
     """Injected faults of one robot skill (all off by default)."""
@@ -263,7 +267,7 @@ class World:
     robot: RobotSpec = spec("the mobile manipulator")
     worker: WorkerSpec = spec("the simulated worker")
     faults: dict[str, FaultSpec] = spec(
-        "injected faults per robot skill name", default_factory=dict
+        f"injected faults per robot skill ({', '.join(FAULT_SKILLS)})", default_factory=dict
     )
     simulation: SimulationSpec = spec("time step and seed", default_factory=SimulationSpec)
     _boxes: dict[str, BoxSpec] = field(default_factory=dict, init=False, repr=False, compare=False)
@@ -303,19 +307,33 @@ class World:
         raise KeyError(name)
 
     def check(self, doc: Document, path: Path_) -> None:
-        """Cross-section rules; the first broken one is raised with its location."""
-        _check_inventory(self, doc, path)
-        _check_slots(self, doc, path)
-        _check_storage(self, doc, path)
-        _check_layout(self, doc, path)
-        _check_cameras(self, doc, path)
+        """Cross-section rules: the first broken rule of each section, all sections."""
+        found = Collector()
+        for rule in (_check_inventory, _check_slots, _check_storage, _check_layout):
+            with found.check():
+                rule(self, doc, path)
+        with found.check():
+            _check_cameras(self, doc, path)
+        for skill in self.faults:
+            if skill not in FAULT_SKILLS:
+                found.errors.append(
+                    doc.error(
+                        (*path, "faults", skill),
+                        f"no robot skill '{skill}' takes faults",
+                        did_you_mean(skill, FAULT_SKILLS)
+                        or f"skills with faults: {', '.join(FAULT_SKILLS)}",
+                    )
+                )
         if self.worker.carry_time >= self.worker.pace:
-            raise doc.error(
-                (*path, "worker", "carry_time"),
-                f"carry_time {self.worker.carry_time} s must be shorter than the pace "
-                f"({self.worker.pace} s)",
-                "a step must finish before the next one starts",
+            found.errors.append(
+                doc.error(
+                    (*path, "worker", "carry_time"),
+                    f"carry_time {self.worker.carry_time} s must be shorter than the pace "
+                    f"({self.worker.pace} s)",
+                    "a step must finish before the next one starts",
+                )
             )
+        found.raise_any()
 
 
 def _known(world: World, doc: Document, where: Path_, name: str, what: str) -> None:
@@ -339,12 +357,20 @@ def _check_inventory(world: World, doc: Document, path: Path_) -> None:
 
 def _check_slots(world: World, doc: Document, path: Path_) -> None:
     roles = world.roles
+    orphans = [p for p in world.hotel.parts if p.role not in world.slots]
     for role in world.slots:
         if role not in roles:
+            # A close role without a slot: one of the two names is misspelt, and the
+            # role is as likely as the slot; suggest the role but say both ways out.
+            close = did_you_mean(role, [p.role for p in orphans])
+            part = next((p for p in orphans if close and f"'{p.role}'" in close), None)
             raise doc.error(
                 (*path, "slots", role),
                 f"no part has the role '{role}'",
-                did_you_mean(role, roles) or f"roles used by the parts: {', '.join(roles)}",
+                f"part '{part.name}' has the role '{part.role}', which has no slot: "
+                f"rename one of the two so they match"
+                if part is not None
+                else did_you_mean(role, roles) or f"roles used by the parts: {', '.join(roles)}",
             )
     for i, part in enumerate(world.hotel.parts):
         if part.role not in world.slots:

@@ -17,10 +17,11 @@ naming the file and line.
 
 from __future__ import annotations
 
+import contextlib
 import difflib
 import os
 import stat
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -73,6 +74,63 @@ class ConfigError(Exception):
         if self.hint:
             text += f"\n  hint: {self.hint}"
         return text
+
+
+class CombinedConfigError(ConfigError):
+    """Several problems found in one pass (every error of a file, or of several files).
+
+    It is a :class:`ConfigError` (the first problem), so code that catches one still
+    works; :attr:`errors` holds all of them, flattened, in the order they were found.
+    """
+
+    def __init__(self, errors: Sequence[ConfigError]) -> None:
+        flat: list[ConfigError] = []
+        for error in errors:
+            flat.extend(error.errors if isinstance(error, CombinedConfigError) else [error])
+        if not flat:
+            raise ValueError("CombinedConfigError needs at least one error")
+        self.errors = flat
+        first = flat[0]
+        super().__init__(first.message, location=first.location, field=first.field, hint=first.hint)
+
+    def __str__(self) -> str:
+        return "\n".join(ConfigError.__str__(e) for e in self.errors)
+
+
+def each_error(error: ConfigError) -> list[ConfigError]:
+    """The single problems a ConfigError stands for (itself, or those it combines)."""
+    return list(error.errors) if isinstance(error, CombinedConfigError) else [error]
+
+
+class Collector:
+    """Gathers the CombinedConfigError of independent checks so a user sees all of them at once.
+
+    ::
+
+        found = Collector()
+        for item in items:
+            with found.check():
+                validate(item)
+        found.raise_any()      # nothing, the one error, or a CombinedConfigError
+    """
+
+    def __init__(self) -> None:
+        self.errors: list[ConfigError] = []
+
+    @contextlib.contextmanager
+    def check(self) -> Iterator[None]:
+        """Run the body; a ConfigError it raises is kept instead of propagated."""
+        try:
+            yield
+        except ConfigError as exc:
+            self.errors.append(exc)
+
+    def raise_any(self) -> None:
+        """Raise what was gathered: nothing, the one error, or a :class:`CombinedConfigError`."""
+        if len(self.errors) == 1:
+            raise self.errors[0]
+        if self.errors:
+            raise CombinedConfigError(self.errors)
 
 
 def format_path(path: Path_) -> str:
@@ -301,71 +359,86 @@ class _Composer:
         return root
 
     def _event(self, event: Any) -> yaml.Node | None:
-        limits = self.limits
         if isinstance(event, yaml.ScalarEvent):
-            if len(event.value) > limits.max_scalar:
-                raise self.fail(
-                    event.start_mark,
-                    f"a value of {len(event.value)} characters (the limit is {limits.max_scalar})",
-                    "keep single values short; long data belongs in its own file",
-                )
-            if event.tag is None or event.tag == "!":
-                tag = self.resolver.resolve(yaml.ScalarNode, event.value, event.implicit)
-            else:
-                tag = self._tag(event, "")
-            node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
-            self._anchor(event.anchor, node, 1)
-            return self._add(node, 1, event.start_mark)
+            return self._scalar(event)
         if isinstance(event, yaml.SequenceStartEvent | yaml.MappingStartEvent):
-            mapping = isinstance(event, yaml.MappingStartEvent)
-            if len(self.stack) >= limits.max_depth:
-                raise self.fail(
-                    event.start_mark,
-                    f"nesting deeper than {limits.max_depth} levels",
-                    "flatten the structure",
-                )
-            tag = self._tag(event, _MAP_TAG if mapping else _SEQ_TAG)
-            self.stack.append(_Open(event.start_mark, tag, event.flow_style, event.anchor, mapping))
-            if event.anchor is not None:
-                self.anchors.pop(event.anchor, None)  # in progress: an alias to it is a cycle
+            self._start(event, isinstance(event, yaml.MappingStartEvent))
             return None
         if isinstance(event, yaml.SequenceEndEvent | yaml.MappingEndEvent):
-            frame = self.stack.pop()
-            if frame.mapping:
-                pairs = list(zip(frame.items[0::2], frame.items[1::2], strict=True))
-                node: yaml.Node = yaml.MappingNode(
-                    frame.tag, pairs, frame.start, event.end_mark, frame.flow
-                )
-            else:
-                node = yaml.SequenceNode(
-                    frame.tag, frame.items, frame.start, event.end_mark, frame.flow
-                )
-            self._anchor(frame.anchor, node, frame.size)
-            return self._add(node, frame.size, frame.start)
+            return self._end(event)
         if isinstance(event, yaml.AliasEvent):
-            self.aliases += 1
-            if self.aliases > limits.max_aliases:
-                raise self.fail(
-                    event.start_mark,
-                    f"more than {limits.max_aliases} aliases",
-                    "write the values out instead of repeating them with *name",
-                )
-            name = event.anchor
-            if name not in self.anchors:
-                if any(frame.anchor == name for frame in self.stack):
-                    raise self.fail(
-                        event.start_mark,
-                        f"alias '*{_clip(name)}' refers to the value that contains it",
-                        "a recursive structure cannot be configuration; remove the alias",
-                    )
-                raise self.fail(
-                    event.start_mark,
-                    f"unknown alias '*{_clip(name)}'",
-                    "define the anchor '&name' before using '*name'",
-                )
-            target, size = self.anchors[name]
-            return self._add(target, size, event.start_mark)
+            return self._alias(event)
         return None
+
+    def _scalar(self, event: Any) -> yaml.Node | None:
+        limits = self.limits
+        if len(event.value) > limits.max_scalar:
+            raise self.fail(
+                event.start_mark,
+                f"a value of {len(event.value)} characters (the limit is {limits.max_scalar})",
+                "keep single values short; long data belongs in its own file",
+            )
+        if event.tag is None or event.tag == "!":
+            tag = self.resolver.resolve(  # type: ignore[no-untyped-call]
+                yaml.ScalarNode, event.value, event.implicit
+            )
+        else:
+            tag = self._tag(event, "")
+        node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
+        self._anchor(event.anchor, node, 1)
+        return self._add(node, 1, event.start_mark)
+
+    def _start(self, event: Any, mapping: bool) -> None:
+        limits = self.limits
+        if len(self.stack) >= limits.max_depth:
+            raise self.fail(
+                event.start_mark,
+                f"nesting deeper than {limits.max_depth} levels",
+                "flatten the structure",
+            )
+        tag = self._tag(event, _MAP_TAG if mapping else _SEQ_TAG)
+        self.stack.append(_Open(event.start_mark, tag, event.flow_style, event.anchor, mapping))
+        if event.anchor is not None:
+            self.anchors.pop(event.anchor, None)  # in progress: an alias to it is a cycle
+
+    def _end(self, event: Any) -> yaml.Node | None:
+        frame = self.stack.pop()
+        if frame.mapping:
+            pairs = list(zip(frame.items[0::2], frame.items[1::2], strict=True))
+            node: yaml.Node = yaml.MappingNode(
+                frame.tag, pairs, frame.start, event.end_mark, frame.flow
+            )
+        else:
+            node = yaml.SequenceNode(
+                frame.tag, frame.items, frame.start, event.end_mark, frame.flow
+            )
+        self._anchor(frame.anchor, node, frame.size)
+        return self._add(node, frame.size, frame.start)
+
+    def _alias(self, event: Any) -> yaml.Node | None:
+        limits = self.limits
+        name = str(event.anchor)
+        self.aliases += 1
+        if self.aliases > limits.max_aliases:
+            raise self.fail(
+                event.start_mark,
+                f"more than {limits.max_aliases} aliases",
+                "write the values out instead of repeating them with *name",
+            )
+        if name not in self.anchors:
+            if any(frame.anchor == name for frame in self.stack):
+                raise self.fail(
+                    event.start_mark,
+                    f"alias '*{_clip(name)}' refers to the value that contains it",
+                    "a recursive structure cannot be configuration; remove the alias",
+                )
+            raise self.fail(
+                event.start_mark,
+                f"unknown alias '*{_clip(name)}'",
+                "define the anchor '&name' before using '*name'",
+            )
+        target, size = self.anchors[name]
+        return self._add(target, size, event.start_mark)
 
 
 def parse_yaml(text: str, file: str = "<string>", limits: ReadLimits = LIMITS) -> Document:

@@ -3,8 +3,9 @@
 A file's kind is recognised by its top-level keys through :data:`VALIDATORS` (``hotel:``
 → a world file). Other file kinds (behaviour trees under ``tree:``, scenarios under
 ``scenario:``) plug in by adding a :class:`Validator` there; the command itself does
-not change. A bad file raises :class:`~agr.worlds.yamlio.ConfigError`, which the
-command line prints with file, line, field and hint and turns into exit status 2.
+not change. Every file is checked and every problem of every file is reported
+(:class:`~agr.worlds.yamlio.CombinedConfigError`; the command line prints the first
+ones with file, line, field and hint, says how many more, and exits with status 2).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from agr.worlds.loader import world_from_document, world_schema
-from agr.worlds.yamlio import ConfigError, Document, load_yaml
+from agr.worlds.yamlio import CombinedConfigError, ConfigError, Document, each_error, load_yaml
 
 
 @dataclass(frozen=True)
@@ -31,7 +32,10 @@ class Validator:
 
 
 def _check_world(doc: Document) -> str:
+    from agr.app.checks import check_world
+
     world = world_from_document(doc)
+    check_world(world, doc)
     return f"{len(world.hotel.parts)} parts, {len(world.hotel.types)} types"
 
 
@@ -50,10 +54,8 @@ def _tree_schema() -> dict[str, Any]:
 
 def _check_scenario(doc: Document) -> str:
     from agr.app.scenario import scenario_from_document
-    from agr.app.tree.loader import load_tree
 
-    scenario = scenario_from_document(doc)
-    load_tree(scenario.tree_path, folders=scenario.folders)
+    scenario = scenario_from_document(doc)  # its world and tree are checked in full too
     s = scenario.spec
     return f"scenario '{s.scenario}', world {scenario.world_path.name}, type {s.hotel_type}"
 
@@ -84,7 +86,11 @@ def validator_for(doc: Document) -> Validator:
 
 
 def validate_file(path: str) -> str:
-    """Validate one file; return the ``ok:`` line (raises ConfigError on the first problem)."""
+    """Validate one file; return the ``ok:`` line, or raise a ConfigError with every problem.
+
+    This is the whole of ``agr validate`` for one file (the fuzz tests drive it): any
+    other exception escaping it is a bug.
+    """
     doc = load_yaml(path)
     validator = validator_for(doc)
     summary = validator.check(doc)
@@ -116,6 +122,12 @@ def _run(args: argparse.Namespace) -> int:
         return 0
     if not args.files:
         raise ConfigError("nothing to validate", hint="give one or more FILEs, or --schema KIND")
+    problems: list[ConfigError] = []
     for path in args.files:
-        print(validate_file(path))
+        try:
+            print(validate_file(path), flush=True)
+        except ConfigError as exc:
+            problems.extend(each_error(exc))
+    if problems:
+        raise CombinedConfigError(problems)  # the command line prints them, capped
     return 0

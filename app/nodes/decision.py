@@ -34,7 +34,7 @@ from agr.app import events
 from agr.app.pomdp import Problem
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
-from agr.plugins.api import BeliefSummary, Budget, Decision, Planner, load_planner
+from agr.plugins.api import PLANNER_GROUP, BeliefSummary, Budget, Decision, Planner, load_planner
 from agr.worlds.schema import spec
 from agr.worlds.yamlio import Location
 
@@ -43,6 +43,12 @@ TASK_OF_ACTION = {
     _native.INSPECT_INVENTORY: "observe_inventory",
     _native.INSPECT_TYPE: "inspect_type",
 }
+TASK_FIELDS: dict[str, tuple[str, ...]] = {
+    **{name: ("id", "name", "action", "label") for name in TASK_OF_ACTION.values()},
+    "bring": ("id", "name", "action", "label", "part"),
+}
+"""The tasks :func:`task_of` writes and the fields of each: what a tree's
+``task_switch`` branches and ``{task.x}`` placeholders are checked against."""
 SAFE_ACTION = _native.PERCEIVE
 """Looking at the workspace changes nothing in the world: the fallback decision."""
 
@@ -299,4 +305,6 @@ NODE = NodeType(
     DecisionParams,
     optional_reads=("task_outcome",),
     writes=("task",),
+    plugins=(("planner", PLANNER_GROUP),),
+    tasks=TASK_FIELDS,
 )

@@ -27,6 +27,7 @@ include cycles, and blackboard keys that no node writes.
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -35,9 +36,18 @@ from typing import Any
 
 import py_trees
 
+from agr.app.checks import check_plugin_name
 from agr.worlds import paths
 from agr.worlds.schema import build as build_params
-from agr.worlds.yamlio import ConfigError, Document, Location, Path_, did_you_mean, load_yaml
+from agr.worlds.yamlio import (
+    Collector,
+    ConfigError,
+    Document,
+    Location,
+    Path_,
+    did_you_mean,
+    load_yaml,
+)
 
 from .context import BuildContext
 from .registry import NodeRegistry, NodeSpec, NodeType, default_registry
@@ -70,6 +80,8 @@ class _Frame:
     file: Path
     params: dict[str, Any]
     remap: dict[str, str]
+    task: str | None = None
+    """The task_switch branch this part of the tree runs in (its ``{task.x}`` fields)."""
 
 
 class TreeLoader:
@@ -126,6 +138,12 @@ class TreeLoader:
             raise doc.error(("tree",), "the tree name must be a string")
         params = data.get("params") or {}
         if isinstance(params, list):
+            if not all(isinstance(p, str) for p in params):
+                raise doc.error(
+                    ("params",),
+                    "params lists parameter names",
+                    "write 'params: {name: description}' or 'params: [name, ...]'",
+                )
             params = dict.fromkeys(params, "")
         if not isinstance(params, dict):
             raise doc.error(("params",), "params must map parameter names to descriptions")
@@ -177,24 +195,30 @@ class TreeLoader:
             raise doc.error((*body_path, "name"), "a node name must be a string")
         children: list[NodeSpec] = []
         labels: list[str] = []
+        found = Collector()  # every bad child, not only the first
         if node_type.name == "task_switch":
-            for label in list(body):
-                labels.append(label)
-                children.append(self._node(doc, (*body_path, label), frame))
-            body = {}
-            if not children:
+            if not body:
                 raise doc.error(
                     body_path,
                     "task_switch needs at least one task",
                     "map each task name to its subtree",
                 )
+            for label in list(body):
+                with found.check():
+                    branch = dataclasses.replace(frame, task=label)
+                    child = self._node(doc, (*body_path, label), branch)
+                    labels.append(label)
+                    children.append(child)
+            with found.check():
+                self._check_task_switch(doc, body_path, list(body), labels, children)
+            body = {}
         elif node_type.kind == "composite":
             kids = body.pop("children", None)
             if not isinstance(kids, list) or not kids:
                 raise doc.error(body_path, f"'{type_name}' needs a non-empty 'children' list")
-            children = [
-                self._node(doc, (*body_path, "children", i), frame) for i in range(len(kids))
-            ]
+            for i in range(len(kids)):
+                with found.check():
+                    children.append(self._node(doc, (*body_path, "children", i), frame))
         elif node_type.kind == "decorator":
             if "child" not in body:
                 raise doc.error(
@@ -203,12 +227,17 @@ class TreeLoader:
                     "decorate exactly one node: 'child: {...}'",
                 )
             body.pop("child")
-            children = [self._node(doc, (*body_path, "child"), frame)]
+            with found.check():
+                children = [self._node(doc, (*body_path, "child"), frame)]
         else:
             for key in ("children", "child"):
                 if key in body:
                     raise doc.error((*body_path, key), f"'{type_name}' is a leaf: it has no {key}")
-        params = self._params(doc, body_path, body, node_type, frame)
+        with found.check():
+            self._check_templates(doc, body_path, body, frame)
+        with found.check():
+            params = self._params(doc, body_path, body, node_type, frame)
+        found.raise_any()
         location = doc.location(body_path) or Location(str(frame.file), 1, 1)
         return NodeSpec(
             node_type, params, name, location, children, labels, dict(frame.remap), str(frame.file)
@@ -219,7 +248,68 @@ class TreeLoader:
     ) -> Any:
         substituted = {k: _substitute(v, frame.params) for k, v in body.items()}
         view = Document(_replace(doc.data, path, substituted), doc.file, doc.marks)
-        return build_params(node_type.params, view, path)
+        params = build_params(node_type.params, view, path)
+        for param, group in node_type.plugins:
+            name = getattr(params, param)
+            where = (*path, param) if param in body else path
+            if isinstance(name, str) and not PLACEHOLDER.search(name):
+                check_plugin_name(doc, where, group, name)
+        return params
+
+    def _check_templates(
+        self, doc: Document, path: Path_, values: dict[str, Any], frame: _Frame
+    ) -> None:
+        """Placeholders are balanced, and ``{task.x}`` names a field of the task type."""
+        found = Collector()
+        for key, value in values.items():
+            for text in _strings(value):
+                with found.check():
+                    _check_template(doc, (*path, key), text, frame, self.registry)
+        found.raise_any()
+
+    def _check_task_switch(
+        self,
+        doc: Document,
+        path: Path_,
+        written: list[str],
+        labels: list[str],
+        children: list[NodeSpec],
+    ) -> None:
+        """Branches name tasks the decision node can produce, cover all, and report back."""
+        tasks = task_types(self.registry)
+        if not tasks:
+            return  # no installed node produces tasks: nothing to check against
+        found = Collector()
+        for label in written:
+            if label not in tasks:
+                found.errors.append(
+                    doc.error(
+                        (*path, label),
+                        f"no decision node produces a task '{label}'",
+                        did_you_mean(label, tasks) or f"tasks: {', '.join(tasks)}",
+                    )
+                )
+        missing = [t for t in tasks if t not in written]
+        if missing:
+            found.errors.append(
+                doc.error(
+                    path,
+                    f"task_switch has no branch for task(s): {', '.join(missing)}",
+                    "the decision node may choose any of "
+                    f"{', '.join(tasks)}; add a subtree for each",
+                )
+            )
+        for label, child in zip(labels, children, strict=True):
+            if not any("task_outcome" in node_writes(n) for n in child.walk()):
+                found.errors.append(
+                    doc.error(
+                        (*path, label),
+                        f"the '{label}' subtree never reports an outcome",
+                        "end it with 'report_outcome: {result: ...}' so that the decision "
+                        "node's belief learns what the task gave",
+                    )
+                )
+        found.raise_any()
 
     def _include(self, doc: Document, path: Path_, raw: dict[str, Any], frame: _Frame) -> NodeSpec:
         for key in raw:
@@ -267,6 +357,7 @@ class TreeLoader:
                 f"'{target}' needs parameter(s): {', '.join(missing)}",
                 "give them with 'with: {name: value}'",
             )
+        self._check_templates(doc, (*path, "with"), given, frame)
         values = {k: _substitute(v, frame.params) for k, v in given.items()}
         # Keys renamed here, then by every include above us.
         composed: dict[str, str] = {
@@ -275,7 +366,7 @@ class TreeLoader:
         composed.update({k: v for k, v in frame.remap.items() if k not in composed})
         self._stack.append(file)
         try:
-            return self._node(sub, ("root",), _Frame(file, values, composed))
+            return self._node(sub, ("root",), _Frame(file, values, composed, frame.task))
         finally:
             self._stack.pop()
 
@@ -344,20 +435,96 @@ def node_writes(node: NodeSpec) -> list[str]:
 
 
 def check_blackboard(tree: LoadedTree) -> None:
-    """Every key a node reads is written by some node or is an input of the tree."""
+    """Every key a node reads is written before it, in tick order, or is a tree input.
+
+    Nodes tick in pre-order (a sequence's children left to right), so a reader placed
+    before its writer (a ``task_switch`` before ``agr_decision``) would find nothing
+    on the first tick of every cycle; that, and a key nothing writes, are errors.
+    """
+    nodes = tree.nodes()
+    writers: dict[str, NodeSpec] = {}
+    for node in nodes:
+        for key in node_writes(node):
+            writers.setdefault(key, node)
     written = set(tree.inputs)
-    for node in tree.nodes():
-        written.update(node_writes(node))
-    for node in tree.nodes():
-        for key in node_reads(node):
-            if key not in written:
-                raise ConfigError(
-                    f"node '{node.name}' reads blackboard key '{key}', which no node writes",
-                    location=node.location,
-                    field=node.type.name,
-                    hint=did_you_mean(key, written)
-                    or f"keys written in this tree: {', '.join(sorted(written)) or 'none'}",
+    found = Collector()
+    for node in nodes:
+        for key in dict.fromkeys(node_reads(node)):
+            if key in written:
+                continue
+            writer = writers.get(key)
+            if writer is not None:
+                found.errors.append(
+                    ConfigError(
+                        f"node '{node.name}' reads blackboard key '{key}' before any node "
+                        "writes it",
+                        location=node.location,
+                        field=node.type.name,
+                        hint=f"'{writer.name}' ({writer.type.name}, {writer.location}) writes "
+                        f"it later: move it before '{node.name}'",
+                    )
                 )
+            else:
+                known = written | set(writers)
+                found.errors.append(
+                    ConfigError(
+                        f"node '{node.name}' reads blackboard key '{key}', which no node writes",
+                        location=node.location,
+                        field=node.type.name,
+                        hint=did_you_mean(key, known)
+                        or f"keys written in this tree: {', '.join(sorted(known)) or 'none'}",
+                    )
+                )
+        written.update(node_writes(node))
+    found.raise_any()
+
+
+def task_types(registry: NodeRegistry) -> dict[str, tuple[str, ...]]:
+    """The tasks that installed nodes may write to ``task``, with each one's fields."""
+    tasks: dict[str, tuple[str, ...]] = {}
+    for node_type in registry.types().values():
+        for name, fields in node_type.tasks.items():
+            tasks[name] = tuple(dict.fromkeys([*tasks.get(name, ()), *fields]))
+    return tasks
+
+
+def _strings(value: Any) -> list[str]:
+    if isinstance(value, str):
+        return [value]
+    if isinstance(value, list):
+        return [s for v in value for s in _strings(v)]
+    if isinstance(value, dict):
+        return [s for v in value.values() for s in _strings(v)]
+    return []
+
+
+def _check_template(
+    doc: Document, path: Path_, text: str, frame: _Frame, registry: NodeRegistry
+) -> None:
+    rest = PLACEHOLDER.sub("", text)
+    if "{" in rest or "}" in rest:
+        raise doc.error(
+            path,
+            f"unbalanced or malformed placeholder in '{text[:80]}'",
+            "a placeholder is '{name}' or '{key.attr}': letters, digits, '_' and '.'",
+        )
+    tasks = task_types(registry)
+    if not tasks:
+        return
+    for match in PLACEHOLDER.finditer(text):
+        root, *attrs = match.group(1).split(".")
+        if root != "task" or not attrs or root in frame.params:
+            continue
+        fields = tasks.get(frame.task or "") or tuple(
+            dict.fromkeys(f for fs in tasks.values() for f in fs)
+        )
+        if attrs[0] not in fields:
+            which = f"a '{frame.task}' task" if frame.task in tasks else "a task"
+            raise doc.error(
+                path,
+                f"{which} has no field '{attrs[0]}' ({{{match.group(1)}}})",
+                did_you_mean(attrs[0], fields) or f"its fields: {', '.join(fields)}",
+            )
 
 
 def build_tree(tree: LoadedTree, ctx: BuildContext) -> py_trees.behaviour.Behaviour:

@@ -58,6 +58,11 @@ class NodeType:
     """Parameters whose value is a blackboard key (written), e.g. set's ``key``."""
     skill: bool = False
     """True for nodes that drive the robot: a tree is only swapped while none runs."""
+    plugins: tuple[tuple[str, str], ...] = ()
+    """(parameter, entry-point group) pairs: the parameter names an installed plugin."""
+    tasks: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    """For a node that writes ``task``: each task name it can produce and its fields
+    (what a ``task_switch`` branch may be labelled and ``{task.x}`` may name)."""
     package: str = "agr-assist"
 
     def parameter_table(self) -> list[tuple[str, str, str, str]]:

@@ -30,7 +30,12 @@ MINIMAL = {
     "failure": "failure: {}",
     "running": "running: {}",
     "agr_decision": "agr_decision: {planner: pomcp, simulations: 64}",
-    "task_switch": "task_switch: {bring: {success: {}}}",
+    "task_switch": "task_switch: {"
+    + ", ".join(
+        f"{t}: {{report_outcome: {{result: observation}}}}"
+        for t in ("observe_workspace", "observe_inventory", "inspect_type", "bring")
+    )
+    + "}",
     "perceive": "perceive: {observe: inventory}",
     "report_outcome": "report_outcome: {result: delivered}",
     "navigate": "navigate: {to: storage, part: '{task.part}'}",
