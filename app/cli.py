@@ -10,27 +10,32 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import sys
 from collections.abc import Sequence
 from types import ModuleType
 
+from agr.worlds import paths
 from agr.worlds.yamlio import ConfigError, each_error
 
 from . import commands
+from .commands.args import ArgumentParser
 
 
 def _command_modules() -> list[ModuleType]:
     found = []
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
         if not info.name.startswith("_"):
-            found.append(importlib.import_module(f"{commands.__name__}.{info.name}"))
+            module = importlib.import_module(f"{commands.__name__}.{info.name}")
+            if hasattr(module, "register"):  # args.py is the argument layer, not a command
+                found.append(module)
     return found
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The full argument parser (also used by the tests and ``--help``)."""
-    parser = argparse.ArgumentParser(
+    parser = ArgumentParser(
         prog="agr",
         description="agr-assist: active intention recognition for a robotic assistant.",
     )
@@ -54,18 +59,46 @@ def print_errors(exc: ConfigError, limit: int = MAX_ERRORS) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``agr`` console script."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Entry point of the ``agr`` console script (exit statuses: ``args.EXIT_CODES``).
+
+    No traceback reaches the user: bad input is one ``error:`` line per problem (status
+    2), a closed output pipe ends quietly (141), and anything unexpected is one line
+    naming the exception (status 1; ``AGR_TRACEBACK=1`` shows the traceback).
+    """
     try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a bad argument (2), already printed
+        return exc.code if isinstance(exc.code, int) else 2
+    try:
+        paths.declare_folders(getattr(args, "path", None) or [])
         code = args.handler(args)
+        sys.stdout.flush()
     except ConfigError as exc:
         print_errors(exc)
         return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        _silence_stdout()
+        return 141
+    except Exception as exc:  # the last resort: a bug, reported in one line
+        if os.environ.get("AGR_TRACEBACK"):
+            raise
+        print(f"error: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        print("  hint: this is a bug; AGR_TRACEBACK=1 shows the traceback", file=sys.stderr)
+        return 1
     return int(code or 0)
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so that the interpreter's last flush cannot fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

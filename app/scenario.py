@@ -121,16 +121,16 @@ def scenario_from_document(doc: Document, path: Path_ = ()) -> Scenario:
     if isinstance(found, paths.Refusal):
         raise doc.error((*path, "tree"), f"tree {found.message}", found.hint)
     tree_path = found
-    found = Collector()
+    problems = Collector()
     if s.planner.name is not None:
-        with found.check():
+        with problems.check():
             check_plugin_name(doc, (*path, "planner", "name"), PLANNER_GROUP, s.planner.name)
-    with found.check():
+    with problems.check():
         where = (*path, "perception", "plugin") if "perception" in _mapping(doc, path) else path
         check_plugin_name(doc, where, PERCEPTION_GROUP, s.perception.plugin)
-    with found.check():
+    with problems.check():
         load_tree(tree_path, folders=folders)  # every check a run's tree load makes
-    found.raise_any()
+    problems.raise_any()
     hotel = world.hotel
     if s.hotel_type not in hotel.types:
         raise doc.error(

@@ -27,6 +27,7 @@ from typing import Any
 
 from agr import _native
 from agr.app.bench._table import render_table
+from agr.app.commands import args as arg
 from agr.app.pomdp import load_problem
 
 NAME = "figure"
@@ -36,13 +37,24 @@ PLANNER_PARAMS = {"pomcp": (False, False), "rage": (True, True)}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--planners", default="pomcp,rage", help="comma-separated")
-    parser.add_argument("--accuracies", default="0.5,0.85", help="comma-separated α values")
-    parser.add_argument("--sims", default="16,64,256,1024", help="simulations per decision")
-    parser.add_argument("--runs", type=int, default=20, help="episodes per point")
-    parser.add_argument("--jobs", type=int, default=2, help="worker processes")
-    parser.add_argument("--seed", type=int, default=1, help="base of the episode seeds")
-    parser.add_argument("--chunk", type=int, default=10, help="episodes per work item")
+    planners = arg.csv(arg.one_of(sorted(PLANNER_PARAMS), "planner"))
+    parser.add_argument("--planners", type=planners, default="pomcp,rage", help="comma-separated")
+    parser.add_argument(
+        "--accuracies",
+        type=arg.csv(arg.accuracy),
+        default="0.5,0.85",
+        help="comma-separated α values",
+    )
+    parser.add_argument(
+        "--sims",
+        type=arg.csv(arg.positive_int),
+        default="16,64,256,1024",
+        help="simulations per decision",
+    )
+    parser.add_argument("--runs", type=arg.positive_int, default=20, help="episodes per point")
+    parser.add_argument("--jobs", type=arg.positive_int, default=2, help="worker processes")
+    parser.add_argument("--seed", type=arg.seed, default=1, help="base of the episode seeds")
+    parser.add_argument("--chunk", type=arg.positive_int, default=10, help="episodes per work item")
     parser.add_argument("--world", default="small_hotel", help="world file or built-in name")
     parser.add_argument("--out", default="bench-out/figure", help="output folder")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -162,30 +174,11 @@ def plot(summary: list[dict[str, Any]], path: Path) -> None:
     plt.close(fig)
 
 
-def _parse_list(text: str, kind: type, flag: str) -> list[Any]:
-    try:
-        values = [kind(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise SystemExit(
-            f"error: {flag}: cannot read '{text}' as a list of {kind.__name__}"
-        ) from None
-    if not values:
-        raise SystemExit(f"error: {flag}: give at least one value")
-    return values
-
-
 def run(args: argparse.Namespace) -> dict[str, Any]:
-    planners = _parse_list(args.planners, str, "--planners")
-    for p in planners:
-        if p not in PLANNER_PARAMS:
-            raise SystemExit(f"error: --planners: unknown planner '{p}' (known: pomcp, rage)")
-    accuracies = _parse_list(args.accuracies, float, "--accuracies")
-    for a in accuracies:
-        if not 0.5 <= a <= 1.0:
-            raise SystemExit(f"error: --accuracies: {a} is outside [0.5, 1]")
-    budgets = _parse_list(args.sims, int, "--sims")
-    if min(budgets) < 1 or args.runs < 1 or args.jobs < 1 or args.chunk < 1:
-        raise SystemExit("error: --sims, --runs, --jobs and --chunk must be positive")
+    # Checked by the argument layer (agr.app.commands.args): lists of valid values.
+    planners: list[str] = args.planners
+    accuracies: list[float] = args.accuracies
+    budgets: list[int] = args.sims
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     chunks = [

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from agr.app.commands import args as arg
+
 NAME = "perception"
 HELP = "perception plugins: inference ms per 320x240 frame on one core"
 BUDGET_MS = 15.0
@@ -24,13 +26,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--plugin",
         action="append",
+        type=arg.plugin_name(arg.PERCEPTION),
         default=None,
         help="plugin to time (repeatable; default: cnn and hsv)",
     )
     parser.add_argument("--world", default="workshop", help="built-in world name or world file")
-    parser.add_argument("--scenes", type=int, default=10, help="distinct scenes rendered")
-    parser.add_argument("--repeat", type=int, default=5, help="timed calls per scene and action")
-    parser.add_argument("--seed", type=int, default=7)
+    parser.add_argument("--scenes", type=arg.positive_int, default=10, help="distinct scenes")
+    parser.add_argument(
+        "--repeat", type=arg.positive_int, default=5, help="timed calls per scene and action"
+    )
+    parser.add_argument("--seed", type=arg.seed, default=7)
 
 
 def _ms(samples: list[float]) -> dict[str, float]:

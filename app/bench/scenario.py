@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from agr.app.bench._table import render_table
+from agr.app.commands import args as arg
 
 if TYPE_CHECKING:
     from agr.app.scenario import Scenario
@@ -27,10 +28,12 @@ HELP = "the assistance scenario over many seeds: completion, waiting, wrong deli
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="archetypal", help="scenario file or built-in name")
-    parser.add_argument("--runs", type=int, default=20)
-    parser.add_argument("--seed", type=int, default=1, help="seed of the first run")
-    parser.add_argument("--jobs", type=int, default=2, help="runs in parallel")
-    parser.add_argument("--perception", help="override the perception plugin")
+    parser.add_argument("--runs", type=arg.positive_int, default=20)
+    parser.add_argument("--seed", type=arg.seed, default=1, help="seed of the first run")
+    parser.add_argument("--jobs", type=arg.positive_int, default=2, help="runs in parallel")
+    parser.add_argument(
+        "--perception", type=arg.plugin_name(arg.PERCEPTION), help="override the perception plugin"
+    )
     parser.add_argument(
         "--model",
         choices=("world", "published"),
@@ -75,8 +78,6 @@ def _one(job: tuple[str, int, str | None, str, str]) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
-    if args.runs < 1 or args.jobs < 1:
-        raise SystemExit("error: --runs and --jobs must be positive")
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or tmp
         jobs = [

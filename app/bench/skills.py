@@ -16,6 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from agr.app.bench._table import render_table
+from agr.app.commands import args as arg
+from agr.worlds.yamlio import did_you_mean
 
 NAME = "skills"
 HELP = "robot skills: real-time factor of bring tasks, skill durations, planning time"
@@ -24,17 +26,19 @@ DEFAULT_WORLD = Path(__file__).resolve().parents[2] / "worlds" / "workshop.yaml"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--world", default=str(DEFAULT_WORLD), help="world file")
+    parser.add_argument(
+        "--world", type=arg.existing_file, default=str(DEFAULT_WORLD), help="world file"
+    )
     parser.add_argument(
         "--part",
         action="append",
         default=None,
         help="part to bring (repeatable; default: every part not on the inventory table)",
     )
-    parser.add_argument("--seed", type=int, default=None, help="default: the world's seed")
+    parser.add_argument("--seed", type=arg.seed, default=None, help="default: the world's seed")
     parser.add_argument(
         "--settle",
-        type=float,
+        type=arg.non_negative_float,
         default=3.0,
         help="simulated seconds to let the scene come to rest first (untimed)",
     )
@@ -58,6 +62,15 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     from agr.worlds.scene import Scene
 
     scene = Scene.from_file(args.world)
+    for part in args.part or []:
+        if part not in scene.world.hotel.part_names:
+            scene.close()
+            names = scene.world.hotel.part_names
+            raise arg.bad_argument(
+                "--part",
+                f"unknown part '{part}'",
+                did_you_mean(part, names) or f"parts of this world: {', '.join(names)}",
+            )
     before = _one_core()
     try:
         clock = SimClock.for_scene(scene, real_time_factor=None)

@@ -19,6 +19,7 @@ from typing import Any
 
 from agr import _native
 from agr.app.bench._table import render_table
+from agr.app.commands import args as arg
 from agr.app.pomdp import load_problem
 
 NAME = "speed"
@@ -28,11 +29,18 @@ PLANNERS = ("pomcp", "rage", "rocksample-pomcp")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--sims", default="1024,4096", help="budgets, comma-separated")
-    parser.add_argument("--decisions", type=int, default=60, help="decisions per budget")
-    parser.add_argument("--memory-sims", type=int, default=65536, help="budget of the memory run")
-    parser.add_argument("--accuracy", type=float, default=0.85, help="sensor accuracy α")
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument(
+        "--sims",
+        type=arg.csv(arg.positive_int),
+        default="1024,4096",
+        help="budgets, comma-separated",
+    )
+    parser.add_argument("--decisions", type=arg.positive_int, default=60, help="per budget")
+    parser.add_argument(
+        "--memory-sims", type=arg.positive_int, default=65536, help="budget of the memory run"
+    )
+    parser.add_argument("--accuracy", type=arg.accuracy, default=0.85, help="sensor accuracy α")
+    parser.add_argument("--seed", type=arg.seed, default=1)
     parser.add_argument("--no-memory", action="store_true", help="skip the memory runs")
 
 
@@ -97,7 +105,7 @@ def _peak_memory(planner: str, simulations: int, accuracy: float, seed: int) -> 
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
-    budgets = [int(s) for s in str(args.sims).split(",") if s]
+    budgets: list[int] = args.sims  # checked by the argument layer
     rows = [
         measure(planner, sims, args.decisions, args.accuracy, args.seed)
         for planner in PLANNERS

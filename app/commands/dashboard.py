@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from agr.app.commands import args as arg
 from agr.worlds.hotel import builtin_world
 from agr.worlds.loader import load_world
 from agr.worlds.world import World
@@ -39,19 +40,28 @@ def register(sub: Any) -> None:
         "--synthetic", action="store_true", help="play a scripted demo run (not the simulator)"
     )
     parser.add_argument("--world", default="workshop", help="world file or built-in name")
-    parser.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
-    parser.add_argument("--port", type=int, default=8080, help="port to listen on (default 8080)")
+    parser.add_argument(
+        "--host", type=arg.host, default="127.0.0.1", help="address to bind (default 127.0.0.1)"
+    )
+    parser.add_argument(
+        "--port", type=arg.port, default=8080, help="port to listen on (default 8080)"
+    )
     parser.add_argument(
         "--out", type=Path, default=None, help="run folder (default: runs/NAME-DATE-TIME)"
     )
     parser.add_argument(
-        "--speed", type=float, default=1.0, help="real-time factor; 0 runs as fast as possible"
+        "--speed",
+        type=arg.non_negative_float,
+        default=1.0,
+        help="real-time factor; 0 runs as fast as possible",
     )
     parser.add_argument(
         "--light",
         action="store_true",
         help="coarse robot meshes and no shadows, for browsers without a GPU",
     )
+    arg.exclusive(parser, "scenario", "replay", "synthetic")
+    arg.add_path_option(parser)
     parser.set_defaults(handler=run)
 
 

@@ -14,6 +14,7 @@ import argparse
 from typing import Any
 
 from agr import _native
+from agr.app.commands import args as arg
 from agr.app.pomdp import Problem, load_problem
 from agr.plugins.api import Budget, load_planner
 
@@ -28,10 +29,12 @@ def register(sub: Any) -> None:
     parser.add_argument("--out", help="run folder (default: runs/archetypal-DATE)")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.add_argument("--world", default="small_hotel", help="--planning: world file or name")
-    parser.add_argument("--planner", default="rage", help="planner plugin name")
-    parser.add_argument("--simulations", type=int, default=4096, help="per decision")
-    parser.add_argument("--episodes", type=int, default=3)
-    parser.add_argument("--seed", type=int, default=1, help="--planning: first episode seed")
+    parser.add_argument(
+        "--planner", type=arg.plugin_name(arg.PLANNERS), default="rage", help="planner plugin"
+    )
+    parser.add_argument("--simulations", type=arg.positive_int, default=4096, help="per decision")
+    parser.add_argument("--episodes", type=arg.positive_int, default=3)
+    parser.add_argument("--seed", type=arg.seed, default=1, help="--planning: first episode seed")
     parser.set_defaults(handler=run)
 
 

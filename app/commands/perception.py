@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from agr.app.commands import args as arg
 from agr.perception.settings import EVAL_SEED, TrainConfig
 from agr.plugins.perception.registry import available
 
@@ -30,10 +31,10 @@ def register(sub: Any) -> None:
         description="Render a randomised data set and train the cnn plugin.",
     )
     t.add_argument("--world", default="workshop", help="built-in world name or world file")
-    t.add_argument("--seed", type=int, default=d.seed, help="seed of data and training")
-    t.add_argument("--scenes", type=int, default=d.scenes, help="scenes to render")
-    t.add_argument("--epochs", type=int, default=d.epochs)
-    t.add_argument("--threads", type=int, default=d.threads, help="torch CPU threads")
+    t.add_argument("--seed", type=arg.seed, default=d.seed, help="seed of data and training")
+    t.add_argument("--scenes", type=arg.positive_int, default=d.scenes, help="scenes to render")
+    t.add_argument("--epochs", type=arg.positive_int, default=d.epochs)
+    t.add_argument("--threads", type=arg.positive_int, default=d.threads, help="torch threads")
     t.add_argument(
         "--out",
         type=Path,
@@ -61,14 +62,16 @@ def register(sub: Any) -> None:
         help=f"plugin to evaluate (repeatable, or 'all'): {', '.join(available())}",
     )
     e.add_argument("--world", default="workshop", help="built-in world name or world file")
-    e.add_argument("--scenes", type=int, default=300, help="scenes of the held-out split")
+    e.add_argument(
+        "--scenes", type=arg.positive_int, default=300, help="scenes of the held-out split"
+    )
     e.add_argument(
         "--condition-scenes",
-        type=int,
+        type=arg.non_negative_int,
         default=100,
         help="scenes of each stress condition (nominal, dim, coloured, clutter)",
     )
-    e.add_argument("--seed", type=int, default=EVAL_SEED)
+    e.add_argument("--seed", type=arg.seed, default=EVAL_SEED)
     e.add_argument("--weights", type=Path, default=None, help="cnn weights file to evaluate")
     e.add_argument("--no-write", action="store_true", help="do not record the calibrated α")
     e.add_argument("--json", action="store_true", help="print one JSON object on stdout")

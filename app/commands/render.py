@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from agr.app.commands import args as arg
 from agr.app.tree.loader import load_tree
 from agr.app.tree.render import render_dot, render_svg, render_text
 
@@ -16,7 +17,12 @@ def register(sub: Any) -> None:
     parser = sub.add_parser("render", help="draw a behaviour tree file (text, dot or svg)")
     parser.add_argument("file", help="tree file")
     parser.add_argument("--format", choices=sorted(RENDERERS), default="text")
-    parser.add_argument("--out", help="write to this file instead of standard output")
+    parser.add_argument(
+        "--out",
+        type=arg.existing_dir_for_output,
+        help="write to this file instead of standard output",
+    )
+    arg.add_path_option(parser)
     parser.set_defaults(handler=run)
 
 

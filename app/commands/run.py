@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from agr.app.commands import args as arg
 from agr.app.runner import RunResult, ScenarioRun
 from agr.app.scenario import Scenario, builtin_scenario, load_scenario
 
@@ -22,8 +23,11 @@ def register(sub: Any) -> None:
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", help="run folder (default: runs/NAME-DATE)")
-    parser.add_argument("--seed", type=int, help="override the scenario's seed")
-    parser.add_argument("--perception", help="override the perception plugin")
+    parser.add_argument("--seed", type=arg.seed, help="override the scenario's seed")
+    parser.add_argument(
+        "--perception", type=arg.plugin_name(arg.PERCEPTION), help="override the perception plugin"
+    )
+    arg.add_path_option(parser)
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
 
 

@@ -17,6 +17,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from agr.app.commands import args as arg
 from agr.worlds.loader import world_from_document, world_schema
 from agr.worlds.yamlio import CombinedConfigError, ConfigError, Document, each_error, load_yaml
 
@@ -111,6 +112,7 @@ def register(sub: Any) -> None:
         metavar="KIND",
         help=f"print the JSON Schema of a file kind ({', '.join(kinds)})",
     )
+    arg.add_path_option(parser)
     parser.set_defaults(handler=_run)
 
 

@@ -248,7 +248,7 @@ class TreeLoader:
     ) -> Any:
         substituted = {k: _substitute(v, frame.params) for k, v in body.items()}
         view = Document(_replace(doc.data, path, substituted), doc.file, doc.marks)
-        params = build_params(node_type.params, view, path)
+        params: Any = build_params(node_type.params, view, path)
         for param, group in node_type.plugins:
             name = getattr(params, param)
             where = (*path, param) if param in body else path

@@ -56,8 +56,8 @@ def test_resumes_without_redoing_finished_chunks(tmp_path: Path) -> None:
     assert {r["key"] for r in again} == {json.loads(line)["key"] for line in journal[5:]}
 
 
-def test_bad_flags_are_clear_errors(tmp_path: Path) -> None:
-    with pytest.raises(SystemExit, match="outside"):
-        main(["bench", "figure", "--accuracies", "0.3", "--out", str(tmp_path)])
-    with pytest.raises(SystemExit, match="unknown planner"):
-        main(["bench", "figure", "--planners", "pomcpp", "--out", str(tmp_path)])
+def test_bad_flags_are_clear_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "figure", "--accuracies", "0.3", "--out", str(tmp_path)]) == 2
+    assert "must be between 0.5 and 1.0" in capsys.readouterr().err
+    assert main(["bench", "figure", "--planners", "pomcpp", "--out", str(tmp_path)]) == 2
+    assert "unknown planner 'pomcpp'; did you mean 'pomcp'?" in capsys.readouterr().err
