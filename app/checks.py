@@ -11,15 +11,25 @@ own configuration:
 
 from __future__ import annotations
 
+import functools
+
 from agr.worlds.world import World
 from agr.worlds.yamlio import Document, Path_, did_you_mean
 
 
+@functools.lru_cache(maxsize=8)
+def installed(group: str) -> list[str]:
+    """Names in an entry-point group, read once per process (a scan costs ~20 ms)."""
+    from agr.plugins.api import available
+
+    return available(group)
+
+
 def check_plugin_name(doc: Document, path: Path_, group: str, name: str) -> None:
     """``name`` is registered in the entry-point ``group`` (found without importing it)."""
-    from agr.plugins.api import KINDS, available
+    from agr.plugins.api import KINDS
 
-    names = available(group)
+    names = installed(group)
     if name not in names:
         kind = KINDS.get(group, group)
         raise doc.error(

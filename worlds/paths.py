@@ -71,6 +71,13 @@ def _is_file(path: Path) -> bool:
         return False
 
 
+def _exists(path: Path) -> bool:
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False
+
+
 def resolve_reference(
     ref: str,
     naming_file: str | Path,
@@ -97,6 +104,7 @@ def resolve_reference(
     declared = [*(p.resolve() for p in extra_folders), *_declared]
     roots = [home, *shipped, *declared]
     outside: Path | None = None
+    odd: Path | None = None  # exists, but a folder, device, FIFO or socket
     for base in dict.fromkeys([home, *kind_folders, *declared]):
         for name in (ref, ref + suffix) if suffix and not ref.endswith(suffix) else (ref,):
             try:
@@ -104,10 +112,16 @@ def resolve_reference(
             except (OSError, RuntimeError, ValueError):
                 continue
             if not _is_file(candidate):
+                if odd is None and _exists(candidate):
+                    odd = candidate
                 continue
             if _inside(candidate, roots):
                 return candidate
             outside = outside or candidate
+    if odd is not None and outside is None:
+        return Refusal(
+            f"'{ref}' is not a regular file ({odd})", "name a YAML file, not a folder or device"
+        )
     allowed = "the folder of this file, the shipped worlds/ and trees/"
     if outside is not None:
         return Refusal(

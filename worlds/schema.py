@@ -10,6 +10,7 @@ reports file, line, field and a hint) and the JSON Schema that editors use
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import types
 import typing
@@ -215,10 +216,16 @@ def _convert(doc: Document, path: Path_, value: Any, tp: Any, meta: Any = None) 
     raise TypeError(f"schema type {tp!r} is not supported")  # a bug in a declaration
 
 
+@functools.cache
+def _hints(cls: type) -> dict[str, Any]:
+    """The resolved field types of a schema class (resolving costs ~0.3 ms a call)."""
+    return get_type_hints(cls)
+
+
 def _build_dataclass(doc: Document, path: Path_, value: Any, cls: type) -> Any:
     if not isinstance(value, dict):
         raise doc.error(path, f"expected a mapping, got {_describe(value)}")
-    hints = get_type_hints(cls)
+    hints = _hints(cls)
     by_key = {yaml_key(f): f for f in dataclasses.fields(cls) if f.init}
     found = Collector()  # every bad field of the mapping, not just the first
     for key in value:

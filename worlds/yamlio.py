@@ -20,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import difflib
 import os
+import re
 import stat
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -86,10 +87,10 @@ class CombinedConfigError(ConfigError):
     def __init__(self, errors: Sequence[ConfigError]) -> None:
         flat: list[ConfigError] = []
         for error in errors:
-            flat.extend(error.errors if isinstance(error, CombinedConfigError) else [error])
+            flat.extend(each_error(error))
         if not flat:
             raise ValueError("CombinedConfigError needs at least one error")
-        self.errors = flat
+        self.errors: list[ConfigError] = flat
         first = flat[0]
         super().__init__(first.message, location=first.location, field=first.field, hint=first.hint)
 
@@ -272,6 +273,9 @@ SAFE_TAGS = frozenset(
 """Tags a file may name: plain data only (no Python objects, sets or binary blobs)."""
 
 _SEQ_TAG = "tag:yaml.org,2002:seq"
+_STR_TAG = "tag:yaml.org,2002:str"
+_FLOAT_TAG = "tag:yaml.org,2002:float"
+_EXPONENT = re.compile(r"^[-+]?(?:\d+(?:\.\d*)?|\.\d+)[eE][-+]?\d+$")
 _MAP_TAG = "tag:yaml.org,2002:map"
 
 
@@ -382,6 +386,8 @@ class _Composer:
             tag = self.resolver.resolve(  # type: ignore[no-untyped-call]
                 yaml.ScalarNode, event.value, event.implicit
             )
+            if tag == _STR_TAG and not event.style and _EXPONENT.match(event.value):
+                tag = _FLOAT_TAG  # YAML 1.2 reads 1e-3 as a number; PyYAML's 1.1 did not
         else:
             tag = self._tag(event, "")
         node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)

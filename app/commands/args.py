@@ -96,9 +96,9 @@ class ArgumentParser(argparse.ArgumentParser):
     def _option_name(self, dest: str) -> str:
         for action in self._actions:
             if action.dest == dest:
-                return (
-                    action.option_strings[-1] if action.option_strings else action.metavar or dest
-                )
+                if action.option_strings:
+                    return action.option_strings[-1]
+                return action.metavar if isinstance(action.metavar, str) else dest
         return dest
 
 

@@ -14,6 +14,7 @@ point names a :class:`NodeType` (or a function returning a list of them).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import typing
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
@@ -143,7 +144,14 @@ class NodeRegistry:
 
 
 def plugin_node_types() -> list[NodeType]:
-    """Node types from installed ``agr.nodes`` entry points."""
+    """Node types from installed ``agr.nodes`` entry points (read once per process)."""
+    return list(_plugin_node_types())
+
+
+@functools.lru_cache(maxsize=1)
+def _plugin_node_types() -> tuple[NodeType, ...]:
+    # Scanning the installed distributions costs ~20 ms; every tree load (hot reload,
+    # validation of many files, the fuzz tests) needs the same answer.
     found: list[NodeType] = []
     for ep in metadata.entry_points(group="agr.nodes"):
         loaded = ep.load()
@@ -153,7 +161,7 @@ def plugin_node_types() -> list[NodeType]:
         for item in items:
             package = ep.dist.name if ep.dist is not None else "unknown"
             found.append(dataclasses.replace(item, package=package))
-    return found
+    return tuple(found)
 
 
 def default_registry() -> NodeRegistry:

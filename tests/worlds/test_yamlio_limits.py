@@ -134,3 +134,9 @@ def test_proc_file_of_unknown_size_is_bounded() -> None:
 def test_too_long_name_is_a_config_error(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match="cannot read file"):
         load_yaml(tmp_path / ("x" * 300 + ".yaml"))
+
+
+def test_exponent_numbers_are_numbers() -> None:
+    # YAML 1.2 reads 1e-3 as a number; PyYAML (YAML 1.1) made it the string '1e-3'.
+    doc = parse_yaml("a: 1e-3\nb: -2E5\nc: '1e3'\nd: 1e999\n")
+    assert doc.data == {"a": 0.001, "b": -200000.0, "c": "1e3", "d": float("inf")}

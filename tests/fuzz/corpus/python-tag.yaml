@@ -1,0 +1,2 @@
+# expect: is not allowed
+hotel: !!python/object/apply:os.system [echo pwned]

@@ -1,0 +1,3 @@
+# expect: refers to the value that contains it
+a: &a
+  - *a

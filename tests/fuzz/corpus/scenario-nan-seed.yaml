@@ -1,0 +1,5 @@
+# expect: expected an integer
+scenario: s
+world: workshop
+hotel_type: A
+seed: .nan

@@ -1,0 +1,5 @@
+# expect: unknown perception plugin 'orcale'
+scenario: s
+world: workshop
+hotel_type: A
+perception: {plugin: orcale}

@@ -1,0 +1,4 @@
+# expect: outside the search path
+scenario: s
+world: /etc/passwd
+hotel_type: A

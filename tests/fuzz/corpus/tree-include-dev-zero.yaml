@@ -1,0 +1,4 @@
+# expect: is not a regular file
+tree: t
+root:
+  include: /dev/zero

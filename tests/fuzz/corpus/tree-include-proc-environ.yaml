@@ -1,0 +1,4 @@
+# expect: outside the search path
+tree: t
+root:
+  include: /proc/self/environ

@@ -1,0 +1,5 @@
+# expect: params lists parameter names
+tree: t
+params: [{part: 1}]
+root:
+  success: {}
