@@ -508,18 +508,26 @@ def _check_template(
             f"unbalanced or malformed placeholder in '{text[:80]}'",
             "a placeholder is '{name}' or '{key.attr}': letters, digits, '_' and '.'",
         )
+    from agr.app.tasks import reference_fields
+
     tasks = task_types(registry)
-    if not tasks:
-        return
     for match in PLACEHOLDER.finditer(text):
         root, *attrs = match.group(1).split(".")
-        if root != "task" or not attrs or root in frame.params:
+        if not attrs or root in frame.params:
             continue
-        fields = tasks.get(frame.task or "") or tuple(
-            dict.fromkeys(f for fs in tasks.values() for f in fs)
-        )
+        if root == "task" and tasks:  # the fields of this branch's task kind
+            fields = tasks.get(frame.task or "") or tuple(
+                dict.fromkeys(f for fs in tasks.values() for f in fs)
+            )
+        else:
+            typed = reference_fields(root)  # another typed key (task_outcome), if any
+            if typed is None:
+                continue
+            fields = typed
         if attrs[0] not in fields:
-            which = f"a '{frame.task}' task" if frame.task in tasks else "a task"
+            which = (
+                f"a '{frame.task}' task" if root == "task" and frame.task in tasks else f"'{root}'"
+            )
             raise doc.error(
                 path,
                 f"{which} has no field '{attrs[0]}' ({{{match.group(1)}}})",

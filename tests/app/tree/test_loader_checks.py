@@ -6,12 +6,13 @@ located error; the edited tree includes the shipped task subtrees from ``trees/`
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import pytest
 
-from agr.app.nodes.decision import TASK_FIELDS, task_of
-from agr.app.pomdp import load_problem
+from agr.app.nodes.decision import TASK_FIELDS
+from agr.app.tasks import TASK_KINDS, Task
 from agr.app.tree.loader import load_tree, task_types, trees_root
 from agr.app.tree.registry import default_registry
 from agr.worlds.yamlio import CombinedConfigError, ConfigError, each_error
@@ -110,11 +111,15 @@ def test_every_error_of_a_file_is_reported(tmp_path: Path) -> None:
     assert sorted(e.location.line for e in error.errors if e.location) == [10, 12, 18]
 
 
-def test_task_declaration_matches_what_the_decision_node_writes() -> None:
-    problem = load_problem("small_hotel")
-    written: dict[str, set[str]] = {}
-    for action in range(problem.model.num_actions):
-        task = task_of(problem, 1, action)
-        written.setdefault(task["name"], set()).update(task)
-    assert {name: set(fields) for name, fields in TASK_FIELDS.items()} == written
-    assert set(task_types(default_registry())) == set(TASK_FIELDS)
+def test_task_declaration_is_the_typed_task() -> None:
+    assert set(TASK_FIELDS) == set(TASK_KINDS) == set(task_types(default_registry()))
+    for fields in TASK_FIELDS.values():
+        assert fields == tuple(f.name for f in dataclasses.fields(Task))
+
+
+def test_task_outcome_fields_are_checked_too(tmp_path: Path) -> None:
+    decide = "      - agr_decision:"
+    node = "      - set: {key: flag, value: '{task_outcome.stauts}'}\n"
+    errors = each_error(_error(tmp_path, (decide, node + decide)))
+    field = [e for e in errors if "'task_outcome' has no field 'stauts'" in str(e)]
+    assert len(field) == 1 and field[0].hint == "did you mean 'status'?"
