@@ -28,7 +28,16 @@ from agr.worlds.hotel import builtin_world
 from agr.worlds.loader import world_from_document
 from agr.worlds.schema import build, spec
 from agr.worlds.world import World
-from agr.worlds.yamlio import Collector, Document, Path_, did_you_mean, load_yaml
+from agr.worlds.yamlio import (
+    Collector,
+    ConfigError,
+    Document,
+    Path_,
+    did_you_mean,
+    load_yaml,
+    parse_yaml,
+    read_text,
+)
 
 from .checks import check_plugin_name, check_world
 from .tree.loader import load_tree, trees_root
@@ -114,7 +123,11 @@ def scenario_from_document(doc: Document, path: Path_ = ()) -> Scenario:
     if isinstance(found, paths.Refusal):
         raise doc.error((*path, "world"), f"world {found.message}", found.hint)
     world_path = found
-    world_doc = load_yaml(world_path)
+    try:
+        text = read_text(world_path)
+    except ConfigError as exc:  # too big, binary, unreadable: say so at the reference
+        raise doc.error((*path, "world"), f"world '{s.world}': {exc.message}", exc.hint) from None
+    world_doc = parse_yaml(text, str(world_path))
     world = world_from_document(world_doc)
     check_world(world, world_doc)
     found = paths.resolve_reference(s.tree, file, [trees_root()], folders)

@@ -47,6 +47,8 @@ from agr.worlds.yamlio import (
     Path_,
     did_you_mean,
     load_yaml,
+    parse_yaml,
+    read_text,
 )
 
 from .context import BuildContext
@@ -339,7 +341,12 @@ class TreeLoader:
         remap = raw.get("remap") or {}
         if not isinstance(remap, dict) or not all(isinstance(v, str) for v in remap.values()):
             raise doc.error((*path, "remap"), "'remap' maps subtree keys to keys of this tree")
-        sub = load_yaml(file)
+        try:
+            text = read_text(file)
+        except ConfigError as exc:  # too big, binary, unreadable: say so at the include
+            message = f"include '{target}': {exc.message}"
+            raise doc.error((*path, "include"), message, exc.hint) from None
+        sub = parse_yaml(text, str(file))
         self.files.append(file)
         _, declared, _ = self._header(sub)
         for key in given:
