@@ -263,5 +263,5 @@ def load_hotel(path: str | Path) -> HotelSpec:
 
 def builtin_world(name: str) -> Path:
     """Path of a world file shipped with agr-assist (``'workshop'``, ``'small_hotel'``)."""
-    path = Path(__file__).with_name(f"{name}.yaml")
+    path = Path(__file__).parent / f"{name}.yaml"  # a path-like name: not found, no error
     return path

@@ -53,6 +53,8 @@ BAD_COMMAND_LINES = [
     ("bench speed --accuracy nan", "expected a finite number"),
     ("validate --path /no/such/folder x.yaml", "no folder '/no/such/folder'"),
     ("no-such-command", "invalid choice"),
+    ("dashboard --world /dev/zero --synthetic --port 0", "is not a regular file"),
+    ("demo --planning --world nosuch --episodes 1", "file not found"),
 ]
 
 
