@@ -86,7 +86,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as exc:  # the last resort: a bug, reported in one line
         if os.environ.get("AGR_TRACEBACK"):
             raise
-        print(f"error: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        first = (str(exc).strip().splitlines() or [""])[0][:200]
+        print(f"error: internal error: {type(exc).__name__}: {first}", file=sys.stderr)
         print("  hint: this is a bug; AGR_TRACEBACK=1 shows the traceback", file=sys.stderr)
         return 1
     return int(code or 0)

@@ -126,3 +126,21 @@ def test_a_folder_for_a_file_is_refused(capsys: pytest.CaptureFixture[str]) -> N
     assert main(["render", str(ROOT / "trees")]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"error: {ROOT / 'trees'}:1:1: is a folder, not a file\n  hint: ")
+
+
+def test_an_unexpected_exception_is_one_line(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from agr.app.commands import nodes
+
+    def broken(args: argparse.Namespace) -> int:
+        raise TypeError("first line\nsecond line")
+
+    monkeypatch.setattr(nodes, "run", broken)
+    parser_code = main(["nodes"])
+    err = capsys.readouterr().err
+    assert parser_code == 1
+    assert err.splitlines() == [
+        "error: internal error: TypeError: first line",
+        "  hint: this is a bug; AGR_TRACEBACK=1 shows the traceback",
+    ]

@@ -1,0 +1,12 @@
+# expect: seed
+# validates, then the run fails in the native core (found by fuzzing, issue 16; ranges: h5)
+scenario: archetypal
+world: workshop
+tree: assist
+planner: {name: rage, simulations: 65536, time_limit: 1.0}
+perception: {plugin: oracle}
+hotel_type: A
+inventory: [red, purple, magenta, orange, bright_green]
+faults: false
+seed: 18446744073709551616
+limits: {sim_seconds: 3}

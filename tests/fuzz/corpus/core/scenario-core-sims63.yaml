@@ -1,0 +1,12 @@
+# expect: simulations
+# validates, then the run fails in the native core (found by fuzzing, issue 16; ranges: h5)
+scenario: archetypal
+world: workshop
+tree: assist
+perception: {plugin: oracle}
+hotel_type: A
+inventory: [red, purple, magenta, orange, bright_green]
+seed: 1
+faults: false
+planner: {name: rage, simulations: 9223372036854775808, time_limit: 1.0}
+limits: {sim_seconds: 3}
