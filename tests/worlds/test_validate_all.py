@@ -133,3 +133,17 @@ def test_scenario_plugins_are_checked_at_the_scenario_line(
     code, errors, _ = _validate(capsys, bad)
     assert code == 2
     assert any(f"{bad}:{line}:" in e and message in e for e in errors), errors
+
+
+def test_fault_skills_are_the_skills_that_draw_faults() -> None:
+    import re
+
+    from agr.worlds.world import FAULT_SKILLS
+
+    skills = paths.worlds_root().parent / "robot" / "skills"
+    drawn = {
+        m.group(1)
+        for f in skills.glob("*.py")
+        for m in re.finditer(r'faults\.next_run\("(\w+)"\)', f.read_text())
+    }
+    assert drawn == set(FAULT_SKILLS)
