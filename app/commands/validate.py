@@ -98,6 +98,12 @@ def validate_file(path: str) -> str:
     return f"ok: {path} ({validator.kind}, {summary})"
 
 
+def _place(error: ConfigError) -> tuple[str, int, int]:
+    """Where an error is, for listing a file's errors top to bottom."""
+    where = error.location
+    return (where.file, where.line, where.column) if where else ("", 0, 0)
+
+
 def register(sub: Any) -> None:
     parser = sub.add_parser(
         "validate",
@@ -129,7 +135,7 @@ def _run(args: argparse.Namespace) -> int:
         try:
             print(validate_file(path), flush=True)
         except ConfigError as exc:
-            problems.extend(each_error(exc))
+            problems.extend(sorted(each_error(exc), key=_place))
     if problems:
         raise CombinedConfigError(problems)  # the command line prints them, capped
     return 0
