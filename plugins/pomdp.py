@@ -28,10 +28,13 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, fields, replace
 from functools import cached_property
 from pathlib import Path
-from typing import Any, Literal, TypeVar, get_args
+from typing import TYPE_CHECKING, Any, Literal, TypeVar, get_args
 
 from agr import _native
 from agr.worlds.hotel import HotelSpec, ModelSpec, builtin_world, load_hotel
+
+if TYPE_CHECKING:
+    from agr.worlds.world import World
 
 ActionKind = Literal["perceive", "inspect_type", "inspect_inventory", "bring"]
 """What an action does: look at the workspace, inspect the hotel type, look at the
@@ -78,7 +81,9 @@ class Observation:
     - after ``inspect_inventory``: ``parts`` are the parts reported in the inventory;
     - after ``inspect_type``: ``hotel_type`` is the type reported, None when the
       workspace was ambiguous (no type-specific part mounted);
-    - after a delivery: ``delivered`` says whether the box arrived.
+    - after a delivery: ``delivered`` says whether the box arrived, ``lost`` whether it
+      was lost for good (dropped where the robot could not find or reach it: the part
+      is out of stock from then on).
 
     ``value`` is the raw observation that ``model.step`` returns and ``Planner.update``
     takes; the other fields are None where they do not apply.
@@ -89,6 +94,7 @@ class Observation:
     parts: frozenset[str] | None = None
     hotel_type: str | None = None
     delivered: bool | None = None
+    lost: bool | None = None
 
     @property
     def ambiguous(self) -> bool:
@@ -99,7 +105,8 @@ class Observation:
         """A readable line, e.g. ``perceive: assembled {magenta, purple}``."""
         kind = self.action.kind
         if kind == "bring":
-            return f"{self.action.name}: {'delivered' if self.delivered else 'not delivered'}"
+            outcome = "delivered" if self.delivered else "lost" if self.lost else "not delivered"
+            return f"{self.action.name}: {outcome}"
         if kind == "inspect_type":
             return f"inspect_type: {self.hotel_type or 'ambiguous'}"
         what = "assembled" if kind == "perceive" else "in the inventory"
@@ -208,7 +215,7 @@ class Problem:
         """How many observation values ``action`` can give (they are 0 .. count − 1)."""
         kind = self.action(action).kind
         if kind == "bring":
-            return 2
+            return _native.BRING_LOST + 1  # failed, delivered, lost
         if kind == "inspect_type":
             return 1 + self.model.num_types
         return 1 << self.num_parts
@@ -222,7 +229,12 @@ class Problem:
         if not 0 <= value < count:
             raise ValueError(f"observation {value} of {a.name} is out of range [0, {count})")
         if a.kind == "bring":
-            return Observation(a, value, delivered=value == 1)
+            return Observation(
+                a,
+                value,
+                delivered=value == _native.BRING_DELIVERED,
+                lost=value == _native.BRING_LOST,
+            )
         if a.kind == "inspect_type":
             reported = self.hotel.type_names[value - 1] if value > 0 else None
             return Observation(a, value, hotel_type=reported)
@@ -322,6 +334,7 @@ def describe(
     d.expertise = m.expertise
     d.pause = m.pause
     d.bring_success = m.bring_success
+    d.bring_lost = m.bring_lost
     d.discount = m.discount
     d.horizon = m.horizon
     d.entropy_threshold = m.entropy_threshold
@@ -346,6 +359,27 @@ def make_problem(
     if accuracy is not None:
         hotel = replace(hotel, model=replace(hotel.model, accuracy=accuracy))
     return Problem(hotel, _native.AgrModel(describe(hotel, storage=storage)))
+
+
+def world_storage(world: World) -> list[str]:
+    """The parts the model knows to have one box each in storage (rule finite_storage).
+
+    Empty when the world's rules keep storage unlimited (the published model).
+    """
+    if not rules_of(world.hotel.model).finite_storage:
+        return []
+    return [box.part for box in world.storage.boxes]
+
+
+def deployed_problem(world: str | Path, accuracy: float | None = None) -> Problem:
+    """The model a scenario run on this world file plans with: its hotel and its storage."""
+    from agr.worlds.loader import load_world
+
+    path = Path(world)
+    if not path.suffix and not path.exists():
+        path = builtin_world(str(world))
+    loaded = load_world(path)
+    return make_problem(loaded.hotel, accuracy, storage=world_storage(loaded))
 
 
 def load_problem(

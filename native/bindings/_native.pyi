@@ -8,6 +8,11 @@ PERCEIVE: int
 INSPECT_TYPE: int
 INSPECT_INVENTORY: int
 FIRST_BRING: int
+BRING_FAILED: int
+BRING_DELIVERED: int
+BRING_LOST: int
+
+def limits() -> dict[str, tuple[float, float, bool, bool, bool]]: ...
 
 class Rng:
     def __init__(self, seed: int) -> None: ...
@@ -83,6 +88,7 @@ class HotelDescription:
     expertise: float
     pause: float
     bring_success: float
+    bring_lost: float
     discount: float
     horizon: int
     entropy_threshold: float
@@ -127,6 +133,8 @@ class AgrModel:
     def bring_reward(self, state: AgrState, part: int) -> float: ...
     def potential(self, state: AgrState) -> float: ...
     def shaping_delta(self, before: AgrState, after: AgrState, action: int) -> float: ...
+    def rollout_trials(self, state: AgrState, rng: Rng) -> list[tuple[int, float]]: ...
+    def worker_choice(self, state: AgrState, rng: Rng) -> tuple[str, int]: ...
     def rollout_score(
         self, before: AgrState, after: AgrState, action: int, reward: float
     ) -> float: ...

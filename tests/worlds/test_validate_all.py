@@ -62,8 +62,8 @@ def test_the_list_is_capped(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     ("edit", "message", "hint"),
     [
         (("model: mobile_panda", "model: other"), "unknown robot model 'other'", "mobile_panda"),
-        (("faults:\n", "faults:\n  pik: {grasp_slip: 0.1}\n"), "no robot skill 'pik'", "'pick'"),
-        (("faults:\n", "faults:\n  camera: {extra_delay: 1}\n"), "no robot skill 'camera'", "look"),
+        (("faults:\n", "faults:\n  pik: {grasp_slip: 0.1}\n"), "unknown key 'pik'", "'pick'"),
+        (("faults:\n", "faults:\n  camera: {extra_delay: 1}\n"), "unknown key 'camera'", "look"),
     ],
 )
 def test_world_checks_a_run_would_make(
@@ -134,16 +134,3 @@ def test_scenario_plugins_are_checked_at_the_scenario_line(
     assert code == 2
     assert any(f"{bad}:{line}:" in e and message in e for e in errors), errors
 
-
-def test_fault_skills_are_the_skills_that_draw_faults() -> None:
-    import re
-
-    from agr.worlds.world import FAULT_SKILLS
-
-    skills = paths.worlds_root().parent / "robot" / "skills"
-    drawn = {
-        m.group(1)
-        for f in skills.glob("*.py")
-        for m in re.finditer(r'faults\.next_run\("(\w+)"\)', f.read_text())
-    }
-    assert drawn == set(FAULT_SKILLS)

@@ -7,10 +7,10 @@ machine belongs to, e.g. started with ``ray start --head``) or ``ray://host:port
 
 Each item is one task running :func:`~.worker.execute` with one CPU. Ray retries a
 task whose worker died (``max_retries``); an exception inside the task is already an
-outcome (see :mod:`.worker`), so it is never retried. At most as many tasks as the
-cluster has CPUs are in flight, so an item's wall-clock timeout counts from close to
-its start; an item past it is cancelled with ``force=True`` (its worker is killed)
-and reported failed.
+outcome (see :mod:`.worker`), so it is never retried. With a timeout, at most as many
+tasks as the cluster has CPUs are in flight, so an item's wall-clock timeout counts
+from close to its start (without one, two per CPU); an item past it is cancelled
+with ``force=True`` (its worker is killed) and reported failed.
 
 What a worker needs besides the item's parameters comes with the job, not from a
 shared file system: the code, world files, assets, trees and the shipped weights are
@@ -22,7 +22,9 @@ and ``AGR_*`` environment variables of the driver are passed on.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
 import time
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -69,12 +71,15 @@ class RayBackend:
         self.runtime_env: dict[str, Any] = dict(runtime_env or {})
         self.ray = import_ray()
         self._cpus = 0
+        self._startup = 0.0
 
     def describe(self) -> dict[str, Any]:
         return {
             "backend": self.name,
             "address": self.address or "local instance",
             "cpus": self._cpus,
+            "slots": self._cpus,
+            "startup_seconds": self._startup,
             "ray": self.ray.__version__,
         }
 
@@ -104,14 +109,27 @@ class RayBackend:
         on_note: OnNote,
         working_dir: str | None = None,
     ) -> None:
+        # Ray's driver threads print worker deaths on stdout; stdout is for --json.
+        with contextlib.redirect_stdout(sys.stderr):
+            self._run(items, keep_dir, on_outcome, on_note, working_dir)
+
+    def _run(
+        self,
+        items: Sequence[WorkItem],
+        keep_dir: str | None,
+        on_outcome: OnOutcome,
+        on_note: OnNote,
+        working_dir: str | None,
+    ) -> None:
         ray = self.ray
         from .worker import execute
 
         started_at = time.monotonic()
         self._init(working_dir)
+        self._startup = time.monotonic() - started_at
         on_note(
             f"ray: {self._cpus} CPUs ({self.address or 'local instance'}), "
-            f"started in {time.monotonic() - started_at:.1f} s"
+            f"started in {self._startup:.1f} s"
         )
         # A remote worker cannot write into this machine's folders.
         keep = keep_dir if self.address is None else None
@@ -122,9 +140,13 @@ class RayBackend:
         pending.reverse()  # pop() from the end takes them in order
         flight: dict[Any, tuple[WorkItem, float]] = {}
         timeout = self.limits.timeout
+        # With a timeout, only as many tasks as CPUs are in flight, so that a task's
+        # clock starts close to its start; without, a second one per CPU waits queued,
+        # so that a worker never idles for a round trip to this driver.
+        depth = self._cpus if timeout is not None else 2 * self._cpus
         try:
             while pending or flight:
-                while pending and len(flight) < self._cpus:
+                while pending and len(flight) < depth:
                     item = pending.pop()
                     ref = remote.remote(item.task, dict(item.params), item.key, keep)
                     flight[ref] = (item, time.monotonic())
