@@ -19,7 +19,7 @@ How to use it in a command module (``register(sub)`` gets parsers of this class)
     parser.add_argument("--planner", type=arg.plugin_name(arg.PLANNERS), default="rage")
     parser.add_argument("--port", type=arg.port, default=8080)
     parser.add_argument("--out", type=arg.existing_dir_for_output)
-    arg.exclusive(parser, "scenario", "replay", "synthetic")   # at most one of them
+    arg.exclusive(parser, "scenario", "replay")   # at most one of them
 
 Helpers: :func:`int_range` / :func:`float_range` (and :data:`positive_int`,
 :data:`non_negative_int`, :data:`seed`, :data:`probability`, :data:`accuracy`,

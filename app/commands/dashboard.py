@@ -65,7 +65,7 @@ def register(sub: Any) -> None:
         action="store_true",
         help="coarse robot meshes and no shadows, for browsers without a GPU",
     )
-    arg.exclusive(parser, "scenario", "replay", "synthetic")
+    arg.exclusive(parser, "scenario", "replay")
     arg.add_path_option(parser)
     parser.set_defaults(handler=run)
 

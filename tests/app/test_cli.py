@@ -42,7 +42,7 @@ BAD_COMMAND_LINES = [
     ("dashboard --port -1", "--port: must be between 0 and 65535"),
     ("dashboard --port 70000", "--port: must be between 0 and 65535"),
     ("dashboard --host 'not a host'", "is not an IP address or host name"),
-    ("dashboard archetypal --synthetic", "scenario and --synthetic exclude each other"),
+    ("dashboard archetypal --replay .", "scenario and --replay exclude each other"),
     ("perception train --epochs -1", "--epochs: must be at least 1"),
     ("perception eval --scenes -2", "--scenes: must be at least 1"),
     ("bench figure --runs 0", "--runs: must be at least 1"),
@@ -53,7 +53,7 @@ BAD_COMMAND_LINES = [
     ("bench speed --accuracy nan", "expected a finite number"),
     ("validate --path /no/such/folder x.yaml", "no folder '/no/such/folder'"),
     ("no-such-command", "invalid choice"),
-    ("dashboard --world /dev/zero --synthetic --port 0", "is not a regular file"),
+    ("demo --planning --world /dev/zero --episodes 1", "is not a regular file"),
     ("demo --planning --world nosuch --episodes 1", "file not found"),
 ]
 

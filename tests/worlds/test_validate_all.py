@@ -133,4 +133,3 @@ def test_scenario_plugins_are_checked_at_the_scenario_line(
     code, errors, _ = _validate(capsys, bad)
     assert code == 2
     assert any(f"{bad}:{line}:" in e and message in e for e in errors), errors
-

@@ -1,5 +1,5 @@
-# expect: seed
-# validates, then the run fails in the native core (found by fuzzing, issue 16; ranges: h5)
+# expect: must be at most
+# validated, then the run failed in the native core (fuzzing, issue 16); refused since the shared ranges
 scenario: archetypal
 world: workshop
 tree: assist
