@@ -39,6 +39,7 @@ behaviour, so a hot-reloaded tree carries on with the same belief.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import queue
 import threading
 import time
@@ -52,10 +53,11 @@ from py_trees.common import Access, Status
 
 from agr import _native
 from agr.app import events
-from agr.app.tasks import Task, TaskOutcome
+from agr.app.tasks import TASK_KINDS, Task, TaskOutcome
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
 from agr.plugins.api import (
+    PLANNER_GROUP,
     BeliefSummary,
     Budget,
     Decision,
@@ -73,6 +75,11 @@ from agr.worlds import limits
 from agr.worlds.schema import spec
 from agr.worlds.yamlio import Location
 
+TASK_FIELDS: dict[str, tuple[str, ...]] = {
+    kind: tuple(f.name for f in dataclasses.fields(Task)) for kind in TASK_KINDS
+}
+"""The task kinds this node writes to ``task`` and their fields (from :class:`Task`):
+what a tree's ``task_switch`` branches and ``{task.x}`` placeholders are checked against."""
 SAFE_ACTION = _native.PERCEIVE
 """Looking at the workspace changes nothing in the world: the fallback decision."""
 
@@ -707,4 +714,6 @@ NODE = NodeType(
     DecisionParams,
     optional_reads=("task_outcome",),
     writes=("task",),
+    plugins=(("planner", PLANNER_GROUP),),
+    tasks=TASK_FIELDS,
 )

@@ -14,6 +14,7 @@ point names a :class:`NodeType` (or a function returning a list of them).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import typing
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
@@ -58,6 +59,11 @@ class NodeType:
     """Parameters whose value is a blackboard key (written), e.g. set's ``key``."""
     skill: bool = False
     """True for nodes that drive the robot: a tree is only swapped while none runs."""
+    plugins: tuple[tuple[str, str], ...] = ()
+    """(parameter, entry-point group) pairs: the parameter names an installed plugin."""
+    tasks: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    """For a node that writes ``task``: each task name it can produce and its fields
+    (what a ``task_switch`` branch may be labelled and ``{task.x}`` may name)."""
     package: str = "agr-assist"
 
     def parameter_table(self) -> list[tuple[str, str, str, str]]:
@@ -138,7 +144,14 @@ class NodeRegistry:
 
 
 def plugin_node_types() -> list[NodeType]:
-    """Node types from installed ``agr.nodes`` entry points."""
+    """Node types from installed ``agr.nodes`` entry points (read once per process)."""
+    return list(_plugin_node_types())
+
+
+@functools.lru_cache(maxsize=1)
+def _plugin_node_types() -> tuple[NodeType, ...]:
+    # Scanning the installed distributions costs ~20 ms; every tree load (hot reload,
+    # validation of many files, the fuzz tests) needs the same answer.
     found: list[NodeType] = []
     for ep in metadata.entry_points(group="agr.nodes"):
         loaded = ep.load()
@@ -148,7 +161,7 @@ def plugin_node_types() -> list[NodeType]:
         for item in items:
             package = ep.dist.name if ep.dist is not None else "unknown"
             found.append(dataclasses.replace(item, package=package))
-    return found
+    return tuple(found)
 
 
 def default_registry() -> NodeRegistry:
