@@ -46,6 +46,7 @@ def test_the_example_runs_a_scenario(tmp_path: Path) -> None:
     )
     summary = json.loads((out / "summary.json").read_text())
     assert summary["planner"] == "rollout" and summary["decisions"] >= 5
+    assert summary["reference"] is False  # an ordinary planner: not a reference run
     assert summary["fallbacks"] == 0 and summary["belief_updates"] >= summary["decisions"] - 1
     # The decision node never does more than 50 ms of work in a tick (CPU time of the
     # tick thread: the wall time of a tick on a shared machine includes preemption).

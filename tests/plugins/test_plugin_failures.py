@@ -9,9 +9,6 @@ lookup as the built-ins, and run through ``agr run --planner NAME`` on a short s
 from __future__ import annotations
 
 import json
-import shutil
-import sys
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -21,15 +18,16 @@ from agr.app.events import read_events
 from agr.plugins.api import PLANNER_GROUP, available
 from agr.worlds.hotel import builtin_world
 
-FAULTY = Path(__file__).parent / "faulty" / "faulty_planners.py"
-PLUGINS = {
-    "faulty-raises": "Raises",
-    "faulty-illegal": "IllegalAction",
-    "faulty-type": "WrongType",
-    "faulty-belief": "NoneBelief",
-    "faulty-sleeps": "Sleeps",
-    "faulty-hangs": "NeverReturns",
-}
+PLUGINS = (
+    "faulty-raises",
+    "faulty-illegal",
+    "faulty-type",
+    "faulty-belief",
+    "faulty-sleeps",
+    "faulty-hangs",
+)
+"""One misbehaving planner per failure (installed by the ``installed`` fixture)."""
+
 SCENARIO = """scenario: faulty
 world: {world}
 planner: {{name: rage, simulations: 1024, time_limit: 0.2, charge: 0.5}}
@@ -39,28 +37,6 @@ inventory: [red, purple, magenta, orange, bright_green]
 seed: 2
 limits: {{sim_seconds: 45}}
 """
-
-
-@pytest.fixture(scope="module")
-def installed(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
-    """The faulty planners as an installed package: module + dist-info on sys.path."""
-    site = tmp_path_factory.mktemp("site")
-    shutil.copy(FAULTY, site / FAULTY.name)
-    dist = site / "agr_faulty_planners-1.0.dist-info"
-    dist.mkdir()
-    (dist / "METADATA").write_text(
-        "Metadata-Version: 2.1\nName: agr-faulty-planners\nVersion: 1.0\n"
-    )
-    lines = [f"{name} = faulty_planners:{cls}" for name, cls in PLUGINS.items()]
-    (dist / "entry_points.txt").write_text("[agr.planners]\n" + "\n".join(lines) + "\n")
-    sys.path.insert(0, str(site))
-    try:
-        yield site
-    finally:
-        module = sys.modules.get("faulty_planners")
-        if module is not None:
-            module.RELEASE.set()  # let a plan that never returned go
-        sys.path.remove(str(site))
 
 
 FAST = ("faulty-raises", "faulty-hangs")

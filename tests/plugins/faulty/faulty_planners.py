@@ -1,8 +1,9 @@
 """Planner plugins that misbehave on purpose, one way each (installed by the tests as a
-third-party package with entry points, see ``tests/plugins/test_plugin_failures.py``).
+third-party package with entry points, see ``tests/plugins/conftest.py``).
 
 Each plans like RAGE except on its second plan (and, for some, later ones too), where
-it fails in its own way; the run must go on with a fallback and its belief kept.
+it fails in its own way; the run must go on with a fallback and its belief kept. And
+one well-behaved reference planner, which is shown the true world.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ import threading
 import time
 from typing import Any, ClassVar
 
-from agr.plugins.api import BeliefSummary, Budget, Decision
+from agr.plugins.api import BeliefSummary, Budget, Decision, TrueState
 from agr.plugins.planners.native import RagePlanner
 
 RELEASE = threading.Event()
@@ -95,3 +96,15 @@ class NeverReturns(_Faulty):
             self.hung.set()
             RELEASE.wait()
         return RagePlanner._plan(self, budget)
+
+
+class Peeking(RagePlanner):
+    """A reference planner: it plans like RAGE and keeps every true world it was shown."""
+
+    name = "peeking"
+    reference: ClassVar[bool] = True
+    shown: ClassVar[list[TrueState]] = []
+
+    def set_truth(self, truth: TrueState) -> None:
+        super().set_truth(truth)
+        self.shown.append(truth)
