@@ -60,33 +60,31 @@ def locate(ref: str, files: Path) -> Path:
 
 
 def _with_faults(scenario: Any, faults: Mapping[str, Mapping[str, float]]) -> Any:
-    """``scenario`` with exactly these injected faults (group → field → value), on.
+    """``scenario`` with exactly these injected faults (section → field → value), on.
 
-    Groups are the world's ``faults`` sections: a skill (``navigate``, ``pick``, ...) or
-    ``perception`` (``dropout``).
+    Sections are those of the world's ``faults`` (``navigate``, ``pick``, ``place``,
+    ``look``, ``perception``); what an item does not name is off.
     """
-    import typing
-
     from agr.worlds.world import FaultsSpec
 
-    hints = typing.get_type_hints(FaultsSpec)
-    groups = {f.name: hints[f.name] for f in dataclasses.fields(FaultsSpec)}
+    off = FaultsSpec()
+    sections = [f.name for f in dataclasses.fields(FaultsSpec)]
     changes = {}
-    for group, values in faults.items():
-        cls = groups.get(group)
-        if cls is None:
+    for name, values in faults.items():
+        if name not in sections:
             raise ValueError(
-                f"fault group '{group}' is not in this build's world schema "
-                f"(groups: {', '.join(groups)})"
+                f"fault section '{name}' is not in this build's world schema "
+                f"(sections: {', '.join(sections)})"
             )
-        known = {f.name for f in dataclasses.fields(cls)}
+        default = getattr(off, name)
+        known = {f.name for f in dataclasses.fields(default)}
         unknown = sorted(set(values) - known)
         if unknown:
             raise ValueError(
-                f"fault field(s) {', '.join(unknown)} of '{group}' are not supported by this "
-                f"build's world schema (fields: {', '.join(sorted(known))})"
+                f"fault field(s) {', '.join(unknown)} of '{name}' are not in this build's "
+                f"world schema (fields: {', '.join(sorted(known))})"
             )
-        changes[group] = cls(**values)
+        changes[name] = dataclasses.replace(default, **values)
     world = dataclasses.replace(scenario.world, faults=FaultsSpec(**changes))
     spec = dataclasses.replace(scenario.spec, faults=True)
     return dataclasses.replace(scenario, world=world, spec=spec)

@@ -33,6 +33,7 @@ CELLS: dict[str, dict[str, dict[str, float]]] = {
         "navigate": {"extra_delay": 5.0},
         "pick": {"extra_delay": 5.0},
         "place": {"extra_delay": 5.0},
+        "look": {"extra_delay": 5.0},
     },
     "camera dropout 0.3": {"perception": {"dropout": 0.3}},
     "combined": {
@@ -41,7 +42,7 @@ CELLS: dict[str, dict[str, dict[str, float]]] = {
         "perception": {"dropout": 0.3},
     },
 }
-"""Each cell: the world's fault injection (skill → field → value) for its runs."""
+"""Each cell: the world's fault injection (section of ``faults`` → field → value)."""
 
 COMPLETION_TARGET = 0.95
 

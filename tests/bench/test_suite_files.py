@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import shutil
 from pathlib import Path
@@ -33,12 +34,37 @@ def test_the_suite_spans_types_missing_patterns_paces_sensors_and_faults() -> No
     assert any(m and not m & shared for m in missing)  # type-specific only
     assert len({s.world.worker.pace for s in scenarios}) >= 3
     assert len({s.spec.perception.accuracy for s in scenarios}) >= 3
-    assert any(
-        s.spec.faults and any(f.grasp_slip for f in s.world.faults.values()) for s in scenarios
-    )
+    assert any(s.spec.faults and s.world.faults.pick.grasp_slip > 0 for s in scenarios)
     for s in scenarios:  # the load-independent planner setting
         assert s.spec.planner.time_limit == 0 and s.spec.planner.charge is not None
         assert s.spec.planner.simulations is not None
+
+
+def test_the_suite_worlds_are_the_workshop_but_for_their_one_change() -> None:
+    from agr.worlds.hotel import builtin_world
+    from agr.worlds.loader import load_world
+
+    workshop = load_world(builtin_world("workshop"))
+    copies = sorted((suite_folder() / "worlds").glob("*.yaml"))
+    assert len(copies) == 3
+    for path in copies:
+        world = load_world(path)
+        timing = world.hotel.model.timing
+        assert timing is not None and workshop.hotel.model.timing is not None
+        undone = dataclasses.replace(
+            world,
+            worker=dataclasses.replace(world.worker, pace=workshop.worker.pace),
+            faults=workshop.faults,
+            hotel=dataclasses.replace(
+                world.hotel,
+                model=dataclasses.replace(
+                    world.hotel.model,
+                    timing=dataclasses.replace(timing, pace=workshop.hotel.model.timing.pace),
+                ),
+            ),
+        )
+        assert undone == workshop, f"{path.name} drifted from workshop.yaml"
+        assert world != workshop
 
 
 def test_every_file_in_the_folder_is_picked_up(tmp_path: Path) -> None:

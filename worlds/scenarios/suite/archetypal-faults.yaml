@@ -1,4 +1,4 @@
-# Suite scenario: the archetypal situation with faults injected: grasps slip (0.15), paths blocked (0.2).
+# Suite scenario: the archetypal situation with faults injected: grasps slip (0.15), paths blocked (0.2), camera frames lost (0.1).
 # Type A; missing: dark_green, yellow.
 scenario: archetypal-faults
 world: worlds/workshop-faults.yaml

@@ -1,5 +1,5 @@
 # A copy of worlds/workshop.yaml for the scenario suite, with one change: the worker steps every 6 s (worker.pace and hotel.model.timing.pace).
-# Keep it in step with workshop.yaml otherwise.
+# Keep it in step with workshop.yaml otherwise (tests/bench/test_suite_files.py checks).
 # The workshop of the paper's assistance scenario (spec §1): eight colour-coded
 # parts, hotel types A and B with four common and two type-specific parts each.
 hotel:
@@ -29,6 +29,10 @@ hotel:
     # its published pause of 0.25.
     timing: {pace: 6.0, perceive: 2.1, inspect_type: 2.1, inspect_inventory: 2.1, bring: 39.0}
     bring_success: 1.0
+    # A dropped box that the robot cannot find or pick up again is lost for good (the
+    # BRING observation 'lost', the part unavailable). Rare: most dropped boxes are
+    # picked up again (trees/tasks/bring_part.yaml), so the planner barely weighs it.
+    bring_lost: 0.02
     rewards:
       # A look takes ~2 s here, a delivery ~39 s: at the published −0.5 per look,
       # watching the worker for the length of one delivery would cost as much as a
@@ -120,6 +124,7 @@ faults:
   navigate: {path_blocked: 0.0, extra_delay: 0.0}
   pick: {grasp_slip: 0.0, extra_delay: 0.0}
   place: {extra_delay: 0.0}
+  perception: {dropout: 0.0}   # probability that an observation's camera frame is lost
 
 simulation:
   time_step: 0.005          # 200 physics steps per simulated second
