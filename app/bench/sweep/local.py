@@ -22,8 +22,17 @@ from .items import WorkItem, failed
 
 
 def _serve(conn: Connection) -> None:
-    """A worker process: run the items it is sent until told to stop."""
+    """A worker process: run the items it is sent until told to stop.
+
+    Ctrl-C reaches every process of the terminal's group; the driver handles it (it
+    journals what finished and kills the workers), so a worker ignores it rather than
+    print a traceback of its own.
+    """
+    import signal
+
     from .worker import execute
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     while True:
         try:
