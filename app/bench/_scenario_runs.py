@@ -27,8 +27,14 @@ TASK = "agr.app.bench._scenario_runs:run_scenario"
 BUILTIN = "builtin:"
 
 TIMING_FIELDS = frozenset({"wall_seconds", "real_time_factor", "mean_decision_latency"})
-"""Summary fields that measure the machine; every other field is fixed by the item
-when the planner is budgeted in simulations with a fixed charge."""
+"""Summary fields that measure the machine (with the watchdog's ``max_…_seconds``, see
+:func:`is_timing`); every other field is fixed by the item when the planner is
+budgeted in simulations with a fixed charge (``sim_seconds`` is simulated time)."""
+
+
+def is_timing(key: str) -> bool:
+    """Whether a summary field is a wall-clock measurement of this machine."""
+    return key in TIMING_FIELDS or (key.startswith("max_") and key.endswith("_seconds"))
 
 
 def scenarios_root() -> Path:
@@ -188,4 +194,4 @@ def aggregate(summaries: Sequence[Mapping[str, Any]], failed: int = 0) -> dict[s
 
 def without_timings(summary: Mapping[str, Any]) -> dict[str, Any]:
     """A summary without the fields that measure the machine (for comparisons)."""
-    return {k: v for k, v in summary.items() if k not in TIMING_FIELDS}
+    return {k: v for k, v in summary.items() if not is_timing(k)}

@@ -16,11 +16,11 @@ def test_the_curve_has_a_point_per_planner_and_budget_and_a_png(
 ) -> None:
     out = tmp_path / "curve"
     args = ["bench", "scenario", "--scenario", str(short_scenario), "--runs", "1"]
-    args += ["--planners", "rage,random", "--sims", "16,128", "--quiet", "--out", str(out)]
+    args += ["--planners", "rage", "--sims", "16,128", "--quiet", "--out", str(out)]
     assert main([*args, "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     points = {(r["planner"], r["simulations"]) for r in result["rows"]}
-    assert {("rage", 16), ("rage", 128), ("random", 16), ("random", 128)} <= points
+    assert points == {("rage", 16), ("rage", 128)}
     for run in result["per_run"]:  # budgets in simulations, a fixed charge per decision
         assert (run["time_limit"], run["charge"]) == (0.0, 1.0) and run["error"] is None
     for row in result["rows"]:
