@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from agr.app.bench.scenario import OMNISCIENT, installed_planners
 from agr.app.cli import main
 
 
@@ -20,7 +21,10 @@ def test_the_curve_has_a_point_per_planner_and_budget_and_a_png(
     assert main([*args, "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     points = {(r["planner"], r["simulations"]) for r in result["rows"]}
-    assert points == {("rage", 16), ("rage", 128)}
+    expected = {("rage", 16), ("rage", 128)}
+    if OMNISCIENT in installed_planners():  # the reference line comes with the curve
+        expected |= {(OMNISCIENT, 16), (OMNISCIENT, 128)}
+    assert points == expected
     for run in result["per_run"]:  # budgets in simulations, a fixed charge per decision
         assert (run["time_limit"], run["charge"]) == (0.0, 1.0) and run["error"] is None
     for row in result["rows"]:
