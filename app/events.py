@@ -137,6 +137,7 @@ class TaskRef:
     action: int
     label: str
     part: str | None = None
+    kind: str | None = None
 
 
 # -- the kinds ------------------------------------------------------------------------
@@ -197,6 +198,7 @@ class DecisionMade(Event):
     name: str
     simulations: int = 0
     seconds: float = 0.0
+    planner_seconds: float = 0.0
     simulations_per_second: float = 0.0
     particles: int = 0
     tree_nodes: int = 0
@@ -352,6 +354,7 @@ class TreeReloaded(Event):
     file: str
     accepted: bool
     error: str | None = None
+    warning: str | None = None
 
 
 @_declare
@@ -372,6 +375,7 @@ class LogMessage(Event):
     level: LogLevel
     message: str
     source: str | None = None
+    traceback: str | None = None
 
 
 RUN_STARTED: Final = RunStarted.kind

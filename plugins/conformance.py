@@ -234,7 +234,7 @@ def check_stop(factory: PlannerFactory) -> None:
 
     def run() -> None:
         try:
-            calls.plan(problem, Budget(simulations=10**9))
+            calls.plan(problem, Budget(simulations=1 << 24))  # the core's largest budget
         except BaseException as exc:
             failure.append(exc)
         finally:

@@ -66,8 +66,11 @@ def test_observations_decode_what_the_model_encodes(small: Problem) -> None:
     bring = small.bring(parts[0])
     assert small.observation(bring.id, 1).delivered is True
     assert small.observation(bring.id, 0).describe() == f"{bring.name}: not delivered"
+    lost = small.observation(bring.id, _native.BRING_LOST)  # the box is gone for good
+    assert lost.lost is True and lost.delivered is False
+    assert lost.describe() == f"{bring.name}: lost"
     with pytest.raises(ValueError, match="out of range"):
-        small.observation(bring.id, 2)
+        small.observation(bring.id, _native.BRING_LOST + 1)
 
 
 def test_the_belief_summary_of_particles_is_the_native_one(small: Problem) -> None:
