@@ -76,7 +76,7 @@ def world_grasp(client: int, body: int, geometry: BoxGeometry) -> tuple[Vec3, Ve
 
 
 UPRIGHT = 0.999  # cos of the tilt below which a box counts as tilted
-MAX_TILT_COS = 0.85  # boxes tilted further (about 32°) cannot be grasped from above
+MAX_TILT_COS = 0.75  # boxes tilted further (about 41°) cannot be grasped from above
 
 
 def box_up(client: int, body: int) -> Vec3:
