@@ -73,6 +73,7 @@ ALREADY_THERE = object()
 """What :meth:`SkillNode.make` returns when there is nothing to do (the node succeeds)."""
 
 FLOOR_REACH = (0.42, 0.5)  # metres from the arm mount at which a box on the floor is picked
+DECK_SEEN_Z = 0.35  # metres: a box seen above this, over the base, lies on the deck (top 0.4)
 
 
 class _StepWithClock:
@@ -379,7 +380,9 @@ class LocateBox(AgrLeaf):
             return None
         x, y, z = sighting.position
         base = robot.model.base_pose()
-        on_robot = z > 0.2 and not robot.rect_free(base, [Obstacle2D("seen", x, y, 0.01, 0.01)])
+        on_robot = z > DECK_SEEN_Z and not robot.rect_free(
+            base, [Obstacle2D("seen", x, y, 0.01, 0.01)]
+        )
         return {"part": part, "x": x, "y": y, "z": z, "on_robot": on_robot}
 
     def _end(self, ok: bool, detail: str) -> Status:
