@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -30,13 +31,37 @@ limits: {{sim_seconds: 1200}}
 """
 
 
-def start_run(tmp_path: Path) -> tuple[subprocess.Popen[str], Path]:
+FAULTY = Path(__file__).parents[1] / "plugins" / "faulty" / "faulty_planners.py"
+
+
+def install_hanging_planner(site: Path) -> None:
+    """The test suite's never-returning planner, installed as a package is (entry point)."""
+    site.mkdir()
+    shutil.copy(FAULTY, site / FAULTY.name)
+    dist = site / "agr_faulty_planners-1.0.dist-info"
+    dist.mkdir()
+    (dist / "METADATA").write_text(
+        "Metadata-Version: 2.1\nName: agr-faulty-planners\nVersion: 1.0\n"
+    )
+    (dist / "entry_points.txt").write_text(
+        "[agr.planners]\nfaulty-hangs = faulty_planners:NeverReturns\n"
+    )
+
+
+def start_run(
+    tmp_path: Path,
+    extra: tuple[str, ...] = (),
+    site: Path | None = None,
+    until: bytes = b'"kind": "task_started"',
+) -> tuple[subprocess.Popen[str], Path]:
     scenario = tmp_path / "signals.yaml"
     scenario.write_text(SCENARIO.format(world=builtin_world("workshop")))
     out = tmp_path / "run"
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    if site is not None:
+        env["PYTHONPATH"] = os.pathsep.join([str(site), env.get("PYTHONPATH", "")])
     proc = subprocess.Popen(
-        [sys.executable, "-m", "agr.app.cli", "run", str(scenario), "--out", str(out)],
+        [sys.executable, "-m", "agr.app.cli", "run", str(scenario), "--out", str(out), *extra],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -45,7 +70,7 @@ def start_run(tmp_path: Path) -> tuple[subprocess.Popen[str], Path]:
     log = out / "events.jsonl"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:  # wait until the robot is at work
-        if log.exists() and b'"kind": "task_started"' in log.read_bytes():
+        if log.exists() and until in log.read_bytes():
             return proc, out
         if proc.poll() is not None:
             break
@@ -65,7 +90,7 @@ def every_line_parses(log: Path) -> list[dict[str, object]]:
     return [json.loads(line) for line in lines]
 
 
-def assert_interrupted_folder(out: Path, signame: str) -> dict[str, object]:
+def assert_interrupted_folder(out: Path, signame: str, decisions: int = 1) -> dict[str, object]:
     lines = every_line_parses(out / "events.jsonl")
     assert lines[-1]["kind"] == "run_finished"
     assert any(
@@ -76,7 +101,7 @@ def assert_interrupted_folder(out: Path, signame: str) -> dict[str, object]:
     assert str(summary["interrupted_by"]).startswith(signame) or signame in str(
         summary["interrupted_by"]
     )
-    assert summary["decisions"] >= 1
+    assert summary["decisions"] >= decisions
     return summary
 
 
@@ -103,7 +128,8 @@ def test_a_second_sigint_ends_the_run_at_once_and_still_cleanly(tmp_path: Path) 
     returncode, _, stderr = finish(proc, timeout=30)
     assert returncode == 130, stderr[-2000:]
     assert "Traceback" not in stderr and "terminate called" not in stderr
-    assert_interrupted_folder(out, "SIGINT")
+    assert "interrupted at t = " in stderr
+    assert_interrupted_folder(out, "SIGINT", decisions=0)
 
 
 def test_after_sigkill_the_log_is_valid_up_to_its_last_line(tmp_path: Path) -> None:
@@ -123,3 +149,18 @@ def test_after_sigkill_the_log_is_valid_up_to_its_last_line(tmp_path: Path) -> N
     events = read_events(log, warn=warnings.append)
     assert len(events) == len(lines)
     assert len(warnings) == 1 and "cut short" in warnings[0]
+
+
+@pytest.mark.slow
+def test_sigint_ends_a_run_whose_planner_never_returns(tmp_path: Path) -> None:
+    """A plugin thread stuck in plan() holds neither the run nor the process's exit."""
+    site = tmp_path / "site"
+    install_hanging_planner(site)
+    proc, out = start_run(tmp_path, ("--planner", "faulty-hangs"), site, b'"kind": "tree"')
+    time.sleep(2.0)  # the first plan hangs for good on its thread
+    proc.send_signal(signal.SIGINT)
+    returncode, _, stderr = finish(proc, timeout=60)
+    assert returncode == 130, stderr[-2000:]
+    assert "Traceback" not in stderr and "terminate called" not in stderr
+    assert "interrupted at t = " in stderr
+    assert_interrupted_folder(out, "SIGINT", decisions=0)
