@@ -27,8 +27,14 @@ TASK = "agr.app.bench._scenario_runs:run_scenario"
 BUILTIN = "builtin:"
 
 TIMING_FIELDS = frozenset({"wall_seconds", "real_time_factor", "mean_decision_latency"})
-"""Summary fields that measure the machine; every other field is fixed by the item
-when the planner is budgeted in simulations with a fixed charge."""
+"""Summary fields that measure the machine (with the watchdog's ``max_…_seconds``, see
+:func:`is_timing`); every other field is fixed by the item when the planner is
+budgeted in simulations with a fixed charge (``sim_seconds`` is simulated time)."""
+
+
+def is_timing(key: str) -> bool:
+    """Whether a summary field is a wall-clock measurement of this machine."""
+    return key in TIMING_FIELDS or (key.startswith("max_") and key.endswith("_seconds"))
 
 
 def scenarios_root() -> Path:
@@ -60,20 +66,32 @@ def locate(ref: str, files: Path) -> Path:
 
 
 def _with_faults(scenario: Any, faults: Mapping[str, Mapping[str, float]]) -> Any:
-    """``scenario`` with exactly these injected faults (skill → field → value), on."""
-    from agr.worlds.world import FaultSpec
+    """``scenario`` with exactly these injected faults (section → field → value), on.
 
-    known = {f.name for f in dataclasses.fields(FaultSpec)}
-    table = {}
-    for skill, values in faults.items():
+    Sections are those of the world's ``faults`` (``navigate``, ``pick``, ``place``,
+    ``look``, ``perception``); what an item does not name is off.
+    """
+    from agr.worlds.world import FaultsSpec
+
+    off = FaultsSpec()
+    sections = [f.name for f in dataclasses.fields(FaultsSpec)]
+    changes = {}
+    for name, values in faults.items():
+        if name not in sections:
+            raise ValueError(
+                f"fault section '{name}' is not in this build's world schema "
+                f"(sections: {', '.join(sections)})"
+            )
+        default = getattr(off, name)
+        known = {f.name for f in dataclasses.fields(default)}
         unknown = sorted(set(values) - known)
         if unknown:
             raise ValueError(
-                f"fault field(s) {', '.join(unknown)} of '{skill}' are not supported by this "
-                f"build's world schema (fields: {', '.join(sorted(known))})"
+                f"fault field(s) {', '.join(unknown)} of '{name}' are not in this build's "
+                f"world schema (fields: {', '.join(sorted(known))})"
             )
-        table[skill] = FaultSpec(**values)
-    world = dataclasses.replace(scenario.world, faults=table)
+        changes[name] = dataclasses.replace(default, **values)
+    world = dataclasses.replace(scenario.world, faults=FaultsSpec(**changes))
     spec = dataclasses.replace(scenario.spec, faults=True)
     return dataclasses.replace(scenario, world=world, spec=spec)
 
@@ -86,9 +104,7 @@ def prepared(params: Mapping[str, Any], files: Path) -> Any:
     scenario = load_scenario(locate(params["scenario"], files))
     planner = scenario.spec.planner
     changes = {
-        k: params[k]
-        for k in ("name", "simulations", "time_limit", "charge")
-        if params.get(k) is not None
+        k: params[k] for k in ("simulations", "time_limit", "charge") if params.get(k) is not None
     }
     if params.get("planner") is not None:
         changes["name"] = params["planner"]
@@ -118,8 +134,8 @@ def folder_check(folder: Path) -> dict[str, Any]:
                     break
     summary = folder / "summary.json"
     try:
-        ended = "completed" in json.loads(summary.read_text())
-        if not ended:
+        data = json.loads(summary.read_text())
+        if "ended" not in data or "completed" not in data:
             problems.append("summary.json does not say how the run ended")
     except (OSError, json.JSONDecodeError):
         problems.append("summary.json missing or unreadable")
@@ -137,18 +153,18 @@ def run_scenario(params: Mapping[str, Any], context: ItemContext) -> dict[str, A
 
 
 def deliveries(summary: Mapping[str, Any]) -> dict[str, int]:
-    """Counts of the run's successful deliveries by class.
+    """Counts of the run's successful deliveries by verdict, and the needs missed.
 
-    wrong: a part the true type does not use; redundant: a part the type uses that
-    was already at hand; needed: a missing part of the type.
+    The verdicts (wrong / redundant / needed) are the summary's own, defined once in
+    :mod:`agr.app.summary`; ``missed``: parts the type needed that were never brought.
     """
+    from agr.app.summary import VERDICTS
+
     brought = summary.get("parts_brought") or []
-    wrong = sum(1 for b in brought if not b["in_type"])
-    needed = sum(1 for b in brought if b["in_type"] and b["needed"])
-    redundant = sum(1 for b in brought if b["in_type"] and not b["needed"])
-    got = {b["part"] for b in brought if b["needed"]}
-    missed = len(set(summary.get("needed_parts") or []) - got)
-    return {"wrong": wrong, "redundant": redundant, "needed": needed, "missed": missed}
+    counts: dict[str, int] = {v: sum(1 for b in brought if b.get("verdict") == v) for v in VERDICTS}
+    got = {b["part"] for b in brought if b.get("verdict") == "needed"}
+    counts["missed"] = len(set(summary.get("needed_parts") or []) - got)
+    return counts
 
 
 def _mean(values: Iterable[float | None]) -> float | None:
@@ -178,4 +194,4 @@ def aggregate(summaries: Sequence[Mapping[str, Any]], failed: int = 0) -> dict[s
 
 def without_timings(summary: Mapping[str, Any]) -> dict[str, Any]:
     """A summary without the fields that measure the machine (for comparisons)."""
-    return {k: v for k, v in summary.items() if k not in TIMING_FIELDS}
+    return {k: v for k, v in summary.items() if not is_timing(k)}

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from agr.app.bench import _scenario_runs as runs
-from agr.app.bench._table import render_table
+from agr.app.bench._table import render_failures, render_table
 from agr.app.bench.sweep import (
     SweepReport,
     UsageError,
@@ -34,6 +34,7 @@ from agr.app.bench.sweep import (
     run_sweep,
     sweep_options,
 )
+from agr.app.commands import args as arg
 
 if TYPE_CHECKING:
     from agr.app.scenario import Scenario
@@ -45,8 +46,10 @@ OMNISCIENT = "omniscient"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="archetypal", help="scenario file or built-in name")
-    parser.add_argument("--runs", type=int, default=20, help="seeds per planner and budget")
-    parser.add_argument("--seed", type=int, default=1, help="seed of the first run")
+    parser.add_argument(
+        "--runs", type=arg.positive_int, default=20, help="seeds per planner and budget"
+    )
+    parser.add_argument("--seed", type=arg.seed, default=1, help="seed of the first run")
     parser.add_argument(
         "--planners",
         "--planner",
@@ -288,8 +291,6 @@ def render_rows(rows: list[dict[str, Any]], first: list[str]) -> str:
 
 
 def render(result: dict[str, Any]) -> str:
-    from agr.app.bench.figure import render_failures
-
     per_run = render_table(
         ["seed", "planner", "sims", "done", "completion s", "waiting s", "brought"],
         [

@@ -30,11 +30,10 @@ from typing import Any
 
 from agr import _native
 from agr.app.bench._table import render_table
-from agr.app.bench.sweep import UsageError
-from agr.plugins.api import Budget, Planner, is_reference, load_planner
+from agr.app.commands import args as arg
+from agr.plugins.api import PLANNER_GROUP, Budget, Planner, is_reference, load_planner
 from agr.plugins.pomdp import Problem, deployed_problem
 from agr.worlds.hotel import builtin_world
-from agr.worlds.yamlio import ConfigError
 
 NAME = "speed"
 HELP = "planner simulations/s, decision latency and peak memory on each world's model"
@@ -52,18 +51,34 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "'rocksample' for RockSample(7, 8))",
     )
     parser.add_argument(
-        "--planner", action="append", help="planner plugin (repeat; default: pomcp and rage)"
+        "--planner",
+        action="append",
+        type=arg.plugin_name(PLANNER_GROUP),
+        help="planner plugin (repeat; default: pomcp and rage)",
     )
-    parser.add_argument("--sims", default="1024,4096", help="budgets, comma-separated")
     parser.add_argument(
-        "--threads", default="1,0", help="thread counts, comma-separated (0: all cores)"
+        "--sims",
+        type=arg.csv(arg.positive_int),
+        default="1024,4096",
+        help="budgets, comma-separated",
     )
-    parser.add_argument("--decisions", type=int, default=20, help="decisions per row")
-    parser.add_argument("--memory-sims", type=int, default=65536, help="budget of the memory run")
     parser.add_argument(
-        "--accuracy", type=float, default=None, help="sensor accuracy α (default: the world's)"
+        "--threads",
+        type=arg.csv(arg.int_range(0, 256)),
+        default="1,0",
+        help="thread counts, comma-separated (0: all cores)",
     )
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--decisions", type=arg.positive_int, default=20, help="decisions per row")
+    parser.add_argument(
+        "--memory-sims", type=arg.positive_int, default=65536, help="budget of the memory run"
+    )
+    parser.add_argument(
+        "--accuracy",
+        type=arg.accuracy,
+        default=None,
+        help="sensor accuracy α (default: the world's)",
+    )
+    parser.add_argument("--seed", type=arg.seed, default=1)
     parser.add_argument("--no-memory", action="store_true", help="skip the memory runs")
 
 
@@ -83,21 +98,11 @@ class Row:
     reused_fraction: float
 
 
-def _integers(text: str, flag: str, low: int) -> list[int]:
-    try:
-        values = [int(s) for s in text.split(",") if s.strip()]
-    except ValueError:
-        raise UsageError(f"{flag}: '{text}' is not a comma-separated list of integers") from None
-    if not values or any(v < low for v in values):
-        raise UsageError(f"{flag}: every value must be at least {low}, got '{text}'")
-    return values
-
-
 def _problem(world: str, accuracy: float | None) -> Problem:
     path = Path(world)
     if not path.exists() and not builtin_world(world).exists():
-        raise UsageError(
-            f"--world: no world file '{world}'", "give a path or small_hotel / workshop"
+        raise arg.bad_argument(
+            "--world", f"no world file '{world}'", "give a path, small_hotel or workshop"
         )
     return deployed_problem(world, accuracy)
 
@@ -200,12 +205,8 @@ def _peak_memory(world: str, planner: str, simulations: int, threads: int, seed:
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
-    budgets = _integers(str(args.sims), "--sims", 1)
-    counts = list(
-        dict.fromkeys(_native.resolve_threads(t) for t in _integers(args.threads, "--threads", 0))
-    )
-    if args.decisions < 1:
-        raise UsageError("--decisions: must be at least 1")
+    budgets: list[int] = args.sims  # checked by the argument layer
+    counts = list(dict.fromkeys(_native.resolve_threads(t) for t in args.threads))
     worlds = args.world or list(WORLDS)
     planners = args.planner or list(PLANNERS)
     rows: list[dict[str, Any]] = []
@@ -217,10 +218,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                     figures = measure_rocksample(sims, threads, args.decisions, args.seed)
                     rows.append({"world": world, "planner": "pomcp", "threads": threads, **figures})
             continue
-        try:
-            problem = _problem(world, args.accuracy)
-        except ConfigError as exc:
-            raise UsageError(str(exc)) from exc
+        problem = _problem(world, args.accuracy)
         for planner in planners:
             for sims in budgets:
                 for threads in counts:

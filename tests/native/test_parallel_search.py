@@ -94,13 +94,13 @@ def test_a_stop_request_ends_every_thread(workshop: Problem) -> None:
     planner = _native.AgrPlanner(workshop.model, rage(2), 4)
     planner.reset(1000)
     result: dict[str, Any] = {}
-    worker = threading.Thread(target=lambda: result.update(planner.plan(10**9, 600.0)))
+    worker = threading.Thread(target=lambda: result.update(planner.plan(10**7, 600.0)))
     worker.start()
     time.sleep(0.3)
     planner.stop()
     worker.join(timeout=30)
     assert not worker.is_alive()
-    assert result["stopped"] and 0 < result["simulations"] < 10**9
+    assert result["stopped"] and 0 < result["simulations"] < 10**7
 
 
 def test_the_thread_count_may_change_between_decisions(small: Problem) -> None:

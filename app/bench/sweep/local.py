@@ -22,8 +22,17 @@ from .items import WorkItem, failed
 
 
 def _serve(conn: Connection) -> None:
-    """A worker process: run the items it is sent until told to stop."""
+    """A worker process: run the items it is sent until told to stop.
+
+    Ctrl-C reaches every process of the terminal's group; the driver handles it (it
+    journals what finished and kills the workers), so a worker ignores it rather than
+    print a traceback of its own.
+    """
+    import signal
+
     from .worker import execute
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     while True:
         try:
@@ -52,9 +61,10 @@ class LocalBackend:
     def __init__(self, limits: Limits) -> None:
         self.limits = limits
         self._context = multiprocessing.get_context("spawn")
+        self._slots = 0
 
     def describe(self) -> dict[str, Any]:
-        return {"backend": self.name, "jobs": self.limits.jobs}
+        return {"backend": self.name, "jobs": self.limits.jobs, "slots": self._slots}
 
     def _start(self) -> _Slot:
         parent, child = self._context.Pipe()
@@ -89,6 +99,7 @@ class LocalBackend:
         queue: deque[WorkItem] = deque(items)
         attempts: dict[str, int] = {}
         slots = [self._start() for _ in range(min(self.limits.jobs, len(items)))]
+        self._slots = len(slots)
         timeout = self.limits.timeout
 
         def assign(slot: _Slot) -> None:
@@ -124,6 +135,7 @@ class LocalBackend:
                             assign(slot)
                             continue
                     if slot.process.sentinel in ready or not slot.process.is_alive():
+                        slot.process.join(timeout=5)  # the pipe closes before the exit code is set
                         code = slot.process.exitcode
                         self._stop(slot, kill=True)
                         slots[index] = slot = self._start()

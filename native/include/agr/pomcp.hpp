@@ -65,7 +65,8 @@ class Pomcp {
   using Tree = SearchTree<D>;
 
   Pomcp(const D& domain, SearchParams params, uint64_t seed)
-      : d_(domain), p_(params), rng_(seed), seed_(seed), num_actions_(domain.num_actions()) {
+      : d_(domain), p_(params), rng_(seed), anchor_rng_(seed ^ 0x9E3779B97F4A7C15ull), seed_(seed),
+        num_actions_(domain.num_actions()) {
     if (p_.max_depth < 1) throw std::invalid_argument("max_depth: must be at least 1");
     if (p_.exploration < 0) throw std::invalid_argument("exploration: must be >= 0");
     if (num_actions_ < 1 || num_actions_ > 64)
@@ -124,7 +125,13 @@ class Pomcp {
     if (particles_.empty()) {
       out.random_fallback = true;
       stop_.store(false, std::memory_order_relaxed);
-      out.action = static_cast<int>(rng_.below(static_cast<uint32_t>(num_actions_)));
+      // Uniformly among the actions that were legal when the belief was last known
+      // (a delivery whose box is gone stays illegal without particles too).
+      const uint64_t all = num_actions_ >= 64 ? ~0ull : (1ull << num_actions_) - 1;
+      const uint64_t mask = (last_legal_ & all) ? (last_legal_ & all) : all;
+      uint32_t pick = rng_.below(static_cast<uint32_t>(__builtin_popcountll(mask)));
+      for (int a = 0; a < num_actions_; ++a)
+        if (((mask >> a) & 1u) && pick-- == 0) out.action = a;
       return out.action;
     }
     const auto count = static_cast<long>(trees_.size());
@@ -182,6 +189,7 @@ class Pomcp {
   bool update(int action, uint64_t observation) {
     if (action < 0 || action >= num_actions_)
       throw std::invalid_argument("action: out of range");
+    if (!particles_.empty()) anchor_ = particles_.front();
     std::vector<State> next;
     for (auto& t : trees_) t.take_particles(action, observation, next);
     if (!particles_.empty()) {
@@ -199,9 +207,15 @@ class Pomcp {
     }
     if (p_.ire) update_relevance();
     particles_ = std::move(next);
-    if (particles_.empty()) out_of_particles_ = true;
+    if (particles_.empty()) {
+      // Without a belief, one state follows the real actions so that the random
+      // fallback still knows the legal actions (a delivered box stays gone).
+      out_of_particles_ = true;
+      d_.step(anchor_, action, anchor_rng_);
+      last_legal_ = d_.legal_actions(anchor_);
+    }
     if (p_.reuse && !particles_.empty()) {
-      const uint64_t legal = d_.legal_actions(particles_.front());
+      const uint64_t legal = last_legal_ = d_.legal_actions(particles_.front());
       for (auto& t : trees_) t.reroot(action, observation, legal);
     } else {
       clear_trees();
@@ -234,7 +248,8 @@ class Pomcp {
   }
 
   void clear_trees() {
-    const uint64_t legal = particles_.empty() ? ~0ull : d_.legal_actions(particles_.front());
+    if (!particles_.empty()) last_legal_ = d_.legal_actions(particles_.front());
+    const uint64_t legal = particles_.empty() ? ~0ull : last_legal_;
     for (auto& t : trees_) t.clear(legal);
   }
 
@@ -324,6 +339,7 @@ class Pomcp {
   const D& d_;
   SearchParams p_;
   Rng rng_;
+  Rng anchor_rng_;
   uint64_t seed_;
   int num_actions_;
   std::vector<Tree> trees_;
@@ -331,6 +347,8 @@ class Pomcp {
   bool out_of_particles_ = false;
   long last_simulations_ = 1;
   std::atomic<bool> stop_{false};
+  uint64_t last_legal_ = ~0ull;  // legal actions of the root, or of anchor_ without particles
+  State anchor_{};               // the last belief's first particle, stepped on without one
   std::vector<Feature> features_;
   std::vector<double> relevance_;
   uint32_t active_parts_ = 0;
