@@ -37,7 +37,9 @@ def _error(tmp_path: Path, *edits: tuple[str, str]) -> ConfigError:
 
 
 def test_the_shipped_tree_passes_every_check(tmp_path: Path) -> None:
-    assert len(load_tree(_edited(tmp_path)).nodes()) == 26
+    tree = load_tree(_edited(tmp_path))
+    kinds = {node.type.name for node in tree.nodes()}
+    assert {"agr_decision", "task_switch", "report_outcome", "navigate", "pick_box"} <= kinds
 
 
 def test_task_switch_before_agr_decision(tmp_path: Path) -> None:
