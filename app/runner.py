@@ -16,6 +16,7 @@ the old tree keeps running.
 from __future__ import annotations
 
 import dataclasses
+import gc
 import json
 import math
 import os
@@ -42,6 +43,13 @@ from agr.plugins.pomdp import TrueState, make_problem, world_storage
 from agr.worlds.yamlio import ConfigError
 
 Progress = Callable[[str], None]
+
+FREEZE = "once a simulated second"
+"""How often the loop moves every live object out of the collector's reach
+(``gc.freeze``). A run keeps its whole event history alive, so without it each full
+collection walks all of it: pauses of 0.2-0.6 s that land in a tick. Frozen objects are
+never collected; those of a run live until its end anyway.
+"""
 
 HOLD_WAIT = 0.005
 """Wall seconds the loop waits for a due plan before it ticks the tree again."""
@@ -505,6 +513,7 @@ class ScenarioRun:
                 self._publish_poses()
             if step % watch_every == 0:
                 self._watch(tree, pending)
+                gc.freeze()  # see FREEZE below
             if pending and self._safe_point(tree):
                 tree.root.stop(Status.INVALID)
                 tree = pending.pop()
@@ -550,6 +559,7 @@ class ScenarioRun:
         self.bus.publish(events.POSES, self.clock.now, bodies=bodies, joints=joints)
 
     def _close(self) -> None:
+        gc.unfreeze()  # the run's objects may be collected again (see FREEZE)
         for state in self._decision_states():
             state.close()
         if hasattr(self, "scene"):
