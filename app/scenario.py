@@ -22,14 +22,30 @@ import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
+from agr.plugins.api import PERCEPTION_GROUP, PLANNER_GROUP
 from agr.worlds import paths
 from agr.worlds.hotel import builtin_world
 from agr.worlds.loader import world_from_document
 from agr.worlds.schema import build, spec
-from agr.worlds.world import World
-from agr.worlds.yamlio import Document, Path_, did_you_mean, load_yaml
+from agr.worlds.world import MAX_SEED, World
+from agr.worlds.yamlio import (
+    Collector,
+    ConfigError,
+    Document,
+    Path_,
+    did_you_mean,
+    load_yaml,
+    parse_yaml,
+    read_text,
+)
 
-from .tree.loader import trees_root
+from .checks import check_plugin_name, check_world
+from .tree.loader import load_tree, trees_root
+
+MAX_CHARGE_S = 3600.0
+"""The longest fixed planning charge of one decision (simulated seconds)."""
+MAX_SIM_SECONDS = 1e6
+"""The longest run (simulated seconds, about eleven days)."""
 
 
 @dataclass(frozen=True)
@@ -37,10 +53,17 @@ class PlannerChoice:
     """The planner and its budget (override the tree's agr_decision parameters)."""
 
     name: str | None = spec("planner plugin name", default=None)
-    simulations: int | None = spec("simulations per decision", default=None, ge=1)
-    time_limit: float | None = spec("seconds per decision", default=None, ge=0)
+    simulations: int | None = spec(
+        "simulations per decision", default=None, limit="planner.simulations"
+    )
+    time_limit: float | None = spec(
+        "seconds per decision", default=None, limit="planner.time_limit"
+    )
     charge: float | None = spec(
-        "simulated seconds per decision instead of the measured planning time", default=None, ge=0
+        "simulated seconds per decision instead of the measured planning time",
+        default=None,
+        ge=0,
+        le=MAX_CHARGE_S,
     )
 
 
@@ -62,7 +85,9 @@ class PerceptionChoice:
 class Limits:
     """When a run stops without a completed hotel."""
 
-    sim_seconds: float = spec("simulated seconds before the run gives up", default=1800.0, gt=0)
+    sim_seconds: float = spec(
+        "simulated seconds before the run gives up", default=1800.0, gt=0, le=MAX_SIM_SECONDS
+    )
 
 
 @dataclass(frozen=True)
@@ -76,10 +101,14 @@ class ScenarioSpec:
     planner: PlannerChoice = spec("planner overrides", default_factory=PlannerChoice)
     perception: PerceptionChoice = spec("perception", default_factory=PerceptionChoice)
     inventory: list[str] | None = spec("parts on the inventory table at the start", default=None)
-    seed: int = spec("the run seed: every random source derives from it", default=1, ge=0)
+    seed: int = spec(
+        "the run seed: every random source derives from it", default=1, ge=0, le=MAX_SEED
+    )
     faults: bool = spec("inject the world's faults", default=False)
     tick_hz: float = spec("behaviour tree ticks per simulated second", default=10.0, gt=0, le=200)
-    pose_hz: float = spec("pose updates per simulated second (dashboard)", default=10.0, gt=0)
+    pose_hz: float = spec(
+        "pose updates per simulated second (dashboard)", default=10.0, gt=0, le=200
+    )
     limits: Limits = spec("stop conditions", default_factory=Limits)
     paths: list[str] = spec(
         "more folders (relative to this file) that world, tree and include files may come from",
@@ -112,11 +141,27 @@ def scenario_from_document(doc: Document, path: Path_ = ()) -> Scenario:
     if isinstance(found, paths.Refusal):
         raise doc.error((*path, "world"), f"world {found.message}", found.hint)
     world_path = found
-    world = world_from_document(load_yaml(world_path))
+    try:
+        text = read_text(world_path)
+    except ConfigError as exc:  # too big, binary, unreadable: say so at the reference
+        raise doc.error((*path, "world"), f"world '{s.world}': {exc.message}", exc.hint) from None
+    world_doc = parse_yaml(text, str(world_path))
+    world = world_from_document(world_doc)
+    check_world(world, world_doc)
     found = paths.resolve_reference(s.tree, file, [trees_root()], folders)
     if isinstance(found, paths.Refusal):
         raise doc.error((*path, "tree"), f"tree {found.message}", found.hint)
     tree_path = found
+    problems = Collector()
+    if s.planner.name is not None:
+        with problems.check():
+            check_plugin_name(doc, (*path, "planner", "name"), PLANNER_GROUP, s.planner.name)
+    with problems.check():
+        where = (*path, "perception", "plugin") if "perception" in _mapping(doc, path) else path
+        check_plugin_name(doc, where, PERCEPTION_GROUP, s.perception.plugin)
+    with problems.check():
+        load_tree(tree_path, folders=folders)  # every check a run's tree load makes
+    problems.raise_any()
     hotel = world.hotel
     if s.hotel_type not in hotel.types:
         raise doc.error(
@@ -137,6 +182,11 @@ def scenario_from_document(doc: Document, path: Path_ = ()) -> Scenario:
             world, inventory=dataclasses.replace(world.inventory, parts=list(s.inventory))
         )
     return Scenario(s, world, world_path, tree_path, file, folders)
+
+
+def _mapping(doc: Document, path: Path_) -> dict[str, object]:
+    value = doc.sub(path).data if path else doc.data
+    return value if isinstance(value, dict) else {}
 
 
 def load_scenario(path: str | Path) -> Scenario:

@@ -81,7 +81,9 @@ class Observation:
     - after ``inspect_inventory``: ``parts`` are the parts reported in the inventory;
     - after ``inspect_type``: ``hotel_type`` is the type reported, None when the
       workspace was ambiguous (no type-specific part mounted);
-    - after a delivery: ``delivered`` says whether the box arrived.
+    - after a delivery: ``delivered`` says whether the box arrived, ``lost`` whether it
+      was lost for good (dropped where the robot could not find or reach it: the part
+      is out of stock from then on).
 
     ``value`` is the raw observation that ``model.step`` returns and ``Planner.update``
     takes; the other fields are None where they do not apply.
@@ -92,6 +94,7 @@ class Observation:
     parts: frozenset[str] | None = None
     hotel_type: str | None = None
     delivered: bool | None = None
+    lost: bool | None = None
 
     @property
     def ambiguous(self) -> bool:
@@ -102,7 +105,8 @@ class Observation:
         """A readable line, e.g. ``perceive: assembled {magenta, purple}``."""
         kind = self.action.kind
         if kind == "bring":
-            return f"{self.action.name}: {'delivered' if self.delivered else 'not delivered'}"
+            outcome = "delivered" if self.delivered else "lost" if self.lost else "not delivered"
+            return f"{self.action.name}: {outcome}"
         if kind == "inspect_type":
             return f"inspect_type: {self.hotel_type or 'ambiguous'}"
         what = "assembled" if kind == "perceive" else "in the inventory"
@@ -211,7 +215,7 @@ class Problem:
         """How many observation values ``action`` can give (they are 0 .. count − 1)."""
         kind = self.action(action).kind
         if kind == "bring":
-            return 2
+            return _native.BRING_LOST + 1  # failed, delivered, lost
         if kind == "inspect_type":
             return 1 + self.model.num_types
         return 1 << self.num_parts
@@ -225,7 +229,12 @@ class Problem:
         if not 0 <= value < count:
             raise ValueError(f"observation {value} of {a.name} is out of range [0, {count})")
         if a.kind == "bring":
-            return Observation(a, value, delivered=value == 1)
+            return Observation(
+                a,
+                value,
+                delivered=value == _native.BRING_DELIVERED,
+                lost=value == _native.BRING_LOST,
+            )
         if a.kind == "inspect_type":
             reported = self.hotel.type_names[value - 1] if value > 0 else None
             return Observation(a, value, hotel_type=reported)
@@ -325,6 +334,7 @@ def describe(
     d.expertise = m.expertise
     d.pause = m.pause
     d.bring_success = m.bring_success
+    d.bring_lost = m.bring_lost
     d.discount = m.discount
     d.horizon = m.horizon
     d.entropy_threshold = m.entropy_threshold

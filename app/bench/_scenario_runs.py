@@ -27,8 +27,14 @@ TASK = "agr.app.bench._scenario_runs:run_scenario"
 BUILTIN = "builtin:"
 
 TIMING_FIELDS = frozenset({"wall_seconds", "real_time_factor", "mean_decision_latency"})
-"""Summary fields that measure the machine; every other field is fixed by the item
-when the planner is budgeted in simulations with a fixed charge."""
+"""Summary fields that measure the machine (with the watchdog's ``max_…_seconds``, see
+:func:`is_timing`); every other field is fixed by the item when the planner is
+budgeted in simulations with a fixed charge (``sim_seconds`` is simulated time)."""
+
+
+def is_timing(key: str) -> bool:
+    """Whether a summary field is a wall-clock measurement of this machine."""
+    return key in TIMING_FIELDS or (key.startswith("max_") and key.endswith("_seconds"))
 
 
 def scenarios_root() -> Path:
@@ -60,20 +66,32 @@ def locate(ref: str, files: Path) -> Path:
 
 
 def _with_faults(scenario: Any, faults: Mapping[str, Mapping[str, float]]) -> Any:
-    """``scenario`` with exactly these injected faults (skill → field → value), on."""
-    from agr.worlds.world import FaultSpec
+    """``scenario`` with exactly these injected faults (section → field → value), on.
 
-    known = {f.name for f in dataclasses.fields(FaultSpec)}
-    table = {}
-    for skill, values in faults.items():
+    Sections are those of the world's ``faults`` (``navigate``, ``pick``, ``place``,
+    ``look``, ``perception``); what an item does not name is off.
+    """
+    from agr.worlds.world import FaultsSpec
+
+    off = FaultsSpec()
+    sections = [f.name for f in dataclasses.fields(FaultsSpec)]
+    changes = {}
+    for name, values in faults.items():
+        if name not in sections:
+            raise ValueError(
+                f"fault section '{name}' is not in this build's world schema "
+                f"(sections: {', '.join(sections)})"
+            )
+        default = getattr(off, name)
+        known = {f.name for f in dataclasses.fields(default)}
         unknown = sorted(set(values) - known)
         if unknown:
             raise ValueError(
-                f"fault field(s) {', '.join(unknown)} of '{skill}' are not supported by this "
-                f"build's world schema (fields: {', '.join(sorted(known))})"
+                f"fault field(s) {', '.join(unknown)} of '{name}' are not in this build's "
+                f"world schema (fields: {', '.join(sorted(known))})"
             )
-        table[skill] = FaultSpec(**values)
-    world = dataclasses.replace(scenario.world, faults=table)
+        changes[name] = dataclasses.replace(default, **values)
+    world = dataclasses.replace(scenario.world, faults=FaultsSpec(**changes))
     spec = dataclasses.replace(scenario.spec, faults=True)
     return dataclasses.replace(scenario, world=world, spec=spec)
 
@@ -176,4 +194,4 @@ def aggregate(summaries: Sequence[Mapping[str, Any]], failed: int = 0) -> dict[s
 
 def without_timings(summary: Mapping[str, Any]) -> dict[str, Any]:
     """A summary without the fields that measure the machine (for comparisons)."""
-    return {k: v for k, v in summary.items() if k not in TIMING_FIELDS}
+    return {k: v for k, v in summary.items() if not is_timing(k)}

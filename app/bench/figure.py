@@ -23,7 +23,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from agr.app.bench._table import render_table
+from agr.app.bench._table import render_failures, render_table
 from agr.app.bench.sweep import (
     SweepReport,
     UsageError,
@@ -34,6 +34,7 @@ from agr.app.bench.sweep import (
     sweep_options,
 )
 from agr.app.bench.sweep.worker import ItemContext
+from agr.app.commands import args as arg
 
 NAME = "figure"
 HELP = "the published experiment: return vs. simulations per planner and accuracy"
@@ -50,9 +51,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--planners", default="pomcp,rage", help="comma-separated plugin names")
     parser.add_argument("--accuracies", default="0.5,0.85", help="comma-separated α values")
     parser.add_argument("--sims", default="16,64,256,1024", help="simulations per decision")
-    parser.add_argument("--runs", type=int, default=20, help="episodes per point")
-    parser.add_argument("--seed", type=int, default=1, help="base of the episode seeds")
-    parser.add_argument("--chunk", type=int, default=10, help="episodes per work item")
+    parser.add_argument("--runs", type=arg.positive_int, default=20, help="episodes per point")
+    parser.add_argument("--seed", type=arg.seed, default=1, help="base of the episode seeds")
+    parser.add_argument("--chunk", type=arg.positive_int, default=10, help="episodes per work item")
     parser.add_argument("--world", default="small_hotel", help="world file or built-in name")
     add_sweep_arguments(parser, out="bench-out/figure")
 
@@ -264,12 +265,3 @@ def render(result: dict[str, Any]) -> str:
     lines += [render_failures(result["sweep"])] if result["sweep"]["failed"] else []
     lines.append(f"wrote {result['csv']} and {result['png']}")
     return "\n".join(line for line in lines)
-
-
-def render_failures(sweep: Mapping[str, Any]) -> str:
-    """The failed items of a sweep, one line each with their parameters."""
-    rows = []
-    for f in sweep["failed"]:
-        params = ", ".join(f"{k}={v}" for k, v in sorted(f["params"].items()))
-        rows.append(f"  {f['key']}: {f['error']} ({params})")
-    return "\n".join([f"{len(rows)} item(s) FAILED (the table leaves them out):", *rows])

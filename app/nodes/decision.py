@@ -39,6 +39,7 @@ behaviour, so a hot-reloaded tree carries on with the same belief.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import queue
 import threading
 import time
@@ -52,10 +53,11 @@ from py_trees.common import Access, Status
 
 from agr import _native
 from agr.app import events
-from agr.app.tasks import Task, TaskOutcome
+from agr.app.tasks import TASK_KINDS, Task, TaskOutcome
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
 from agr.plugins.api import (
+    PLANNER_GROUP,
     BeliefSummary,
     Budget,
     Decision,
@@ -69,9 +71,15 @@ from agr.plugins.api import (
     planner_name,
 )
 from agr.plugins.pomdp import Problem, TrueState, rules_of
+from agr.worlds import limits
 from agr.worlds.schema import spec
 from agr.worlds.yamlio import Location
 
+TASK_FIELDS: dict[str, tuple[str, ...]] = {
+    kind: tuple(f.name for f in dataclasses.fields(Task)) for kind in TASK_KINDS
+}
+"""The task kinds this node writes to ``task`` and their fields (from :class:`Task`):
+what a tree's ``task_switch`` branches and ``{task.x}`` placeholders are checked against."""
 SAFE_ACTION = _native.PERCEIVE
 """Looking at the workspace changes nothing in the world: the fallback decision."""
 
@@ -90,20 +98,26 @@ class DecisionParams:
     """Parameters of agr_decision (a scenario file may override them)."""
 
     planner: str = spec("planner plugin (agr.planners entry point)", default="rage")
-    simulations: int = spec("simulations per decision", default=4096, ge=1)
-    time_limit: float = spec("seconds per decision (0: no limit)", default=0.0, ge=0.0)
-    particles: int = spec("particles of the initial belief (0: = simulations)", default=0, ge=0)
+    simulations: int = spec("simulations per decision", default=4096, limit="planner.simulations")
+    time_limit: float = spec(
+        "seconds per decision (0: no limit)", default=0.0, limit="planner.time_limit"
+    )
+    particles: int = spec(
+        "particles of the initial belief (0: = simulations)", default=0, limit="planner.particles"
+    )
     charge: float = spec(
         "simulated seconds each decision takes instead of the measured planning time "
         "(0: measured); with no time_limit this makes runs reproducible",
         default=0.0,
         ge=0.0,
+        le=3600.0,
     )
     watchdog: float = spec(
         "wall seconds after which a plan is abandoned for the fallback when there is no "
         "time_limit (with one: twice the time_limit)",
         default=30.0,
         gt=0.0,
+        le=3600.0,
     )
 
 
@@ -602,7 +616,9 @@ def make_state_factory(
         planner = load_planner(name, where)
         time_limit = float(merged["time_limit"]) or None
         budget = Budget(simulations=int(merged["simulations"]), time_limit=time_limit)
-        particles = int(merged["particles"]) or int(merged["simulations"])
+        most = limits.limit("planner.particles")  # the core's largest belief
+        default = min(int(merged["simulations"]), int(most.hi) if most else 1 << 20)
+        particles = int(merged["particles"]) or default
         charge = float(merged["charge"])
         return DecisionState(
             problem,
@@ -698,4 +714,6 @@ NODE = NodeType(
     DecisionParams,
     optional_reads=("task_outcome",),
     writes=("task",),
+    plugins=(("planner", PLANNER_GROUP),),
+    tasks=TASK_FIELDS,
 )

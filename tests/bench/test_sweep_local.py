@@ -61,18 +61,24 @@ def test_an_item_whose_worker_keeps_dying_is_reported_with_its_parameters(
         ("rage", 4),
         ("rage", 32),
     }
+    # --resume runs the failed item again, and only it.
+    monkeypatch.delenv(CRASH_ONCE_ENV)
+    assert main([*args, "--out", str(tmp_path / "out"), "--resume"]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert again["sweep"]["failed"] == [] and again["sweep"]["reused"] == 3
+    assert len(again["rows"]) == 4
 
 
 def test_an_item_past_its_timeout_is_killed_and_reported(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    # 262 144 simulations per decision take seconds per decision: far past 3 s an episode.
+    # 4 episodes at 262 144 simulations per decision take far longer than 8 s.
     args = ["bench", "figure", "--planners", "rage", "--accuracies", "0.85", "--sims", "4,262144"]
-    args += ["--runs", "2", "--chunk", "2", "--timeout", "3", "--out", str(tmp_path / "o")]
+    args += ["--runs", "4", "--chunk", "4", "--timeout", "8", "--out", str(tmp_path / "o")]
     assert main(args) == 0
     text = capsys.readouterr().out
     assert "1 item(s) FAILED" in text
-    assert "rage|0.85|262144|0|1: timed out after 3 s" in text and "seed=1" in text
+    assert "rage|0.85|262144|0|1: timed out after 8 s" in text and "seed=1" in text
     assert "rage     0.85     4" in text  # the other point is in the table
 
 
@@ -123,3 +129,17 @@ def test_without_ray_the_command_says_how_to_install_it(
     err = capsys.readouterr().err
     assert "error: --backend ray needs Ray" in err
     assert "pip install 'agr-assist[cluster]'" in err and "2.60.0" in err
+
+
+def test_a_scenario_run_past_its_timeout_is_reported_with_its_seed(
+    tmp_path: Path, short_scenario: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # A run of the short scenario takes tens of seconds: killed after 1 s (issue 12).
+    args = ["bench", "scenario", "--scenario", str(short_scenario), "--runs", "2", "--seed", "5"]
+    assert main([*args, "--timeout", "1", "--quiet", "--out", str(tmp_path / "o"), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    failed = result["sweep"]["failed"]
+    assert sorted(f["params"]["seed"] for f in failed) == [5, 6]
+    assert {f["error"] for f in failed} == {"timed out after 1 s"}
+    (row,) = result["rows"]
+    assert (row["runs"], row["failed"], row["completed"]) == (2, 2, 0)
