@@ -11,6 +11,7 @@ import threading
 from pathlib import Path
 from typing import Any
 
+from agr.app.commands import args as arg
 from agr.app.interrupts import interrupt_guard
 from agr.app.runner import RunResult, ScenarioRun
 from agr.app.scenario import Scenario, builtin_scenario, load_scenario
@@ -25,13 +26,17 @@ def register(sub: Any) -> None:
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", help="run folder (default: runs/NAME-DATE)")
-    parser.add_argument("--seed", type=int, help="override the scenario's seed")
-    parser.add_argument("--perception", help="override the perception plugin")
+    parser.add_argument("--seed", type=arg.seed, help="override the scenario's seed")
+    parser.add_argument(
+        "--perception", type=arg.plugin_name(arg.PERCEPTION), help="override the perception plugin"
+    )
     parser.add_argument(
         "--planner",
+        type=arg.plugin_name(arg.PLANNERS),
         help="override the planner plugin (any installed agr.planners entry point; "
         "wins over the scenario and the tree)",
     )
+    arg.add_path_option(parser)
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
