@@ -20,6 +20,7 @@ from agr.app.bench import _scenario_runs as runs
 from agr.app.bench._table import render_table
 from agr.app.bench.scenario import check_planners, scenario_items, scenario_path
 from agr.app.bench.sweep import UsageError, add_sweep_arguments, run_sweep, sweep_options
+from agr.app.commands import args as arg
 
 NAME = "faults"
 HELP = "the fault matrix: completion and intact run folders per injected fault"
@@ -49,11 +50,15 @@ COMPLETION_TARGET = 0.95
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="archetypal", help="scenario file or built-in name")
-    parser.add_argument("--runs", type=int, default=8, help="seeds per cell")
-    parser.add_argument("--seed", type=int, default=1, help="seed of the first run")
+    parser.add_argument("--runs", type=arg.positive_int, default=8, help="seeds per cell")
+    parser.add_argument("--seed", type=arg.seed, default=1, help="seed of the first run")
     parser.add_argument("--planner", default="rage", help="planner plugin")
-    parser.add_argument("--sims", type=int, default=8192, help="simulations per decision")
-    parser.add_argument("--charge", type=float, default=1.0, help="simulated s per decision")
+    parser.add_argument(
+        "--sims", type=arg.positive_int, default=8192, help="simulations per decision"
+    )
+    parser.add_argument(
+        "--charge", type=arg.non_negative_float, default=1.0, help="simulated s per decision"
+    )
     parser.add_argument(
         "--cells", help=f"comma-separated subset of the cells (default all: {', '.join(CELLS)})"
     )

@@ -37,6 +37,7 @@ from agr.app.bench.sweep import (
     run_sweep,
     sweep_options,
 )
+from agr.app.commands import args as arg
 
 NAME = "suite"
 HELP = "the scenario suite over seeds: completion, waiting, wasted deliveries, vs. omniscient"
@@ -48,9 +49,9 @@ def suite_folder() -> Path:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--runs", type=int, default=20, help="seeds per scenario")
+    parser.add_argument("--runs", type=arg.positive_int, default=20, help="seeds per scenario")
     parser.add_argument("--quick", action="store_true", help=f"{QUICK_RUNS} seeds per scenario")
-    parser.add_argument("--seed", type=int, default=1, help="seed of the first run")
+    parser.add_argument("--seed", type=arg.seed, default=1, help="seed of the first run")
     parser.add_argument(
         "--planners", "--planner", help="planner plugins to judge (default: each scenario's)"
     )
@@ -60,7 +61,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenarios", help="comma-separated subset of the suite's scenario names")
     parser.add_argument(
         "--sims",
-        type=int,
+        type=arg.positive_int,
         help="override every scenario's simulations per decision (time_limit 0; for tuning)",
     )
     parser.add_argument("--folder", help="another folder of scenario files (default: the suite)")

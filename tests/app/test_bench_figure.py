@@ -73,7 +73,7 @@ def test_bad_flags_are_clear_errors(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert main(["bench", "figure", "--sims", "4,x", "--out", str(tmp_path)]) == 2
     assert "error: --sims" in capsys.readouterr().err
     assert main(["bench", "figure", "--jobs", "0", "--out", str(tmp_path)]) == 2
-    assert "error: --jobs" in capsys.readouterr().err
+    assert "error: argument --jobs: must be at least 1" in capsys.readouterr().err
     assert main(["bench", "figure", "--address", "auto", "--out", str(tmp_path)]) == 2
     assert "--backend ray" in capsys.readouterr().err
     assert main(["bench", "figure", "--planners", "pomcpp", "--out", str(tmp_path)]) == 2

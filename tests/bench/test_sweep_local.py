@@ -111,7 +111,7 @@ def test_sweep_flags_are_checked(tmp_path: Path, capsys: pytest.CaptureFixture[s
     assert main([*base, "--sims", "0"]) == 2
     assert "error: --sims" in capsys.readouterr().err
     assert main([*base, "--timeout", "-1"]) == 2
-    assert "error: --timeout" in capsys.readouterr().err
+    assert "error: argument --timeout" in capsys.readouterr().err
     assert main([*base, "--backend", "ray", "--runtime-env", "{nope"]) == 2
     assert "error: --runtime-env: not JSON" in capsys.readouterr().err
     assert main([*base, "--scenario", "nowhere.yaml"]) == 2

@@ -7,6 +7,8 @@ import json
 from pathlib import Path
 from typing import Any
 
+from agr.app.commands import args as arg
+
 from .backend import Limits
 from .engine import SweepOptions
 
@@ -39,16 +41,21 @@ def add_sweep_arguments(
         help="Ray cluster to submit to: 'auto' (this machine is a node) or ray://HOST:PORT; "
         "default: a local Ray instance started for the command",
     )
-    group.add_argument("--jobs", type=int, default=2, help="items at once (local Ray: its CPUs)")
+    group.add_argument(
+        "--jobs", type=arg.positive_int, default=2, help="items at once (local Ray: its CPUs)"
+    )
     group.add_argument(
         "--timeout",
-        type=float,
+        type=arg.positive_float,
         default=timeout,
         help="wall seconds per item before it is killed and reported failed"
         + (f" (default {timeout:g})" if timeout else ""),
     )
     group.add_argument(
-        "--max-retries", type=int, default=2, help="reruns of an item whose worker died"
+        "--max-retries",
+        type=arg.non_negative_int,
+        default=2,
+        help="reruns of an item whose worker died",
     )
     group.add_argument(
         "--runtime-env",
