@@ -65,9 +65,13 @@ def episode_seeds(seed: int, first: int, count: int) -> list[int]:
 def _plugin_episodes(
     name: str, problem: Any, simulations: int, seeds: list[int]
 ) -> list[dict[str, Any]]:
-    """Episodes of an installed planner plugin against the model (spec §9's loop)."""
+    """Episodes of an installed planner plugin against the model (spec §9's loop).
+
+    A reference planner (``reference = True``, e.g. ``omniscient``) is shown the true
+    world before every plan, as the decision node does.
+    """
     from agr import _native
-    from agr.plugins.api import Budget, load_planner
+    from agr.plugins.api import Budget, is_reference, load_planner
 
     budget = Budget(simulations=simulations)
     out = []
@@ -80,6 +84,8 @@ def _plugin_episodes(
         total = undiscounted = 0.0
         discount, steps, terminal = 1.0, 0, False
         for _ in range(problem.hotel.model.horizon):
+            if is_reference(planner):
+                planner.set_truth(problem.true_state(world))  # type: ignore[attr-defined]
             decision = planner.plan(budget)
             observation, reward, terminal = problem.model.step(world, decision.action, rng)
             total += discount * reward
