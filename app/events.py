@@ -28,7 +28,9 @@ import dataclasses
 import functools
 import json
 import math
+import os
 import queue
+import sys
 import threading
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -135,6 +137,8 @@ class TaskRef:
     action: int
     label: str
     part: str | None = None
+    kind: str | None = None
+    """The task's kind (:data:`agr.app.tasks.TaskKind`); ``name`` is the same."""
 
 
 # -- the kinds ------------------------------------------------------------------------
@@ -592,12 +596,20 @@ class EventBus:
 
 
 class JsonlLog:
-    """Writes every event (poses thinned to ``pose_interval`` seconds) to a JSONL file."""
+    """Writes every event (poses thinned to ``pose_interval`` seconds) to a JSONL file.
+
+    Crash-safe: each event is one ``os.write`` of one complete line on an unbuffered
+    descriptor opened for appending, so nothing waits in a user-space buffer. After a
+    SIGKILL or a crash the file holds every event written so far; at worst (a kill in
+    the middle of the kernel's copy of one very long line) its last line is torn,
+    which :func:`read_events` skips with a warning.
+    """
 
     def __init__(self, path: Path, pose_interval: float = 0.5) -> None:
         self.path = path
         path.parent.mkdir(parents=True, exist_ok=True)
-        self._file = path.open("w", encoding="utf-8")
+        flags = os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_APPEND | getattr(os, "O_CLOEXEC", 0)
+        self._fd: int | None = os.open(path, flags, 0o644)
         self._pose_interval = pose_interval
         self._last_pose = -float("inf")
         self._lock = threading.Lock()
@@ -607,15 +619,41 @@ class JsonlLog:
             if event.t - self._last_pose < self._pose_interval:
                 return
             self._last_pose = event.t
+        line = (event.to_json() + "\n").encode("utf-8")
         with self._lock:
-            self._file.write(event.to_json() + "\n")
-            if event.kind in (RUN_FINISHED, RUN_STARTED, LOG):
-                self._file.flush()
+            self._write(line)
+
+    def write_now(self, event: Event, wait: float = 0.5) -> None:
+        """Write ``event`` even if another thread holds the log (for an emergency exit).
+
+        Waits at most ``wait`` seconds for the lock: a line is one system call, so a
+        writer that was interrupted holding it cannot have left half a line behind.
+        """
+        got = self._lock.acquire(timeout=wait)
+        try:
+            self._write((event.to_json() + "\n").encode("utf-8"))
+        finally:
+            if got:
+                self._lock.release()
+
+    def _write(self, line: bytes) -> None:
+        fd = self._fd
+        if fd is None:
+            return  # closed: the run has ended, late events are not logged
+        view = memoryview(line)
+        while view:
+            written = os.write(fd, view)
+            view = view[written:]
+
+    @property
+    def closed(self) -> bool:
+        return self._fd is None
 
     def close(self) -> None:
         with self._lock:
-            self._file.flush()
-            self._file.close()
+            fd, self._fd = self._fd, None
+        if fd is not None:
+            os.close(fd)
 
 
 MAX_LOG_BYTES: Final = 1 << 30
@@ -666,14 +704,28 @@ def read_log(path: Path) -> EventLog:
                 out.events.append(decode(text, str(path), number))
             except EventError as exc:
                 torn = not text.endswith("\n")
-                out.problems.append(f"{exc}" + (" (the line is cut short)" if torn else ""))
+                out.problems.append(
+                    f"{exc}" + (" (its torn last line: the line is cut short)" if torn else "")
+                )
     return out
 
 
-def read_events(path: Path, warn: Callable[[str], None] | None = None) -> list[Event]:
-    """Every usable event of a run's ``events.jsonl``; ``warn`` hears each skipped line."""
+Warn = Callable[[str], None]
+
+
+def _warn_stderr(message: str) -> None:
+    print(f"warning: {message}", file=sys.stderr)
+
+
+def read_events(path: Path, warn: Warn | None = None) -> list[Event]:
+    """Every usable event of a run's ``events.jsonl``.
+
+    A line that does not fit (the torn last line of a killed run, or a damaged one) is
+    skipped and reported through ``warn`` (default: a ``warning:`` line on stderr), so
+    a replay or summary of a crashed run still works.
+    """
     log = read_log(path)
-    if warn is not None:
-        for problem in log.problems:
-            warn(problem)
+    report = warn or _warn_stderr
+    for problem in log.problems:
+        report(f"skipped {problem}")
     return log.events

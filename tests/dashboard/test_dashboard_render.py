@@ -6,7 +6,7 @@ import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from conftest import RecordedRun
+from recorded_run import RecordedRun
 
 from agr.app import events as ev
 from agr.app.dashboard import panels

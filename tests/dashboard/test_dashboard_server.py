@@ -8,7 +8,7 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-from conftest import RecordedRun
+from recorded_run import RecordedRun
 
 from agr.app import events as ev
 from agr.app.control import RunControl
