@@ -51,7 +51,8 @@ from .tree_svg import legend_html, render_tree_svg
 from .urdf import Robot, load_robot
 
 LOOPBACK: Final = frozenset({"127.0.0.1", "localhost", "::1"})
-RENDER_HZ: Final = 20.0
+RENDER_HZ: Final = 10.0
+"""Redraws a second at most: enough to follow, and cheap for the simulation's process."""
 SPEED_WINDOW_S: Final = 3.0
 """Wall seconds over which the achieved speed is measured."""
 LATEST: Final = "latest decision"
@@ -60,7 +61,7 @@ FOLLOW: Final = "follow the robot"
 RECORD_POSE_S: Final = 0.5
 """Simulated seconds between the pose updates kept for looking back in a live run."""
 TIMELINE_REDRAW_S: Final = 0.5
-"""Simulated seconds between redraws of growing timeline bars."""
+"""Wall seconds between redraws of growing timeline bars (when nothing else changed)."""
 TYPE_COLOURS: Final = ("#1e3799", "#e55039", "#38ada9", "#f6b93b", "#8e44ad", "#2d3436")
 DEFAULT_URDF: Final = (
     Path(__file__).resolve().parents[2] / "worlds" / "assets" / "mobile_panda" / "mobile_panda.urdf"
@@ -167,6 +168,7 @@ class Dashboard:
         self._lock = threading.RLock()
         self._rendered: dict[str, int] = {}
         self._timeline_t = -math.inf
+        self._timeline_wall = -math.inf
         self._stop = threading.Event()
         self._threads: list[threading.Thread] = []
         self._subscription: Subscription | None = None
@@ -230,6 +232,7 @@ class Dashboard:
             self._guarded(lambda: self._consume(already))
 
     def _guarded(self, step: Callable[[], Any]) -> Any:
+        """Run ``step``; a failure is reported (never a traceback) and gives None."""
         try:
             return step()
         except Exception as exc:  # shown to the user; the loop goes on
@@ -248,7 +251,7 @@ class Dashboard:
             self._bus.publish(LogMessage(t, "error", message, source="dashboard"))
         else:
             with self._lock:
-                self._live.add_error(message)
+                self.state.add_error(message)  # a replay: the state on the page
 
     def _catch_up(self) -> set[int]:
         bus = self._bus
@@ -323,10 +326,10 @@ class Dashboard:
             panels.cursor_text(None),
             hint="a simulated time in seconds (or click the timeline); 'live' to follow the run",
         )
-        self._cursor.on_update(lambda _e: self._cursor_moved())
+        self._cursor.on_update(lambda _e: self._guarded(self._cursor_moved))
         self._summary = gui.add_html("")
         self._view = gui.add_dropdown("View", (*VIEWS, FOLLOW), initial_value=VIEWS[0])
-        self._view.on_update(lambda _e: self._set_view())
+        self._view.on_update(lambda _e: self._guarded(self._set_view))
         with gui.add_folder("Behaviour tree"):
             self._task = gui.add_html(panels.task_html(self.state))
             gui.add_html(legend_html())
@@ -348,7 +351,9 @@ class Dashboard:
             self._belief = gui.add_html(panels.belief_html(self.state.belief, {}))
         with side.add_tab("Inspector", viser.Icon.BRAIN):
             self._choice = gui.add_dropdown("Decision", (LATEST,), initial_value=LATEST)
-            self._choice.on_update(lambda _e: self._choose(str(self._choice.value)))
+            self._choice.on_update(
+                lambda _e: self._guarded(lambda: self._choose(str(self._choice.value)))
+            )
             self._planner = gui.add_html(panels.planner_html(None))
         with side.add_tab("Timeline", viser.Icon.TIMELINE):
             self._timeline = gui.add_html(panels.timeline_svg(self.state.timeline, 0.0, {}))
@@ -496,7 +501,7 @@ class Dashboard:
 
         @slider.on_update
         def _(_: Any) -> None:
-            self.seek(float(slider.value))
+            self._guarded(lambda: self.seek(float(slider.value)))
 
         def playing() -> None:
             while not self._stop.wait(0.1):
@@ -550,7 +555,7 @@ class Dashboard:
 
     def _redraw_all(self) -> None:
         self._rendered = {}
-        self._timeline_t = -math.inf
+        self._timeline_t = self._timeline_wall = -math.inf
         self.scene.reset_poses()
 
     def _set_view(self) -> None:
@@ -613,8 +618,10 @@ class Dashboard:
                     self._belief.content = panels.belief_html(s.belief, colours)
                 if self._changed("planner"):
                     self._render_inspector()
-                if self._changed("timeline") or s.t - self._timeline_t >= TIMELINE_REDRAW_S:
-                    self._timeline_t = s.t
+                now = time.monotonic()
+                grown = s.t > self._timeline_t and now - self._timeline_wall >= TIMELINE_REDRAW_S
+                if self._changed("timeline") or grown:
+                    self._timeline_t, self._timeline_wall = s.t, now
                     self._timeline.content = panels.timeline_svg(s.timeline, s.t, colours)
                 if self._changed("cameras"):
                     self._render_cameras()

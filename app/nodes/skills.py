@@ -86,9 +86,7 @@ class SkillNode(AgrLeaf):
         clock = self.ctx.service("clock", self.name)
         self.params = {k: self.param(k) for k in vars(self.spec.params)}
         self.skill = self.make(robot)
-        self.publish(
-            events.SKILL_STARTED, skill=self.skill_name, node=self.name, params=self.params
-        )
+        self.emit(events.SkillStarted(self.now(), self.skill_name, self.name, dict(self.params)))
         if self.skill is None:
             return
         self.skill.start()
@@ -114,30 +112,33 @@ class SkillNode(AgrLeaf):
         if not ok:
             self.write("failure", reason)
         self.feedback_message = "succeeded" if ok else f"{reason}: {detail}"
-        self.publish(
-            events.SKILL_FINISHED,
-            skill=self.skill_name,
-            node=self.name,
-            outcome="succeeded" if ok else "failed",
-            reason=reason,
-            detail=detail,
-            duration=duration,
-            params=self.params,
+        self.emit(
+            events.SkillFinished(
+                self.now(),
+                self.skill_name,
+                self.name,
+                outcome="succeeded" if ok else "failed",
+                reason=reason,
+                detail=detail,
+                duration=duration,
+                params=dict(self.params),
+            )
         )
         return Status.SUCCESS if ok else Status.FAILURE
 
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.INVALID and self.skill is not None and self.skill.outcome is None:
             self.skill.cancel()
-            self.publish(
-                events.SKILL_FINISHED,
-                skill=self.skill_name,
-                node=self.name,
-                outcome="failed",
-                reason="canceled",
-                detail="stopped by the tree",
-                duration=0.0,
-                params=self.params,
+            self.emit(
+                events.SkillFinished(
+                    self.now(),
+                    self.skill_name,
+                    self.name,
+                    outcome="failed",
+                    reason="canceled",
+                    detail="stopped by the tree",
+                    params=dict(self.params),
+                )
             )
         self._detach()
 
@@ -174,7 +175,7 @@ class Navigate(SkillNode):
             self.feedback_message = f"no base pose reaches the {to}"
             return None
         self.goal = (goal.x, goal.y, goal.yaw)
-        self.publish(events.PLAN_PATH, points=[(goal.x, goal.y)], goal=self.goal)
+        self.emit(events.PlanPath(self.now(), points=[(goal.x, goal.y)], goal=self.goal))
         return robot.navigate_to(goal)
 
     shown = 0
@@ -185,7 +186,7 @@ class Navigate(SkillNode):
         if len(paths) > self.shown:  # a new plan (the first, or a re-plan)
             self.shown = len(paths)
             points = [(p.x, p.y) for p in paths[-1]]
-            self.publish(events.PLAN_PATH, points=points, goal=self.goal)
+            self.emit(events.PlanPath(self.now(), points=points, goal=self.goal))
 
 
 class PickBox(SkillNode):
@@ -195,7 +196,7 @@ class PickBox(SkillNode):
         part = self.params["part"]
         if part in robot.scene.box_parts():
             grasp = robot.scene.box_grasp_pose(part)
-            self.publish(events.PLAN_PATH, points=[], arm_goal=(grasp.x, grasp.y, grasp.z))
+            self.emit(events.PlanPath(self.now(), arm_goal=(grasp.x, grasp.y, grasp.z)))
         return robot.pick_box(part)
 
 
@@ -206,7 +207,7 @@ class PlaceBox(SkillNode):
         part = self.params["part"]
         if part in robot.scene.box_parts():
             drop = robot.scene.inventory_drop_pose(part)
-            self.publish(events.PLAN_PATH, points=[], arm_goal=(drop.x, drop.y, drop.z))
+            self.emit(events.PlanPath(self.now(), arm_goal=(drop.x, drop.y, drop.z)))
         return robot.place_box(part)
 
 
@@ -239,14 +240,16 @@ class FindBox(AgrLeaf):
         frame, truth = camera(part)
         reading = perception.classify_box(frame, truth=truth)
         ok = reading.part == part and reading.confidence >= self.spec.params.min_confidence
-        self.publish(
-            events.OBSERVATION,
-            action="find_box",
-            part=part,
-            seen=reading.part,
-            confidence=reading.confidence,
-            ok=ok,
-            camera="robot",
+        self.emit(
+            events.ObservationMade(
+                self.now(),
+                "find_box",
+                ok=ok,
+                camera="robot",
+                part=part,
+                seen=reading.part,
+                confidence=float(reading.confidence),
+            )
         )
         if not ok:
             self.write("failure", "target_missing")

@@ -77,6 +77,13 @@ def test_the_page_follows_a_real_runs_events_from_a_late_start(
         assert len(dash._choice.options) == 1 + len(s.decisions)
         assert "run finished" in dash._log.content
         assert dash.failures == 0 and dash._banner.content == ""
+        # The next-run panel shows the run's own settings: nothing flagged as changed.
+        assert dash.controls is not None and dash.controls.pending() == []
+        run = recorded.first(ev.RunStarted)
+        assert dash._next_widgets["hotel_type"].value == run.hotel_type
+        checked = {p for p, box in dash._inventory_boxes.items() if box.value}
+        assert checked == set(run.inventory)
+        assert "the tree's" not in dash._run.content and "rage" in dash._run.content
 
 
 def test_replay_seeks_the_scene_and_the_inspector(

@@ -1,0 +1,166 @@
+"""``agr bench dashboard``: does watching a run in the browser slow the simulation?
+
+Runs the same scenario (default ``worlds/scenarios/quick.yaml``: the planner budgeted
+in simulations with a fixed ``charge``, so a slower planner cannot hide the cost)
+alternately headless, as ``agr run`` does, and live in the dashboard with headless
+Chromium connected and the speed at "as fast as possible", in pairs (A B A B …), and
+reports each run's achieved real-time factor (simulated seconds per wall second of the
+whole run), the medians and their ratio. The target is a ratio of at least 0.8.
+
+Needs Debian Chromium at ``/usr/bin/chromium`` and Python playwright (a test
+dependency); it never downloads a browser.
+"""
+
+from __future__ import annotations
+
+import argparse
+import socket
+import statistics
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from agr.app.bench._table import render_table
+from agr.app.bench.sweep import UsageError
+
+NAME = "dashboard"
+HELP = "real-time factor of a run with the dashboard and a browser connected vs. headless"
+TARGET_RATIO = 0.8
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = (
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+)
+DEFAULT_SCENARIO = Path(__file__).resolve().parents[2] / "worlds" / "scenarios" / "quick.yaml"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--scenario", default=str(DEFAULT_SCENARIO), help="scenario file")
+    parser.add_argument("--pairs", type=int, default=2, help="headless / dashboard pairs")
+
+
+def _port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _headless(scenario: Path, out: Path) -> float:
+    from agr.app.runner import run_scenario
+
+    summary = run_scenario(scenario, out_dir=out).summary
+    return float(summary["real_time_factor"])
+
+
+def _with_browser(scenario: Path, out: Path, page_factory: Any) -> tuple[float, float | None]:
+    """The run's real-time factor with the page open, and the speed the page showed."""
+    import threading
+
+    from agr.app.commands.dashboard import resolve_world
+    from agr.app.control import AS_FAST_AS_POSSIBLE, RunControl
+    from agr.app.dashboard.server import Dashboard
+    from agr.app.events import EventBus, RunStarted
+    from agr.app.runner import run_scenario
+    from agr.app.scenario import load_scenario
+
+    bus, control = EventBus(), RunControl(AS_FAST_AS_POSSIBLE)
+    control.pause()  # start once the page is connected
+    result: dict[str, Any] = {}
+
+    def go() -> None:
+        result["run"] = run_scenario(scenario, bus=bus, control=control, out_dir=out)
+
+    thread = threading.Thread(target=go, daemon=True)
+    thread.start()
+    world = resolve_world(str(load_scenario(scenario).world_path))
+    shown: list[float] = []
+    with Dashboard(world, port=_port(), control=control, light=True) as dash:
+        dash.attach(bus)
+        page = page_factory()
+        page.goto(dash.url)
+        page.wait_for_selector("canvas", timeout=120_000)
+        while not any(isinstance(e, RunStarted) for e in list(bus.history)):
+            time.sleep(0.05)
+        control.resume()
+        while thread.is_alive():
+            thread.join(0.5)
+            speed = dash.speed.speed()
+            if speed is not None:
+                shown.append(speed)
+        page.close()
+    summary = result["run"].summary
+    return float(summary["real_time_factor"]), statistics.median(shown) if shown else None
+
+
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    if args.pairs < 1:
+        raise UsageError(f"--pairs {args.pairs}: need at least 1", hint="e.g. --pairs 2")
+    scenario = Path(args.scenario)
+    if not scenario.is_file():
+        raise UsageError(f"{scenario}: no such scenario file", hint="give a scenario YAML")
+    if not CHROMIUM.exists():
+        raise UsageError(
+            f"{CHROMIUM}: Debian Chromium is not installed", hint="apt-get install -y chromium"
+        )
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        raise UsageError(
+            "python playwright is not installed", hint="pip install playwright (a test extra)"
+        ) from None
+    headless: list[float] = []
+    dashboard: list[float] = []
+    page_speeds: list[float] = []
+    with tempfile.TemporaryDirectory(prefix="agr-bench-dashboard-") as tmp, sync_playwright() as p:
+        context = p.chromium.launch_persistent_context(
+            str(Path(tmp) / "profile"),
+            executable_path=str(CHROMIUM),
+            headless=True,
+            args=list(CHROMIUM_ARGS),
+            viewport={"width": 1280, "height": 800},
+        )
+        try:
+            for k in range(args.pairs):
+                headless.append(_headless(scenario, Path(tmp) / f"headless-{k}"))
+                rtf, shown = _with_browser(scenario, Path(tmp) / f"dashboard-{k}", context.new_page)
+                dashboard.append(rtf)
+                if shown is not None:
+                    page_speeds.append(shown)
+        finally:
+            context.close()
+    a, b = statistics.median(headless), statistics.median(dashboard)
+    return {
+        "scenario": str(scenario),
+        "pairs": args.pairs,
+        "headless_rtf": headless,
+        "dashboard_rtf": dashboard,
+        "page_speed_median": statistics.median(page_speeds) if page_speeds else None,
+        "headless_median": a,
+        "dashboard_median": b,
+        "ratio": b / a if a > 0 else None,
+        "target_ratio": TARGET_RATIO,
+    }
+
+
+def render(result: dict[str, Any]) -> str:
+    rows = [
+        ("agr run (headless)", *(f"{v:.1f}x" for v in result["headless_rtf"])),
+        ("dashboard + Chromium", *(f"{v:.1f}x" for v in result["dashboard_rtf"])),
+    ]
+    header = ("run", *(f"pair {k + 1}" for k in range(result["pairs"])))
+    ratio = result["ratio"]
+    shown = result["page_speed_median"]
+    lines = [
+        render_table(header, rows),
+        f"medians: headless {result['headless_median']:.1f}x, with the dashboard "
+        f"{result['dashboard_median']:.1f}x; ratio {ratio:.2f} (target >= {TARGET_RATIO})",
+    ]
+    if shown is not None:
+        lines.append(f"speed the page showed while running (median): {shown:.1f}x")
+    return "\n".join(lines)
