@@ -131,14 +131,21 @@ def _replay(args: argparse.Namespace) -> int:
     return _serve(dashboard)
 
 
+def scenario_of(args: argparse.Namespace) -> Path:
+    """The scenario to run live: the one given, else the default (as ``agr demo``)."""
+    from agr.app.scenario import builtin_scenario
+
+    return Path(args.scenario) if args.scenario else builtin_scenario(DEFAULT_SCENARIO)
+
+
 def _live(args: argparse.Namespace) -> int:
     from agr.app.control import RunControl
     from agr.app.dashboard.live import LiveRuns
     from agr.app.dashboard.server import Dashboard
     from agr.app.events import EventBus, LogMessage, RunStarted
-    from agr.app.scenario import builtin_scenario, load_scenario
+    from agr.app.scenario import load_scenario
 
-    scenario = Path(args.scenario) if args.scenario else builtin_scenario(DEFAULT_SCENARIO)
+    scenario = scenario_of(args)
     name = load_scenario(scenario).spec.scenario  # a bad file: one error line, exit 2
     bus, control = EventBus(), RunControl(args.speed)
     runs = LiveRuns(scenario, name, bus, control, out=args.out)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -176,3 +177,29 @@ def test_the_achieved_speed_is_measured_over_wall_time() -> None:
     assert meter.speed() == pytest.approx(20.0)
     meter.sample(106.0, 1.0)  # a new run starts again from 0
     assert meter.speed() is None
+
+
+def test_off_loopback_a_warning_and_the_token_are_printed(
+    world: World, free_port: int, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from agr.app.commands.dashboard import _announce
+
+    with Dashboard(world, port=free_port, host="0.0.0.0", control=RunControl()) as dash:
+        _announce(dash, "0.0.0.0", "live run")
+    out, err = capsys.readouterr()
+    assert "warning: the dashboard listens on 0.0.0.0" in err
+    assert f"control token: {dash.token}" in out
+    with Dashboard(world, port=free_port + 1, control=RunControl()) as local:
+        _announce(local, "127.0.0.1", "live run")
+    out, err = capsys.readouterr()
+    assert "warning" not in err and "control token" not in out
+
+
+def test_with_no_scenario_the_default_one_runs() -> None:
+    from agr.app.cli import build_parser
+    from agr.app.commands.dashboard import scenario_of
+
+    args = build_parser().parse_args(["dashboard"])
+    default = scenario_of(args)
+    assert default.name == "archetypal.yaml" and default.is_file()
+    assert scenario_of(build_parser().parse_args(["dashboard", "x.yaml"])) == Path("x.yaml")
