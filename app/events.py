@@ -206,6 +206,8 @@ class DecisionMade(Event):
     fallback: str | None = None
     actions: list[CandidateAction] = field(default_factory=list)
     task: TaskRef | None = None
+    planner_seconds: float | None = None
+    """What the planner said its search took (``seconds`` is measured by the node)."""
 
 
 @_declare
@@ -349,6 +351,8 @@ class TreeReloaded(Event):
     file: str
     accepted: bool
     error: str | None = None
+    warning: str | None = None
+    """An accepted tree that drops a decision node's belief says so here."""
 
 
 @_declare
@@ -369,6 +373,8 @@ class LogMessage(Event):
     level: LogLevel
     message: str
     source: str | None = None
+    traceback: str | None = None
+    """The failing plugin's traceback (a planner fallback), for the log only."""
 
 
 RUN_STARTED: Final = RunStarted.kind
@@ -656,6 +662,13 @@ class JsonlLog:
             os.close(fd)
 
 
+Warn = Callable[[str], None]
+
+
+def _warn_stderr(message: str) -> None:
+    print(f"warning: {message}", file=sys.stderr)
+
+
 MAX_LOG_BYTES: Final = 1 << 30
 """The largest event log read (a long run's log is a few MB)."""
 MAX_LINE_BYTES: Final = 16 << 20
@@ -710,22 +723,15 @@ def read_log(path: Path) -> EventLog:
     return out
 
 
-Warn = Callable[[str], None]
-
-
-def _warn_stderr(message: str) -> None:
-    print(f"warning: {message}", file=sys.stderr)
-
-
 def read_events(path: Path, warn: Warn | None = None) -> list[Event]:
     """Every usable event of a run's ``events.jsonl``.
 
     A line that does not fit (the torn last line of a killed run, or a damaged one) is
-    skipped and reported through ``warn`` (default: a ``warning:`` line on stderr), so
-    a replay or summary of a crashed run still works.
+    skipped and reported through ``warn`` (default: a ``warning:`` line on stderr), so a
+    replay or summary of a crashed run still works.
     """
     log = read_log(path)
     report = warn or _warn_stderr
     for problem in log.problems:
-        report(f"skipped {problem}")
+        report(problem)
     return log.events

@@ -60,20 +60,34 @@ def locate(ref: str, files: Path) -> Path:
 
 
 def _with_faults(scenario: Any, faults: Mapping[str, Mapping[str, float]]) -> Any:
-    """``scenario`` with exactly these injected faults (skill → field → value), on."""
-    from agr.worlds.world import FaultSpec
+    """``scenario`` with exactly these injected faults (group → field → value), on.
 
-    known = {f.name for f in dataclasses.fields(FaultSpec)}
-    table = {}
-    for skill, values in faults.items():
+    Groups are the world's ``faults`` sections: a skill (``navigate``, ``pick``, ...) or
+    ``perception`` (``dropout``).
+    """
+    import typing
+
+    from agr.worlds.world import FaultsSpec
+
+    hints = typing.get_type_hints(FaultsSpec)
+    groups = {f.name: hints[f.name] for f in dataclasses.fields(FaultsSpec)}
+    changes = {}
+    for group, values in faults.items():
+        cls = groups.get(group)
+        if cls is None:
+            raise ValueError(
+                f"fault group '{group}' is not in this build's world schema "
+                f"(groups: {', '.join(groups)})"
+            )
+        known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(values) - known)
         if unknown:
             raise ValueError(
-                f"fault field(s) {', '.join(unknown)} of '{skill}' are not supported by this "
+                f"fault field(s) {', '.join(unknown)} of '{group}' are not supported by this "
                 f"build's world schema (fields: {', '.join(sorted(known))})"
             )
-        table[skill] = FaultSpec(**values)
-    world = dataclasses.replace(scenario.world, faults=table)
+        changes[group] = cls(**values)
+    world = dataclasses.replace(scenario.world, faults=FaultsSpec(**changes))
     spec = dataclasses.replace(scenario.spec, faults=True)
     return dataclasses.replace(scenario, world=world, spec=spec)
 
@@ -86,9 +100,7 @@ def prepared(params: Mapping[str, Any], files: Path) -> Any:
     scenario = load_scenario(locate(params["scenario"], files))
     planner = scenario.spec.planner
     changes = {
-        k: params[k]
-        for k in ("name", "simulations", "time_limit", "charge")
-        if params.get(k) is not None
+        k: params[k] for k in ("simulations", "time_limit", "charge") if params.get(k) is not None
     }
     if params.get("planner") is not None:
         changes["name"] = params["planner"]
@@ -118,8 +130,8 @@ def folder_check(folder: Path) -> dict[str, Any]:
                     break
     summary = folder / "summary.json"
     try:
-        ended = "completed" in json.loads(summary.read_text())
-        if not ended:
+        data = json.loads(summary.read_text())
+        if "ended" not in data or "completed" not in data:
             problems.append("summary.json does not say how the run ended")
     except (OSError, json.JSONDecodeError):
         problems.append("summary.json missing or unreadable")
@@ -137,18 +149,18 @@ def run_scenario(params: Mapping[str, Any], context: ItemContext) -> dict[str, A
 
 
 def deliveries(summary: Mapping[str, Any]) -> dict[str, int]:
-    """Counts of the run's successful deliveries by class.
+    """Counts of the run's successful deliveries by verdict, and the needs missed.
 
-    wrong: a part the true type does not use; redundant: a part the type uses that
-    was already at hand; needed: a missing part of the type.
+    The verdicts (wrong / redundant / needed) are the summary's own, defined once in
+    :mod:`agr.app.summary`; ``missed``: parts the type needed that were never brought.
     """
+    from agr.app.summary import VERDICTS
+
     brought = summary.get("parts_brought") or []
-    wrong = sum(1 for b in brought if not b["in_type"])
-    needed = sum(1 for b in brought if b["in_type"] and b["needed"])
-    redundant = sum(1 for b in brought if b["in_type"] and not b["needed"])
-    got = {b["part"] for b in brought if b["needed"]}
-    missed = len(set(summary.get("needed_parts") or []) - got)
-    return {"wrong": wrong, "redundant": redundant, "needed": needed, "missed": missed}
+    counts: dict[str, int] = {v: sum(1 for b in brought if b.get("verdict") == v) for v in VERDICTS}
+    got = {b["part"] for b in brought if b.get("verdict") == "needed"}
+    counts["missed"] = len(set(summary.get("needed_parts") or []) - got)
+    return counts
 
 
 def _mean(values: Iterable[float | None]) -> float | None:

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "agr/agr_model.hpp"
+#include "agr/limits.hpp"
 #include "agr/episodes.hpp"
 #include "agr/particle_filter.hpp"
 #include "agr/pomcp.hpp"
@@ -113,11 +114,17 @@ void bind_planner(py::module_& m, const char* name, const char* doc) {
   py::class_<P>(m, name, doc)
       .def(py::init<const D&, SearchParams, uint64_t>(), py::arg("model"), py::arg("params"),
            py::arg("seed"), py::keep_alive<1, 2>())
-      .def("reset", &P::reset, py::arg("particles"),
-           "Draw a fresh initial belief of this many particles.")
+      .def(
+          "reset",
+          [](P& self, long particles) {
+            check_limit("planner.particles", static_cast<double>(particles), "particles");
+            self.reset(particles);
+          },
+          py::arg("particles"), "Draw a fresh initial belief of this many particles.")
       .def(
           "plan",
           [](P& self, long simulations, double time_limit) {
+            check_budget(simulations, time_limit);
             Diagnostics d;
             {
               py::gil_scoped_release release;
@@ -145,6 +152,7 @@ template <class D>
 std::vector<py::dict> run_episodes(const D& domain, const SearchParams& params, long simulations,
                                    double time_limit, const std::vector<uint64_t>& seeds,
                                    int max_steps) {
+  check_budget(simulations, time_limit);
   std::vector<EpisodeResult> results(seeds.size());
   {
     py::gil_scoped_release release;
@@ -166,6 +174,19 @@ PYBIND11_MODULE(_native, m) {
   m.attr("INSPECT_TYPE") = static_cast<int>(kInspectType);
   m.attr("INSPECT_INVENTORY") = static_cast<int>(kInspectInventory);
   m.attr("FIRST_BRING") = static_cast<int>(kFirstBring);
+  m.def(
+      "limits",
+      [] {
+        py::dict out;
+        for (const Limit& l : kLimits)
+          out[py::str(l.name)] = py::make_tuple(l.lo, l.hi, l.lo_open, l.hi_open, l.integer);
+        return out;
+      },
+      "The range of every number the core takes (agr/limits.hpp): name -> (lo, hi, lo_open, "
+      "hi_open, integer). The core raises ValueError outside them.");
+  m.attr("BRING_FAILED") = static_cast<int>(kBringFailed);
+  m.attr("BRING_DELIVERED") = static_cast<int>(kBringDelivered);
+  m.attr("BRING_LOST") = static_cast<int>(kBringLost);
 
   py::class_<Rng>(m, "Rng", "A seeded xoshiro256** random number generator.")
       .def(py::init<uint64_t>(), py::arg("seed"))
@@ -243,6 +264,7 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("expertise", &HotelDescription::expertise)
       .def_readwrite("pause", &HotelDescription::pause)
       .def_readwrite("bring_success", &HotelDescription::bring_success)
+      .def_readwrite("bring_lost", &HotelDescription::bring_lost)
       .def_readwrite("discount", &HotelDescription::discount)
       .def_readwrite("horizon", &HotelDescription::horizon)
       .def_readwrite("entropy_threshold", &HotelDescription::entropy_threshold)
@@ -312,7 +334,31 @@ PYBIND11_MODULE(_native, m) {
       .def("encode", &AgrModel::encode, py::arg("mask"))
       .def("decode", &AgrModel::decode, py::arg("observation"))
       .def("bring_reward", &AgrModel::bring_reward, py::arg("state"), py::arg("part"))
-      .def("potential", &AgrModel::potential, py::arg("state"))
+      .def(
+          "potential", [](const AgrModel& self, const AgrState& s) { return self.potential(s); },
+          py::arg("state"), "RAGE's potential Φ(s) (spec §8).")
+      .def(
+          "rollout_trials",
+          [](const AgrModel& self, const AgrState& s, Rng& rng) {
+            std::vector<RolloutTrial> trials(static_cast<size_t>(kMaxParts + kFirstBring));
+            const int count = self.rollout_trials(s, self.part_mask(), rng, trials.data());
+            py::list out;
+            for (int i = 0; i < count; ++i)
+              out.append(py::make_tuple(trials[static_cast<size_t>(i)].action,
+                                        trials[static_cast<size_t>(i)].score));
+            return out;
+          },
+          py::arg("state"), py::arg("rng"),
+          "RAGE's rollout trials from this state: [(action, score)], every part active.")
+      .def(
+          "worker_choice",
+          [](const AgrModel& self, const AgrState& s, Rng& rng) {
+            static const char* names[] = {"complete", "remove", "pause", "idle", "fetch"};
+            const WorkerChoice c = self.worker_choice(s, rng);
+            return py::make_tuple(names[static_cast<int>(c.move)], c.part);
+          },
+          py::arg("state"), py::arg("rng"),
+          "The idle worker's next move (spec §5): (move, part), part -1 when none.")
       .def("shaping_delta",
            [](const AgrModel& self, const AgrState& before, const AgrState& after, int action) {
              return self.shaping_delta(self.probe(before), after, action);

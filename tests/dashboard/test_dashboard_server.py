@@ -144,7 +144,9 @@ def test_a_failure_in_the_update_thread_is_shown_and_the_thread_goes_on(
         dash.attach(bus)
         _publish_all(bus, recorded.events)
         _until(lambda: dash.state.finished is not None)  # the thread went on
-        time.sleep(0.2)
+        _until(
+            lambda: "(with errors)" in dash._run.content and "IndexError" in dash._banner.content
+        )
         assert dash.failures == 1
         assert "IndexError" in dash._banner.content and 'class="agr-error"' in dash._banner.content
         logged = [e for e in bus.history if isinstance(e, ev.LogMessage) and e.level == "error"]
