@@ -34,6 +34,7 @@ from agr.app.bench.sweep import (
     run_sweep,
     sweep_options,
 )
+from agr.app.commands import args as arg
 
 if TYPE_CHECKING:
     from agr.app.scenario import Scenario
@@ -45,8 +46,10 @@ OMNISCIENT = "omniscient"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="archetypal", help="scenario file or built-in name")
-    parser.add_argument("--runs", type=int, default=20, help="seeds per planner and budget")
-    parser.add_argument("--seed", type=int, default=1, help="seed of the first run")
+    parser.add_argument(
+        "--runs", type=arg.positive_int, default=20, help="seeds per planner and budget"
+    )
+    parser.add_argument("--seed", type=arg.seed, default=1, help="seed of the first run")
     parser.add_argument(
         "--planners",
         "--planner",

@@ -38,6 +38,7 @@ from typing import Any, Final
 import numpy as np
 import viser
 
+from agr.app.commands.args import is_loopback
 from agr.app.control import RunControl
 from agr.app.events import Event, EventBus, LogMessage, Poses, RunStarted, Subscription
 from agr.worlds.world import World
@@ -50,7 +51,6 @@ from .state import DashboardState
 from .tree_svg import legend_html, render_tree_svg
 from .urdf import Robot, load_robot
 
-LOOPBACK: Final = frozenset({"127.0.0.1", "localhost", "::1"})
 RENDER_HZ: Final = 10.0
 """Redraws a second at most: enough to follow, and cheap for the simulation's process."""
 SPEED_WINDOW_S: Final = 3.0
@@ -122,10 +122,6 @@ class SpeedMeter:
             return None
         (w0, s0), (w1, s1) = self._samples[0], self._samples[-1]
         return (s1 - s0) / (w1 - w0) if w1 - w0 >= 1.0 else None
-
-
-def is_loopback(host: str) -> bool:
-    return host in LOOPBACK or host.startswith("127.")
 
 
 class Dashboard:

@@ -39,6 +39,7 @@ behaviour, so a hot-reloaded tree carries on with the same belief.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import queue
 import threading
 import time
@@ -52,10 +53,11 @@ from py_trees.common import Access, Status
 
 from agr import _native
 from agr.app import events
-from agr.app.tasks import Task, TaskOutcome
+from agr.app.tasks import TASK_KINDS, Task, TaskOutcome
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
 from agr.plugins.api import (
+    PLANNER_GROUP,
     BeliefSummary,
     Budget,
     Decision,
@@ -73,6 +75,11 @@ from agr.worlds import limits
 from agr.worlds.schema import spec
 from agr.worlds.yamlio import Location
 
+TASK_FIELDS: dict[str, tuple[str, ...]] = {
+    kind: tuple(f.name for f in dataclasses.fields(Task)) for kind in TASK_KINDS
+}
+"""The task kinds this node writes to ``task`` and their fields (from :class:`Task`):
+what a tree's ``task_switch`` branches and ``{task.x}`` placeholders are checked against."""
 SAFE_ACTION = _native.PERCEIVE
 """Looking at the workspace changes nothing in the world: the fallback decision."""
 
@@ -265,17 +272,16 @@ class DecisionState:
         """The longest update() in CPU seconds of the tick thread (the work it did)."""
 
     # --- reporting ---------------------------------------------------------------
-    def publish(self, kind: str, t: float, **data: Any) -> None:
+    def publish(self, event: events.Event) -> None:
         if self.bus is not None:
-            self.bus.publish(kind, t, **data)
+            self.bus.publish(event)
 
     def warn(self, now: float, message: str, detail: str | None = None) -> None:
         """A warning in the log (with the plugin's traceback) and on the console."""
         self.warnings.append(message)
-        data: dict[str, Any] = {"level": "warning", "message": message, "source": self.node}
-        if detail:
-            data["traceback"] = detail
-        self.publish(events.LOG, now, **data)
+        self.publish(
+            events.LogMessage(now, "warning", message, source=self.node, traceback=detail or None)
+        )
         if self.say is not None:
             self.say(f"[{now:7.1f} s] warning: {message}")
 
@@ -461,7 +467,7 @@ class DecisionState:
             belief = check_belief_summary(self.problem, job.belief, self.name)
         except PlannerError as exc:
             return str(exc), None
-        self.publish(events.BELIEF, now, **belief_data(belief))
+        self.publish(belief_event(belief, now))
         return None
 
     def _abandon(self, job: PlanJob, now: float) -> Decision:
@@ -517,11 +523,13 @@ class DecisionState:
         observation = outcome.observation
         if observation is None:
             self.publish(
-                events.LOG,
-                now,
-                level="info",
-                message=f"{task.label} gave no observation ({outcome.reason}); "
-                "the belief is not updated",
+                events.LogMessage(
+                    now,
+                    "info",
+                    f"{task.label} gave no observation ({outcome.reason}); "
+                    "the belief is not updated",
+                    source=self.node,
+                )
             )
             return None
         try:
@@ -557,32 +565,43 @@ def _request_stop(planner: Planner) -> None:
             stop()
 
 
-def belief_data(belief: BeliefSummary) -> dict[str, Any]:
-    return {
-        "p_type": belief.p_type,
-        "p_assembled": belief.p_assembled,
-        "p_empty": belief.p_empty,
-        "entropy": belief.entropy,
-        "type_assumed": belief.type_assumed,
-        "particles": belief.particles,
-    }
+def belief_event(belief: BeliefSummary, now: float) -> events.BeliefUpdated:
+    """The ``belief`` event of a belief summary."""
+    return events.BeliefUpdated(
+        now,
+        p_type=dict(belief.p_type),
+        p_assembled=dict(belief.p_assembled),
+        p_empty=dict(belief.p_empty),
+        entropy=belief.entropy,
+        type_assumed=belief.type_assumed,
+        particles=belief.particles,
+    )
 
 
-def decision_data(d: Decision, seconds: float | None = None) -> dict[str, Any]:
+def decision_event(
+    d: Decision, now: float, task: Task, seconds: float | None = None
+) -> events.DecisionMade:
     """The ``decision`` event; ``seconds`` is the planning time the node measured."""
-    return {
-        "action": d.action,
-        "name": d.name,
-        "simulations": d.simulations,
-        "seconds": d.seconds if seconds is None else seconds,
-        "planner_seconds": d.seconds,
-        "simulations_per_second": d.simulations_per_second,
-        "particles": d.particles,
-        "tree_nodes": d.tree_nodes,
-        "max_depth": d.max_depth,
-        "fallback": d.fallback,
-        "actions": [vars(a) for a in d.actions],
-    }
+    return events.DecisionMade(
+        now,
+        action=d.action,
+        name=d.name,
+        simulations=d.simulations,
+        seconds=d.seconds if seconds is None else seconds,
+        planner_seconds=d.seconds,
+        simulations_per_second=d.simulations_per_second,
+        particles=d.particles,
+        tree_nodes=d.tree_nodes,
+        max_depth=d.max_depth,
+        fallback=d.fallback,
+        actions=[events.CandidateAction(a.action, a.name, a.visits, a.value) for a in d.actions],
+        task=task_ref(task),
+    )
+
+
+def task_ref(task: Task) -> events.TaskRef:
+    """How events name a task (plain values: the action by its id)."""
+    return events.TaskRef(task.id, task.kind, task.action.id, task.label, task.part, task.kind)
 
 
 StateFactory = Callable[[DecisionParams, str, Location | None], DecisionState]
@@ -680,9 +699,8 @@ class AgrDecision(py_trees.behaviour.Behaviour):
         s.next_id += 1
         s.current = task
         self.bb.task = task
-        data = decision_data(decision, s.last_seconds)
-        s.publish(events.DECISION, now, **data, task=task.as_dict())
-        s.publish(events.TASK_STARTED, now, task=task.kind, params=task.as_dict())
+        s.publish(decision_event(decision, now, task, s.last_seconds))
+        s.publish(events.TaskStarted(now, task.kind, task_ref(task)))
         self.feedback_message = f"task {task.label}"
         return Status.SUCCESS
 
@@ -707,4 +725,6 @@ NODE = NodeType(
     DecisionParams,
     optional_reads=("task_outcome",),
     writes=("task",),
+    plugins=(("planner", PLANNER_GROUP),),
+    tasks=TASK_FIELDS,
 )

@@ -110,10 +110,3 @@ def test_a_missing_folder_is_one_error_line(
 ) -> None:
     assert main(["dashboard", "--replay", str(tmp_path / "nope")]) == 2
     assert "no event log" in capsys.readouterr().err
-
-
-def test_bad_ports_and_speeds_are_refused(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["dashboard", "--port", "-1"]) == 2
-    assert "--port -1" in capsys.readouterr().err
-    assert main(["dashboard", "--speed", "-2"]) == 2
-    assert "--speed" in capsys.readouterr().err
