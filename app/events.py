@@ -137,6 +137,8 @@ class TaskRef:
     action: int
     label: str
     part: str | None = None
+    kind: str | None = None
+    """The task's kind (:data:`agr.app.tasks.TaskKind`); ``name`` is the same."""
 
 
 # -- the kinds ------------------------------------------------------------------------
@@ -715,7 +717,9 @@ def read_log(path: Path) -> EventLog:
                 out.events.append(decode(text, str(path), number))
             except EventError as exc:
                 torn = not text.endswith("\n")
-                out.problems.append(f"{exc}" + (" (the line is cut short)" if torn else ""))
+                out.problems.append(
+                    f"{exc}" + (" (its torn last line: the line is cut short)" if torn else "")
+                )
     return out
 
 

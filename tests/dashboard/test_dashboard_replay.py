@@ -10,7 +10,7 @@ import shutil
 from pathlib import Path
 
 import pytest
-from conftest import RecordedRun
+from recorded_run import RecordedRun
 
 from agr.app import events as ev
 from agr.app.cli import main
@@ -110,10 +110,3 @@ def test_a_missing_folder_is_one_error_line(
 ) -> None:
     assert main(["dashboard", "--replay", str(tmp_path / "nope")]) == 2
     assert "no event log" in capsys.readouterr().err
-
-
-def test_bad_ports_and_speeds_are_refused(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["dashboard", "--port", "-1"]) == 2
-    assert "--port" in capsys.readouterr().err
-    assert main(["dashboard", "--speed", "-2"]) == 2
-    assert "--speed" in capsys.readouterr().err

@@ -17,7 +17,7 @@ from typing import Any, Literal, Union, get_args, get_origin, get_type_hints
 
 import jsonschema
 import pytest
-from conftest import RecordedRun
+from recorded_run import RecordedRun
 
 from agr.app import events as ev
 from agr.app.dashboard.state import _HANDLERS, DashboardState
@@ -85,12 +85,9 @@ def test_every_kind_round_trips_fits_the_schema_and_is_handled(
 
 
 def test_the_schema_names_every_kind_and_nothing_else(schema: dict[str, Any]) -> None:
-    consts = {
-        d["properties"]["kind"]["const"]
-        for d in schema["$defs"].values()
-        if "kind" in d.get("properties", {})
-    }
-    assert consts == set(ev.EVENT_TYPES)
+    refs = [branch["$ref"].removeprefix("#/$defs/") for branch in schema["oneOf"]]
+    consts = {schema["$defs"][name]["properties"]["kind"]["const"] for name in refs}
+    assert consts == set(ev.EVENT_TYPES) and len(refs) == len(ev.EVENT_TYPES)
 
 
 def test_every_line_of_a_real_run_fits_the_schema(
