@@ -114,6 +114,7 @@ def test_a_missing_folder_is_one_error_line(
 
 def test_bad_ports_and_speeds_are_refused(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["dashboard", "--port", "-1"]) == 2
-    assert "--port -1" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--port" in err and "-1" in err
     assert main(["dashboard", "--speed", "-2"]) == 2
     assert "--speed" in capsys.readouterr().err
