@@ -137,7 +137,6 @@ class TaskRef:
     action: int
     label: str
     part: str | None = None
-    kind: str | None = None
 
 
 # -- the kinds ------------------------------------------------------------------------
@@ -198,7 +197,6 @@ class DecisionMade(Event):
     name: str
     simulations: int = 0
     seconds: float = 0.0
-    planner_seconds: float = 0.0
     simulations_per_second: float = 0.0
     particles: int = 0
     tree_nodes: int = 0
@@ -206,6 +204,8 @@ class DecisionMade(Event):
     fallback: str | None = None
     actions: list[CandidateAction] = field(default_factory=list)
     task: TaskRef | None = None
+    planner_seconds: float | None = None
+    """What the planner said its search took (``seconds`` is measured by the node)."""
 
 
 @_declare
@@ -355,6 +355,7 @@ class TreeReloaded(Event):
     accepted: bool
     error: str | None = None
     warning: str | None = None
+    """An accepted tree that drops a decision node's belief says so here."""
 
 
 @_declare
@@ -376,6 +377,7 @@ class LogMessage(Event):
     message: str
     source: str | None = None
     traceback: str | None = None
+    """The failing plugin's traceback (a planner fallback), for the log only."""
 
 
 RUN_STARTED: Final = RunStarted.kind

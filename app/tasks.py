@@ -57,7 +57,6 @@ class Task:
         return {
             "id": self.id,
             "name": self.kind,
-            "kind": self.kind,
             "label": self.label,
             "action": self.action.id,
             "part": self.part,

@@ -7,6 +7,8 @@ import json
 import re
 from pathlib import Path
 
+import pytest
+
 from agr.app.cli import main
 from agr.plugins.api import PLANNER_GROUP, load_plugin
 from agr.plugins.conformance import check_planner
@@ -61,3 +63,14 @@ def test_the_readme_shows_the_file() -> None:
         text = line.split("#")[0].strip()
         if text and "..." not in text:
             assert text in source, f"README line not in rollout.py: {text!r}"
+
+
+def test_the_example_plays_the_figure_experiment(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "fig"
+    args = ["bench", "figure", "--planners", "rollout", "--accuracies", "0.85", "--sims", "16"]
+    assert main([*args, "--runs", "2", "--jobs", "1", "--quiet", "--out", str(out), "--json"]) == 0
+    (row,) = json.loads(capsys.readouterr().out)["rows"]
+    assert (row["planner"], row["episodes"]) == ("rollout", 2)
+    assert row["mean_steps"] >= 1
