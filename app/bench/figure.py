@@ -34,6 +34,7 @@ from agr.app.bench.sweep import (
     sweep_options,
 )
 from agr.app.bench.sweep.worker import ItemContext
+from agr.app.commands import args as arg
 
 NAME = "figure"
 HELP = "the published experiment: return vs. simulations per planner and accuracy"
@@ -50,9 +51,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--planners", default="pomcp,rage", help="comma-separated plugin names")
     parser.add_argument("--accuracies", default="0.5,0.85", help="comma-separated α values")
     parser.add_argument("--sims", default="16,64,256,1024", help="simulations per decision")
-    parser.add_argument("--runs", type=int, default=20, help="episodes per point")
-    parser.add_argument("--seed", type=int, default=1, help="base of the episode seeds")
-    parser.add_argument("--chunk", type=int, default=10, help="episodes per work item")
+    parser.add_argument("--runs", type=arg.positive_int, default=20, help="episodes per point")
+    parser.add_argument("--seed", type=arg.seed, default=1, help="base of the episode seeds")
+    parser.add_argument("--chunk", type=arg.positive_int, default=10, help="episodes per work item")
     parser.add_argument("--world", default="small_hotel", help="world file or built-in name")
     add_sweep_arguments(parser, out="bench-out/figure")
 
