@@ -25,7 +25,8 @@ def test_archetypal_scenario_completes_with_the_oracle(tmp_path: Path) -> None:
     paths = [e.data for e in history if e.kind == "plan_path"]
     assert any(len(p.get("points", [])) >= 2 for p in paths)  # planned base paths
     assert any(p.get("arm_goal") for p in paths)  # and arm goals, for the dashboard
-    assert any(e.kind == "camera" and Path(e.data["path"]).exists() for e in history)
+    # camera images lie in the run folder, named relative to it
+    assert any(e.kind == "camera" and (out / e.data["path"]).exists() for e in history)
     turns = {
         tuple(round(v, 3) for v in e.data["bodies"]["worker"][3:])
         for e in history
