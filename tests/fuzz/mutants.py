@@ -20,11 +20,14 @@ from agr.worlds import paths
 ROOT = Path(__file__).resolve().parents[2]
 
 SEEDS: dict[str, Path] = {
-    "workshop": paths.worlds_root() / "workshop.yaml",
-    "small_hotel": paths.worlds_root() / "small_hotel.yaml",
-    "archetypal": paths.worlds_root() / "scenarios" / "archetypal.yaml",
-    "assist": paths.trees_root() / "assist.yaml",
-    **{f"tasks/{p.stem}": p for p in sorted((paths.trees_root() / "tasks").glob("*.yaml"))},
+    **{
+        str(p.relative_to(paths.worlds_root())): p
+        for p in sorted(paths.worlds_root().rglob("*.yaml"))
+    },
+    **{
+        f"trees/{p.relative_to(paths.trees_root())}": p
+        for p in sorted(paths.trees_root().rglob("*.yaml"))
+    },
 }
 """Every shipped world, tree and scenario file, by a short name."""
 

@@ -62,24 +62,22 @@ def test_accepted_mutants_reach_their_first_decision(tmp_path: Path) -> None:
     paths.declare_folders([layout.worlds, layout.trees])
     try:
         rng = random.Random(16)
-        scenario = yaml.safe_load(SEEDS["archetypal"].read_text())
+        scenario = yaml.safe_load(SEEDS["scenarios/archetypal.yaml"].read_text())
         runs: dict[str, dict[str, object]] = {}
         # The world: a mutant in the scenario's world.
-        world = layout.place("workshop", SEEDS["workshop"])
-        world.write_bytes(_accepted_mutant("workshop", world, rng))
+        world = layout.place("workshop.yaml", SEEDS["workshop.yaml"])
+        world.write_bytes(_accepted_mutant("workshop.yaml", world, rng))
         runs["world"] = {**scenario, "world": str(world)}
         # The tree: a mutant of the assistant's tree.
-        tree = layout.place("assist", SEEDS["assist"])
-        tree.write_bytes(_accepted_mutant("assist", tree, rng))
+        tree = layout.place("trees/assist.yaml", SEEDS["trees/assist.yaml"])
+        tree.write_bytes(_accepted_mutant("trees/assist.yaml", tree, rng))
         runs["tree"] = {**scenario, "world": "workshop", "tree": str(tree)}
         # The scenario itself.
-        mutant = layout.place("archetypal", SEEDS["archetypal"])
-        accepted = _accepted_mutant("archetypal", mutant, rng)
+        mutant = layout.place("scenarios/archetypal.yaml", SEEDS["scenarios/archetypal.yaml"])
+        accepted = _accepted_mutant("scenarios/archetypal.yaml", mutant, rng)
         runs["scenario"] = yaml.safe_load(accepted.decode())
-        started = {
-            kind: _run_scenario(layout, data, tmp_path / kind) for kind, data in runs.items()
-        }
-        for kind, process in started.items():
+        for kind, data in runs.items():  # one at a time: each gets its own 60 s
+            process = _run_scenario(layout, data, tmp_path / kind)
             try:
                 _, err = process.communicate(timeout=60)
             except subprocess.TimeoutExpired:

@@ -14,6 +14,7 @@ into ``tests/fuzz/corpus/`` (how the regression corpus was built).
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import shutil
 import tempfile
@@ -29,8 +30,10 @@ from agr.app.commands.validate import validate_file
 from agr.worlds import paths
 from agr.worlds.yamlio import ConfigError
 
-EXAMPLES = 640
-"""Mutants per shipped file: 8 files × 640 = 5 120 per run."""
+TOTAL = 5_120
+"""Mutants per run, shared out over the shipped files."""
+EXAMPLES = math.ceil(TOTAL / len(SEEDS))
+"""Mutants per shipped file (28 files: 183 each, 5 124 in all)."""
 
 CORPUS = Path(__file__).parent / "corpus"
 
