@@ -256,7 +256,7 @@ class ReadLimits:
     """Largest file read (1 MiB)."""
     max_depth: int = 64
     """Deepest nesting of mappings and sequences."""
-    max_nodes: int = 50_000
+    max_nodes: int = 20_000
     """Most values in a document, counting every use of an alias in full (the largest
     shipped file has about 1 500)."""
     max_aliases: int = 1_000

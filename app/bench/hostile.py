@@ -160,11 +160,13 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         baseline = _measure(shipped, float(args.timeout)) if shipped.is_file() else None
     worst_s = max(f["seconds"] for f in files.values())
     worst_mb = max(f["peak_mb"] for f in files.values())
+    worst_validate = max(f["validate_seconds"] or 0.0 for f in files.values())
     return {
         "files": files,
         "baseline": baseline,
         "max_seconds": worst_s,
         "max_peak_mb": worst_mb,
+        "max_validate_seconds": worst_validate,
         "all_refused_with_status_2": all(f["exit"] == 2 for f in files.values()),
         "targets": {"seconds": TARGET_SECONDS, "peak_mb": TARGET_MB},
         "meets_targets": worst_s <= TARGET_SECONDS and worst_mb <= TARGET_MB,
@@ -195,6 +197,7 @@ def render(result: dict[str, Any]) -> str:
     )
     return (
         f"{table}\n\nworst: {result['max_seconds']:.2f} s, {result['max_peak_mb']:.0f} MB "
-        f"({verdict} the targets of {TARGET_SECONDS:.0f} s and {TARGET_MB:.0f} MB a file)"
+        f"({verdict} the targets of {TARGET_SECONDS:.0f} s and {TARGET_MB:.0f} MB a file); "
+        f"validation alone at most {1000 * result['max_validate_seconds']:.0f} ms"
         f"{start}"
     )

@@ -18,7 +18,7 @@ def _bomb(levels: int = 10) -> str:
 
 
 def test_alias_bomb_is_refused_at_the_alias_that_overflows() -> None:
-    with pytest.raises(ConfigError, match="expands to more than 50000 values") as info:
+    with pytest.raises(ConfigError, match="expands to more than 20000 values") as info:
         parse_yaml(_bomb(), "bomb.yaml")
     loc = info.value.location
     assert loc is not None and loc.file == "bomb.yaml" and loc.line == 5
