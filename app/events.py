@@ -137,6 +137,8 @@ class TaskRef:
     action: int
     label: str
     part: str | None = None
+    kind: str | None = None
+    """The task's kind (:data:`agr.app.tasks.TaskKind`); ``name`` is the same."""
 
 
 # -- the kinds ------------------------------------------------------------------------
@@ -265,8 +267,9 @@ class ObservationMade(Event):
     """A perception result: a POMDP observation (``value``, ``bits``) or a box check.
 
     ``action`` is what was observed: ``workspace``, ``inventory``, ``type`` (the POMDP's
-    looks) or ``find_box`` (the wrist camera checking a box: ``part`` wanted, ``seen``,
-    ``confidence``).
+    looks), ``find_box`` (the wrist camera checking a box: ``part`` wanted, ``seen``,
+    ``confidence``) or ``locate_box`` (the mast camera looking for a dropped box:
+    ``position``, ``pixels``).
     """
 
     kind: ClassVar[str] = "observation"
@@ -280,6 +283,10 @@ class ObservationMade(Event):
     part: str | None = None
     seen: str | None = None
     confidence: float | None = None
+    position: list[float] | None = None
+    """``locate_box`` (a dropped box looked for with the robot's camera): where it was seen."""
+    pixels: int | None = None
+    """``locate_box``: how many pixels of the box the frame showed (0: not seen)."""
 
 
 @_declare
@@ -715,7 +722,9 @@ def read_log(path: Path) -> EventLog:
                 out.events.append(decode(text, str(path), number))
             except EventError as exc:
                 torn = not text.endswith("\n")
-                out.problems.append(f"{exc}" + (" (the line is cut short)" if torn else ""))
+                out.problems.append(
+                    f"{exc}" + (" (its torn last line: the line is cut short)" if torn else "")
+                )
     return out
 
 

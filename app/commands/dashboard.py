@@ -81,14 +81,6 @@ def resolve_world(name: str) -> World:
 
 
 def run(args: argparse.Namespace) -> int:
-    if not 0 < args.port < 65536:
-        print(f"error: --port {args.port}: not a TCP port", file=sys.stderr)
-        print("  hint: give a port from 1 to 65535 (default 8080)", file=sys.stderr)
-        return 2
-    if args.speed < 0:
-        print(f"error: --speed {args.speed}: must be 0 or more", file=sys.stderr)
-        print("  hint: 1 is real time, 0 as fast as possible", file=sys.stderr)
-        return 2
     if args.replay is not None:
         return _replay(args)
     return _live(args)
@@ -96,9 +88,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _announce(dashboard: Any, host: str, what: str) -> None:
     """Print where the page is (and, off loopback, a warning and the control token)."""
-    from agr.app.dashboard.server import is_loopback
-
-    if not is_loopback(host):
+    if not arg.is_loopback(host):
         print(
             f"warning: the dashboard listens on {host}: anyone who can reach it can watch "
             "the run; the controls need the token printed below",
@@ -141,14 +131,21 @@ def _replay(args: argparse.Namespace) -> int:
     return _serve(dashboard)
 
 
+def scenario_of(args: argparse.Namespace) -> Path:
+    """The scenario to run live: the one given, else the default (as ``agr demo``)."""
+    from agr.app.scenario import builtin_scenario
+
+    return Path(args.scenario) if args.scenario else builtin_scenario(DEFAULT_SCENARIO)
+
+
 def _live(args: argparse.Namespace) -> int:
     from agr.app.control import RunControl
     from agr.app.dashboard.live import LiveRuns
     from agr.app.dashboard.server import Dashboard
     from agr.app.events import EventBus, LogMessage, RunStarted
-    from agr.app.scenario import builtin_scenario, load_scenario
+    from agr.app.scenario import load_scenario
 
-    scenario = Path(args.scenario) if args.scenario else builtin_scenario(DEFAULT_SCENARIO)
+    scenario = scenario_of(args)
     name = load_scenario(scenario).spec.scenario  # a bad file: one error line, exit 2
     bus, control = EventBus(), RunControl(args.speed)
     runs = LiveRuns(scenario, name, bus, control, out=args.out)

@@ -5,10 +5,11 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import RecordedRun
+from recorded_run import RecordedRun
 
 from agr.app import events as ev
 from agr.app.control import RunControl
@@ -77,6 +78,13 @@ def test_the_page_follows_a_real_runs_events_from_a_late_start(
         assert len(dash._choice.options) == 1 + len(s.decisions)
         assert "run finished" in dash._log.content
         assert dash.failures == 0 and dash._banner.content == ""
+        # The next-run panel shows the run's own settings: nothing flagged as changed.
+        assert dash.controls is not None and dash.controls.pending() == []
+        run = recorded.first(ev.RunStarted)
+        assert dash._next_widgets["hotel_type"].value == run.hotel_type
+        checked = {p for p, box in dash._inventory_boxes.items() if box.value}
+        assert checked == set(run.inventory)
+        assert "the tree's" not in dash._run.content and "rage" in dash._run.content
 
 
 def test_replay_seeks_the_scene_and_the_inspector(
@@ -136,7 +144,9 @@ def test_a_failure_in_the_update_thread_is_shown_and_the_thread_goes_on(
         dash.attach(bus)
         _publish_all(bus, recorded.events)
         _until(lambda: dash.state.finished is not None)  # the thread went on
-        time.sleep(0.2)
+        _until(
+            lambda: "(with errors)" in dash._run.content and "IndexError" in dash._banner.content
+        )
         assert dash.failures == 1
         assert "IndexError" in dash._banner.content and 'class="agr-error"' in dash._banner.content
         logged = [e for e in bus.history if isinstance(e, ev.LogMessage) and e.level == "error"]
@@ -169,3 +179,29 @@ def test_the_achieved_speed_is_measured_over_wall_time() -> None:
     assert meter.speed() == pytest.approx(20.0)
     meter.sample(106.0, 1.0)  # a new run starts again from 0
     assert meter.speed() is None
+
+
+def test_off_loopback_a_warning_and_the_token_are_printed(
+    world: World, free_port: int, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from agr.app.commands.dashboard import _announce
+
+    with Dashboard(world, port=free_port, host="0.0.0.0", control=RunControl()) as dash:
+        _announce(dash, "0.0.0.0", "live run")
+    out, err = capsys.readouterr()
+    assert "warning: the dashboard listens on 0.0.0.0" in err
+    assert f"control token: {dash.token}" in out
+    with Dashboard(world, port=free_port + 1, control=RunControl()) as local:
+        _announce(local, "127.0.0.1", "live run")
+    out, err = capsys.readouterr()
+    assert "warning" not in err and "control token" not in out
+
+
+def test_with_no_scenario_the_default_one_runs() -> None:
+    from agr.app.cli import build_parser
+    from agr.app.commands.dashboard import scenario_of
+
+    args = build_parser().parse_args(["dashboard"])
+    default = scenario_of(args)
+    assert default.name == "archetypal.yaml" and default.is_file()
+    assert scenario_of(build_parser().parse_args(["dashboard", "x.yaml"])) == Path("x.yaml")
