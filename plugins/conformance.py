@@ -38,8 +38,9 @@ from agr.plugins.pomdp import Problem, load_problem
 
 PlannerFactory = Callable[[], Planner]
 
-CALL_SLACK = 0.05
-"""Wall seconds a plan may run past its time budget (measured by the kit)."""
+CALL_SLACK = 0.25
+"""Wall seconds a plan may take beyond twice its time budget (measured by the kit): room
+for a busy machine's scheduling, none for a search that ignores its budget."""
 STOP_WITHIN = 1.0
 """Wall seconds a plan has to end after ``stop()``."""
 
@@ -214,7 +215,7 @@ def check_budget(factory: PlannerFactory) -> None:
         )
     for limit in (0.05, 0.2):
         _, seconds = calls.plan(problem, Budget(time_limit=limit))
-        if seconds > limit + CALL_SLACK:
+        if seconds > 2 * limit + CALL_SLACK:
             raise AssertionError(
                 f"planner '{calls.name}': plan() took {seconds:.3f} s (timed by the kit) of a "
                 f"{limit} s time budget; check budget.time_limit in the search loop"

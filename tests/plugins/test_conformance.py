@@ -62,7 +62,7 @@ class Overruns(RandomPlanner):
     name = "overruns"
 
     def _plan(self, budget: Budget) -> Decision:
-        time.sleep(0.3)
+        time.sleep(0.8)
         return super()._plan(budget)
 
 

@@ -118,3 +118,35 @@ def test_tasks_declare_the_fields_a_tree_may_name(small: Problem) -> None:
     assert kinds == set(TASK_KINDS)
     bring = Task.of(small.bring(small.hotel.part_names[0]), 7)
     assert bring.part == small.hotel.part_names[0] and bring.as_dict()["action"] == bring.action.id
+
+
+def test_perception_encodes_observations_as_the_model_does(small: Problem) -> None:
+    """The perception side writes observation values itself; they are the model's."""
+    from itertools import combinations
+
+    from agr.perception.observations import (
+        bits_of,
+        decode_bits,
+        encode_bits,
+        indicated_type,
+        type_value,
+    )
+    from agr.plugins.pomdp import make_problem
+
+    hotel = small.hotel
+    names = hotel.part_names
+    exact = make_problem(hotel, accuracy=1.0)  # noiseless: the model's own answer
+    inspect = exact.action_named("inspect_type").id
+    for k in range(len(names) + 1):
+        for subset in combinations(names, k):
+            value = encode_bits(bits_of(hotel, subset))
+            assert value == small.encode_parts(subset)
+            assert decode_bits(value, len(names)) == bits_of(hotel, subset)
+            # INSPECT_TYPE reports the true type when the mounted parts tell the types
+            # apart (ambiguous: 0); the state's type is the one the parts point to.
+            indicated = indicated_type(hotel, subset)
+            state = exact.model.sample_initial(_native.Rng(k))
+            state.assembled = sum(1 << hotel.index(p) for p in subset)
+            state.type = indicated or 0
+            answer, _, _ = exact.model.step(state, inspect, _native.Rng(1))
+            assert type_value(indicated) == answer, subset

@@ -38,6 +38,13 @@ def test_a_reference_run_shows_the_truth_and_is_marked(installed: Path, tmp_path
     assert first.hotel_type == "A" and first.assembled == frozenset()
     assert first.inventory == {"red", "purple", "magenta", "orange", "bright_green"}
     assert {"yellow", "dark_green", "black"} <= first.in_storage
-    delivered = {e.data["task"]["part"] for e in decisions if e.data["task"]["part"]}
-    if delivered:  # a delivered box has left storage by the next plan
-        assert not delivered <= shown[-1].in_storage
+    last_plan = decisions[-1].t
+    delivered = {
+        e.data["label"].split(":")[1]
+        for e in read_events(out / "events.jsonl")
+        if e.kind == "task_finished"
+        and e.data["task"] == "bring"
+        and e.data["outcome"] == "succeeded"
+        and e.t < last_plan
+    }
+    assert not delivered & shown[-1].in_storage  # a delivered box has left storage
