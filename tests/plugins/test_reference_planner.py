@@ -38,13 +38,15 @@ def test_a_reference_run_shows_the_truth_and_is_marked(installed: Path, tmp_path
     assert first.hotel_type == "A" and first.assembled == frozenset()
     assert first.inventory == {"red", "purple", "magenta", "orange", "bright_green"}
     assert {"yellow", "dark_green", "black"} <= first.in_storage
+    history = read_events(out / "events.jsonl")
     last_plan = decisions[-1].t
     delivered = {
-        e.data["label"].split(":")[1]
-        for e in read_events(out / "events.jsonl")
+        str(e.data["label"]).removeprefix("bring:")
+        for e in history
         if e.kind == "task_finished"
         and e.data["task"] == "bring"
         and e.data["outcome"] == "succeeded"
         and e.t < last_plan
     }
-    assert not delivered & shown[-1].in_storage  # a delivered box has left storage
+    if delivered:  # a box delivered before the last plan had left storage by then
+        assert not delivered & shown[-1].in_storage
