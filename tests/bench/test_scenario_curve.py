@@ -17,13 +17,13 @@ def test_the_curve_has_a_point_per_planner_and_budget_and_a_png(
 ) -> None:
     out = tmp_path / "curve"
     args = ["bench", "scenario", "--scenario", str(short_scenario), "--runs", "1"]
-    args += ["--planners", "rage", "--sims", "128,512", "--quiet", "--out", str(out)]
+    args += ["--planners", "rage", "--sims", "256,1024", "--quiet", "--out", str(out)]
     assert main([*args, "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     points = {(r["planner"], r["simulations"]) for r in result["rows"]}
-    expected = {("rage", 128), ("rage", 512)}
+    expected = {("rage", 256), ("rage", 1024)}
     if OMNISCIENT in installed_planners():  # the reference line comes with the curve
-        expected |= {(OMNISCIENT, 128), (OMNISCIENT, 512)}
+        expected |= {(OMNISCIENT, 256), (OMNISCIENT, 1024)}
     assert points == expected
     for run in result["per_run"]:  # budgets in simulations, a fixed charge per decision
         assert (run["time_limit"], run["charge"]) == (0.0, 1.0) and run["error"] is None
