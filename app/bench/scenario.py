@@ -223,7 +223,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "sweep": report.to_json(),
     }
     if args.sims:
-        result["png"] = str(plot_curve(rows, out / "scenario-curve.png", args.scenario))
+        title = f"{Path(args.scenario).stem}, {args.runs} seeds"
+        result["png"] = str(plot_curve(rows, out / "scenario-curve.png", title))
     if len(rows) == 1:  # the single-setting figures at the top level, as before
         result.update({k: v for k, v in rows[0].items() if k not in ("planner", "simulations")})
     return result
@@ -237,10 +238,10 @@ def plot_curve(rows: list[dict[str, Any]], path: Path, title: str) -> Path:
     import matplotlib.pyplot as plt
 
     panels = [
-        ("mean_completion_time", "completion time (s)"),
-        ("mean_worker_waiting_time", "worker waiting (s)"),
-        ("wrong_deliveries", "wrong-type deliveries"),
-        ("redundant_deliveries", "redundant deliveries"),
+        ("mean_completion_time", "completion time (s, completed runs)"),
+        ("mean_worker_waiting_time", "worker waiting (s, mean)"),
+        ("wrong_deliveries", "wrong-type deliveries (all runs)"),
+        ("redundant_deliveries", "redundant deliveries (all runs)"),
     ]
     fig, axes = plt.subplots(2, 2, figsize=(9, 6.5), dpi=110)
     by_planner: dict[str, list[dict[str, Any]]] = defaultdict(list)
