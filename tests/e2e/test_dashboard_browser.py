@@ -84,6 +84,21 @@ def browser(tmp_path: Path) -> Iterator[Any]:
             context.close()
 
 
+def _settled(dash: Dashboard) -> bool:
+    """The page shows one moment: the cursor, the slider and the state agree, for a while."""
+    from agr.app.dashboard.panels import cursor_text
+
+    first = dash.state.t
+    time.sleep(0.5)
+    with dash._lock:
+        t = dash.state.t
+        return (
+            t == first
+            and dash._cursor.value == cursor_text(t)
+            and abs(float(dash.slider.value) - t) < 0.11
+        )
+
+
 def _sim_time(page: Any) -> float:
     return float(page.locator(".agr-sim-time").first.inner_text())
 
@@ -199,11 +214,13 @@ def test_a_real_run_live_in_a_browser_then_replayed(
         end = dash.state.t
         timeline.click(position={"x": box["width"] * 0.5, "y": box["height"] / 2})
         _until(lambda: dash.state.t < end - 1.0, 30, "the click on the timeline to seek")
-        clicked = dash.state.t
+        _until(lambda: _settled(dash), 30, "the seek to settle")
+        with dash._lock:
+            clicked, shown = dash.state.t, tuple(dash.scene.bodies["robot"].position)
+            decision = dash.state.decision
         assert 0.0 < clicked < end
         robot = replay.state_at(clicked).bodies["robot"]
-        assert abs(dash.scene.bodies["robot"].position[0] - robot[0]) < 1e-6
-        decision = dash.state.decision
+        assert abs(shown[0] - robot[0]) < 1e-6 and abs(shown[1] - robot[1]) < 1e-6
         assert decision is not None and decision.t <= clicked
         assert f"#{decision.index}</b>" in dash._planner.content
         assert abs(float(dash.slider.value) - clicked) < 0.11  # the slider followed
