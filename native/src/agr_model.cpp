@@ -838,7 +838,9 @@ int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& r
     } else {
       const int part = a - kFirstBring;
       const State& arrival = *trip;  // s itself when the trip had no decisions
-      if (rng.bernoulli(d_.bring_success)) {
+      if (d_.bring_lost > 0.0 && rng.bernoulli(d_.bring_lost)) {
+        reward += rw.bring_failed;  // the box was lost: nothing delivered (see bring)
+      } else if (rng.bernoulli(d_.bring_success)) {
         reward += bring_reward(arrival, part);
         o.needed &= ~bit(part);
         o.inv_reliable = delivered_reliable(o.inv_reliable, part);

@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
-from conftest import RecordedRun
+from recorded_run import RecordedRun
 
 from agr.app import events as ev
 from agr.app.dashboard import panels
