@@ -9,10 +9,12 @@ one located message it is (file, line, field, hint) and exits with status 2.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import os
 import pkgutil
 import sys
+import threading
 from collections.abc import Sequence
 from types import ModuleType
 
@@ -102,5 +104,32 @@ def _silence_stdout() -> None:
         pass
 
 
+PLUGIN_THREADS = ("planner",)
+"""Name prefixes of the threads that run plugin code (the decision node's planner threads)."""
+
+
+def entry() -> None:
+    """The ``agr`` console script: :func:`main`, then leave even if plugin code is stuck.
+
+    A planner that never returned must not keep the process alive at interpreter
+    shutdown; the run folder is complete by then. Only the console script leaves this
+    way — ``main()`` called in-process (tests, a notebook) returns its status.
+    """
+    code = main()
+    stuck = [
+        t
+        for t in threading.enumerate()
+        if t.name.startswith(PLUGIN_THREADS) and not t.daemon and t.is_alive()
+    ]
+    if stuck:
+        names = ", ".join(t.name for t in stuck)
+        print(f"warning: leaving {len(stuck)} stuck thread(s) behind ({names})", file=sys.stderr)
+        for stream in (sys.stdout, sys.stderr):
+            with contextlib.suppress(OSError, ValueError):
+                stream.flush()
+        os._exit(code)
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

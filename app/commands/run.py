@@ -5,9 +5,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import os
 import sys
-import threading
 from pathlib import Path
 from typing import Any
 
@@ -132,29 +130,4 @@ def run(args: argparse.Namespace) -> int:
     print_summary(result)
     if getattr(args, "json", False):
         print(json.dumps(result.summary))
-    code = int(result.summary.get("exit_code", 0 if result.summary["completed"] else 1))
-    leave_if_stuck(code)
-    return code
-
-
-PLUGIN_THREADS = ("planner",)
-"""Name prefixes of the threads that run plugin code (the decision node's planner pool)."""
-
-
-def leave_if_stuck(code: int) -> None:
-    """Exit now if a plugin thread is still running: interpreter shutdown would wait on it.
-
-    The run folder is complete by then; a planner that never returned must not keep
-    the process alive.
-    """
-    stuck = [
-        t
-        for t in threading.enumerate()
-        if t.name.startswith(PLUGIN_THREADS) and not t.daemon and t.is_alive()
-    ]
-    if stuck:
-        names = ", ".join(t.name for t in stuck)
-        print(f"warning: leaving {len(stuck)} stuck thread(s) behind ({names})", file=sys.stderr)
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(code)
+    return int(result.summary.get("exit_code", 0 if result.summary["completed"] else 1))
