@@ -72,6 +72,7 @@ def describe(
     m = hotel.model
     d = _native.HotelDescription()
     d.profile = getattr(_native.Profile, m.profile)
+    d.type_rule = getattr(_native.TypeRule, m.type_rule)
     d.part_names = hotel.part_names
     d.type_names = hotel.type_names
     d.types = [hotel.type_parts(t) for t in hotel.type_names]

@@ -98,6 +98,14 @@ class ModelSpec:
         "reinvigorated particles that explain the last observation and allows 'timing'",
         default="ecmr2025",
     )
+    type_rule: Literal["published", "consistent"] = spec(
+        "how INSPECT_TYPE answers and when a type-specific delivery is informed: "
+        "'published' (two types, spec §4/§6): informative only when exactly one type owns "
+        "an assembled type-specific part, informed once the type is assumed; "
+        "'consistent' (any number of types): informative when the assembled parts rule "
+        "out some types but not all, informed when every still-likely type uses the part",
+        default="published",
+    )
     accuracy: float = spec("sensor accuracy α, in [0.5, 1]", default=0.85, ge=0.5, le=1.0)
     expertise: float = spec("worker expertise e, in [0, 1]", default=0.9, ge=0.0, le=1.0)
     pause: float = spec("probability that an idle worker pauses a step", default=0.25, ge=0, le=1)
@@ -164,6 +172,7 @@ class HotelSpec:
             if key in sets:
                 raise doc.error(where, f"hotel type '{name}' has the same parts as '{sets[key]}'")
             sets[key] = name
+        self._check_type_rule(doc, path)
         if self.model.timing is not None and self.model.profile != "assist":
             raise doc.error(
                 (*path, "model", "timing"),
@@ -171,6 +180,20 @@ class HotelSpec:
                 "set 'profile: assist' or remove 'timing'",
             )
         self._indices.update(seen)
+
+    def _check_type_rule(self, doc: Document, path: Path_) -> None:
+        """Under the published rule a type needs a part no other type uses to be named."""
+        if self.model.type_rule != "published" or len(self.types) <= 2:
+            return
+        for name, members in self.types.items():
+            others = set().union(*(set(m) for n, m in self.types.items() if n != name))
+            if not set(members) - others:
+                raise doc.error(
+                    (*path, "types", name),
+                    f"hotel type '{name}' has no part of its own: with "
+                    f"{len(self.types)} types the published type rule can never name it",
+                    "set 'model.type_rule: consistent' (any number of types)",
+                )
 
     @property
     def part_names(self) -> list[str]:

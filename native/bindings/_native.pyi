@@ -52,8 +52,14 @@ class Profile:
     assist: Profile
     name: str
 
+class TypeRule:
+    published: TypeRule
+    consistent: TypeRule
+    name: str
+
 class HotelDescription:
     profile: Profile
+    type_rule: TypeRule
     part_names: list[str]
     type_names: list[str]
     types: list[list[int]]
@@ -106,6 +112,9 @@ class AgrModel:
     def shaping_delta(self, before: AgrState, after: AgrState, action: int) -> float: ...
     def entropy_reliable(self, p: float) -> bool: ...
     def estimates(self, state: AgrState) -> dict[str, Any]: ...
+    def consistent_types(self, assembled: int) -> int: ...
+    def type_informative(self, assembled: int) -> bool: ...
+    def observation_likelihood(self, state: AgrState, action: int, observation: int) -> float: ...
 
 class SearchParams:
     exploration: float
@@ -116,6 +125,7 @@ class SearchParams:
     ire: bool
     transforms: int
     transform_attempts: int
+    root_halving: bool
     def __init__(self) -> None: ...
 
 class AgrPlanner:
@@ -156,6 +166,47 @@ class RockSamplePlanner:
     def plan(self, simulations: int = 0, time_limit: float = 0.0) -> dict[str, Any]: ...
     def update(self, action: int, observation: int) -> bool: ...
 
+World = tuple[int, int, int, int, str, int, str, bool]
+
+class ExactBelief:
+    p_type: list[float]
+    p_assembled: list[float]
+    p_empty: list[float]
+    p_needed: list[float]
+    p_complete: float
+    stats: dict[str, Any]
+    def __init__(self, model: AgrModel, max_states: int = ..., floor: float = ...) -> None: ...
+    @staticmethod
+    def supported(model: AgrModel) -> bool: ...
+    def reset(self) -> None: ...
+    def update(self, action: int, observation: int) -> bool: ...
+    def __len__(self) -> int: ...
+    def support(self) -> list[tuple[World, float]]: ...
+    def transition(
+        self, world: World, action: int, observation: int = 0, weigh: bool = False
+    ) -> list[tuple[World, float]]: ...
+
+class BeliefPlanner:
+    exact: bool
+    out_of_particles: bool
+    def __init__(
+        self, model: AgrModel, params: SearchParams, seed: int, exact: bool = True
+    ) -> None: ...
+    def reset(self, particles: int) -> None: ...
+    def plan(self, simulations: int = 0, time_limit: float = 0.0) -> dict[str, Any]: ...
+    def update(self, action: int, observation: int) -> bool: ...
+    def belief(self) -> dict[str, Any]: ...
+
+def run_quality_episodes(
+    model: AgrModel,
+    params: SearchParams,
+    exact: bool,
+    simulations: int,
+    seeds: list[int],
+    max_steps: int,
+    type: int = -1,
+    available: int = -1,
+) -> list[dict[str, Any]]: ...
 def agr_belief(planner: AgrPlanner) -> dict[str, Any]: ...
 def run_agr_episodes(
     model: AgrModel,

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "agr/agr_model.hpp"
+#include "agr/belief_planner.hpp"
+#include "agr/exact_belief.hpp"
 #include "agr/episodes.hpp"
 #include "agr/pomcp.hpp"
 #include "agr/rocksample.hpp"
@@ -102,6 +104,70 @@ py::dict agr_belief(const AgrModel& model, const std::vector<AgrState>& particle
     e["type_assumed"] = est.type_assumed;
     out["estimates"] = e;
   }
+  return out;
+}
+
+Activity parse_activity(const std::string& name) {
+  if (name == "none") return Activity::None;
+  if (name == "wait") return Activity::Wait;
+  if (name == "assemble") return Activity::Assemble;
+  if (name == "remove") return Activity::Remove;
+  throw py::value_error("activity: unknown '" + name + "' (none, wait, assemble, remove)");
+}
+
+WorkerResult parse_result(const std::string& name) {
+  if (name == "ok") return WorkerResult::Ok;
+  if (name == "fail") return WorkerResult::Fail;
+  if (name == "done") return WorkerResult::Done;
+  throw py::value_error("result: unknown '" + name + "' (ok, fail, done)");
+}
+
+// A hidden world as (type, assembled, available, needed, activity, object, result, complete).
+py::tuple world_tuple(const HiddenWorld& h) {
+  return py::make_tuple(h.type, h.assembled, h.available, h.needed, activity_name(h.activity),
+                        h.object == kNoPart ? -1 : static_cast<int>(h.object), result_name(h.result),
+                        h.complete);
+}
+
+HiddenWorld world_from(const py::tuple& t) {
+  if (t.size() != 8)
+    throw py::value_error("world: (type, assembled, available, needed, activity, object, result, complete)");
+  HiddenWorld h;
+  h.type = t[0].cast<uint8_t>();
+  h.assembled = t[1].cast<uint32_t>();
+  h.available = t[2].cast<uint32_t>();
+  h.needed = t[3].cast<uint32_t>();
+  h.activity = parse_activity(t[4].cast<std::string>());
+  const int object = t[5].cast<int>();
+  h.object = object < 0 ? kNoPart : static_cast<uint8_t>(object);
+  h.result = parse_result(t[6].cast<std::string>());
+  h.complete = t[7].cast<bool>();
+  return h;
+}
+
+py::dict exact_summary(const AgrModel& model, const ExactBelief& b) {
+  py::dict out;
+  out["particles"] = b.size();
+  out["p_type"] = b.p_type();
+  out["p_assembled"] = b.p_assembled();
+  out["p_empty"] = b.p_empty();
+  out["p_needed"] = b.p_needed();
+  const auto est = model.estimates(b.estimates());
+  py::dict e;
+  e["p_type"] = est.p_type;
+  e["p_assembled"] = est.p_assembled;
+  e["p_empty"] = est.p_empty;
+  e["type_assumed"] = est.type_assumed;
+  out["estimates"] = e;
+  const auto& st = b.stats();
+  py::dict stats;
+  stats["states"] = st.states;
+  stats["peak_states"] = st.peak_states;
+  stats["pruned_mass"] = st.pruned_mass;
+  stats["unexplained"] = st.unexplained;
+  stats["updates"] = st.updates;
+  stats["bytes"] = b.bytes();
+  out["exact"] = stats;
   return out;
 }
 
@@ -201,6 +267,10 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("inspect_inventory", &Timing::inspect_inventory)
       .def_readwrite("bring", &Timing::bring);
 
+  py::enum_<TypeRule>(m, "TypeRule", "How INSPECT_TYPE answers and when a delivery is informed.")
+      .value("published", TypeRule::Published)
+      .value("consistent", TypeRule::Consistent);
+
   py::enum_<Profile>(m, "Profile", "Behaviour profiles of the model.")
       .value("ecmr2025", Profile::Ecmr2025)
       .value("assist", Profile::Assist);
@@ -208,6 +278,7 @@ PYBIND11_MODULE(_native, m) {
   py::class_<HotelDescription>(m, "HotelDescription", "Everything that defines one hotel instance.")
       .def(py::init<>())
       .def_readwrite("profile", &HotelDescription::profile)
+      .def_readwrite("type_rule", &HotelDescription::type_rule)
       .def_readwrite("part_names", &HotelDescription::part_names)
       .def_readwrite("type_names", &HotelDescription::type_names)
       .def_readwrite("types", &HotelDescription::types)
@@ -289,6 +360,12 @@ PYBIND11_MODULE(_native, m) {
            py::arg("before"), py::arg("after"), py::arg("action"),
            "RAGE's Δ(s, s', a) of spec §8 (before the weight α_PGS).")
       .def("entropy_reliable", &AgrModel::entropy_reliable, py::arg("p"))
+      .def("consistent_types", &AgrModel::consistent_types, py::arg("assembled"),
+           "Bit mask of the types whose parts include every assembled part.")
+      .def("type_informative", &AgrModel::type_informative, py::arg("assembled"),
+           "Whether INSPECT_TYPE answers informatively with these parts assembled.")
+      .def("observation_likelihood", &AgrModel::observation_likelihood, py::arg("state"),
+           py::arg("action"), py::arg("observation"), "P(observation | state) of a perception action.")
       .def("estimates",
            [](const AgrModel& self, const AgrState& s) {
              const auto e = self.estimates(s);
@@ -310,13 +387,121 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("pgs_rollouts", &SearchParams::pgs_rollouts)
       .def_readwrite("ire", &SearchParams::ire)
       .def_readwrite("transforms", &SearchParams::transforms)
-      .def_readwrite("transform_attempts", &SearchParams::transform_attempts);
+      .def_readwrite("transform_attempts", &SearchParams::transform_attempts)
+      .def_readwrite("root_halving", &SearchParams::root_halving);
 
   bind_planner<AgrModel>(m, "AgrPlanner", "POMCP / RAGE over the AGR-POMDP.");
   m.def(
       "agr_belief",
       [](const Pomcp<AgrModel>& planner) { return agr_belief(planner.domain(), planner.particles()); },
       py::arg("planner"), "Belief summary of a planner's particles.");
+
+  py::class_<ExactBelief>(m, "ExactBelief", "The exact posterior over the hidden world.")
+      .def(py::init<const AgrModel&, size_t, double>(), py::arg("model"),
+           py::arg("max_states") = ExactBelief::kMaxJointStates, py::arg("floor") = 1e-13,
+           py::keep_alive<1, 2>())
+      .def_static("supported", &ExactBelief::supported, py::arg("model"))
+      .def("reset", &ExactBelief::reset)
+      .def(
+          "update",
+          [](ExactBelief& self, int action, uint64_t observation) {
+            py::gil_scoped_release release;
+            return self.update(action, observation);
+          },
+          py::arg("action"), py::arg("observation"),
+          "Bayes' rule after a non-terminal real step; False if nothing explained it.")
+      .def_property_readonly("p_type", &ExactBelief::p_type)
+      .def_property_readonly("p_assembled", &ExactBelief::p_assembled)
+      .def_property_readonly("p_empty", &ExactBelief::p_empty)
+      .def_property_readonly("p_needed", &ExactBelief::p_needed)
+      .def_property_readonly("p_complete", &ExactBelief::p_complete)
+      .def("__len__", &ExactBelief::size)
+      .def("support",
+           [](const ExactBelief& self) {
+             py::list out;
+             for (size_t i = 0; i < self.size(); ++i)
+               out.append(py::make_tuple(world_tuple(self.world(i)), self.probability(i)));
+             return out;
+           },
+           "[(world, probability)], world = (type, assembled, available, needed, activity, "
+           "object, result, complete).")
+      .def("transition",
+           [](const ExactBelief& self, const py::tuple& world, int action, uint64_t observation, bool weigh) {
+             std::vector<std::pair<HiddenWorld, double>> out;
+             self.transition(world_from(world), action, observation, weigh, out);
+             py::list rows;
+             for (const auto& [h, p] : out) rows.append(py::make_tuple(world_tuple(h), p));
+             return rows;
+           },
+           py::arg("world"), py::arg("action"), py::arg("observation") = 0, py::arg("weigh") = false,
+           "The enumerated step of one hidden world: [(world, probability)].")
+      .def_property_readonly("stats", [](const ExactBelief& self) {
+        const auto& st = self.stats();
+        py::dict d;
+        d["states"] = st.states;
+        d["peak_states"] = st.peak_states;
+        d["pruned_mass"] = st.pruned_mass;
+        d["unexplained"] = st.unexplained;
+        d["updates"] = st.updates;
+        d["bytes"] = self.bytes();
+        return d;
+      });
+
+  py::class_<BeliefPlanner>(m, "BeliefPlanner", "RAGE's search from the exact belief.")
+      .def(py::init<const AgrModel&, SearchParams, uint64_t, bool>(), py::arg("model"),
+           py::arg("params"), py::arg("seed"), py::arg("exact") = true, py::keep_alive<1, 2>())
+      .def("reset", &BeliefPlanner::reset, py::arg("particles"))
+      .def(
+          "plan",
+          [](BeliefPlanner& self, long simulations, double time_limit) {
+            Diagnostics d;
+            {
+              py::gil_scoped_release release;
+              self.plan(simulations, time_limit, &d);
+            }
+            return diagnostics_dict(d);
+          },
+          py::arg("simulations") = 0, py::arg("time_limit") = 0.0)
+      .def(
+          "update",
+          [](BeliefPlanner& self, int action, uint64_t observation) {
+            py::gil_scoped_release release;
+            return self.update(action, observation);
+          },
+          py::arg("action"), py::arg("observation"))
+      .def_property_readonly("exact", &BeliefPlanner::exact)
+      .def_property_readonly("out_of_particles",
+                             [](const BeliefPlanner& self) { return !self.exact() && self.search().out_of_particles(); })
+      .def("belief", [](const BeliefPlanner& self) {
+        if (self.exact()) return exact_summary(self.search().domain(), *self.belief());
+        return agr_belief(self.search().domain(), self.search().particles());
+      });
+
+  m.def(
+      "run_quality_episodes",
+      [](const AgrModel& model, const SearchParams& params, bool exact, long simulations,
+         const std::vector<uint64_t>& seeds, int max_steps, int type, long long available) {
+        std::vector<QualityEpisode> results(seeds.size());
+        {
+          py::gil_scoped_release release;
+          for (size_t i = 0; i < seeds.size(); ++i)
+            results[i] = run_quality_episode(model, params, exact, simulations, seeds[i], max_steps, type, available);
+        }
+        py::list out;
+        for (const auto& r : results) {
+          py::dict d = episode_dict(r.episode);
+          d["deliveries"] = r.deliveries;
+          d["redundant"] = r.redundant;
+          d["wrong_type"] = r.wrong_type;
+          d["wrong_when_sure"] = r.wrong_when_sure;
+          d["min_true_type"] = r.min_true_type;
+          out.append(d);
+        }
+        return out;
+      },
+      py::arg("model"), py::arg("params"), py::arg("exact"), py::arg("simulations"), py::arg("seeds"),
+      py::arg("max_steps"), py::arg("type") = -1, py::arg("available") = -1,
+      "Episodes of the belief planner (exact=False: RAGE's particles) with delivery counts.");
 
   py::class_<RockState>(m, "RockState", "A RockSample state.")
       .def(py::init<>())

@@ -51,6 +51,13 @@ void validate(const HotelDescription& d) {
       require(!(seen & bit(p)), field, "part " + std::to_string(p) + " is listed twice");
       seen |= bit(p);
     }
+    for (int u = 0; u < t; ++u) {
+      uint32_t other = 0;
+      for (int p : d.types[static_cast<size_t>(u)]) other |= bit(p);
+      require(other != seen, field,
+              "has the same parts as type " + (d.type_names.empty() ? std::to_string(u) : d.type_names[static_cast<size_t>(u)]) +
+                  ": two types with one part set cannot be told apart");
+    }
   }
   auto probability = [](double v) { return v >= 0.0 && v <= 1.0; };
   require(d.accuracy >= 0.5 && d.accuracy <= 1.0, "hotel.model.accuracy",
@@ -123,6 +130,7 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
     (binary_entropy(mid) > d_.entropy_threshold ? lo : hi) = mid;
   }
   logit_threshold_ = std::log(hi / (1.0 - hi));
+  likely_floor_ = 1.0 - hi;
 
   finite_storage_ = !d_.storage_parts.empty();
   storage_ = finite_storage_ ? 0u : all_;
@@ -176,18 +184,48 @@ uint64_t AgrModel::observe_inventory(const State& s, Rng& rng) const {
   return noisy_bits(s.available, rng);
 }
 
-uint64_t AgrModel::observe_type(const State& s, Rng& rng) const {
-  // Informative only when the assembled type-specific parts point to exactly one type
-  // (for two types: "some A-only part" differs from "some B-only part").
+uint32_t AgrModel::consistent_types(uint32_t assembled) const {
+  uint32_t out = 0;
+  for (int t = 0; t < k_; ++t)
+    if ((assembled & ~type_mask_[static_cast<size_t>(t)]) == 0) out |= bit(t);
+  return out;
+}
+
+bool AgrModel::type_informative(uint32_t assembled) const {
+  if (d_.type_rule == TypeRule::Consistent) {
+    const int c = __builtin_popcount(consistent_types(assembled));
+    return c >= 1 && c < k_;
+  }
+  // Published: the assembled type-specific parts point to exactly one type (for two
+  // types: "some A-only part" differs from "some B-only part").
   int pointing = 0;
-  for (int t = 0; t < k_; ++t) pointing += (s.assembled & unique_evidence_[static_cast<size_t>(t)]) != 0;
-  if (pointing != 1) return 0;
+  for (int t = 0; t < k_; ++t) pointing += (assembled & unique_evidence_[static_cast<size_t>(t)]) != 0;
+  return pointing == 1;
+}
+
+uint64_t AgrModel::observe_type(const State& s, Rng& rng) const {
+  if (!type_informative(s.assembled)) return 0;
   int t = s.type;
   if (!rng.bernoulli(d_.accuracy)) {
     const auto r = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
     t = r >= t ? r + 1 : r;
   }
   return static_cast<uint64_t>(1 + t);
+}
+
+double AgrModel::observation_likelihood(const State& s, int action, uint64_t obs) const {
+  const double a = d_.accuracy;
+  if (action == kInspectType) {
+    if (!type_informative(s.assembled)) return obs == 0 ? 1.0 : 0.0;
+    if (obs == 0 || obs > static_cast<uint64_t>(k_)) return 0.0;
+    return static_cast<int>(obs - 1) == s.type ? a : (1.0 - a) / (k_ - 1);
+  }
+  if (action != kPerceive && action != kInspectInventory) return 1.0;
+  // One uniformly chosen bit flipped with probability 1 − α (noisy_bits).
+  const uint32_t truth = action == kPerceive ? s.assembled : s.available;
+  const int wrong = __builtin_popcount((decode(obs) ^ truth) & all_);
+  if (wrong == 0) return a;
+  return wrong == 1 ? (1.0 - a) / n_ : 0.0;
 }
 
 bool AgrModel::assembled_reliable(const State& s, int p) const {
@@ -252,6 +290,7 @@ void AgrModel::refresh_type(State& s) const {
     // one (what "P(A) > 0.5" gives for two types).
     s.type_reliable = false;
     s.believed_type = static_cast<uint8_t>(k_ - 1);
+    s.likely_types = static_cast<uint8_t>(bit(k_) - 1u);
     return;
   }
   std::array<double, kMaxTypes> prob{};
@@ -273,6 +312,10 @@ void AgrModel::refresh_type(State& s) const {
   // Quirk (spec §4): a probability of exactly 1 is not reliable.
   s.type_reliable = !certain && entropy <= d_.entropy_threshold;
   s.believed_type = static_cast<uint8_t>(believed);
+  uint8_t likely = 0;
+  for (int t = 0; t < k_; ++t)
+    if (prob[static_cast<size_t>(t)] / total >= likely_floor_) likely |= static_cast<uint8_t>(bit(t));
+  s.likely_types = likely;
 }
 
 void AgrModel::update_type(State& s, uint64_t obs) const {
@@ -290,10 +333,16 @@ double AgrModel::bring_reward(const State& s, int part) const {
   const bool informed = (s.inv_reliable & s.asm_reliable & b) != 0;
   const double unused = (type_mask_[s.type] & b) ? 0.0 : r.bring_unused;
   if (!informed || (s.assembled & b) || (s.available & b)) return r.bring_uninformed + unused;
-  if ((specific_ & b) &&
-      (!s.type_assumed || !(type_mask_[s.believed_type] & b)))
-    return r.bring_uninformed + unused;
+  if ((specific_ & b) && !type_informed(s, b)) return r.bring_uninformed + unused;
   return ((s.needed & b) ? r.bring_needed : r.bring_anticipated) + unused;
+}
+
+bool AgrModel::type_informed(const State& s, uint32_t b) const {
+  if (d_.type_rule == TypeRule::Published)
+    return s.type_assumed && (type_mask_[s.believed_type] & b);
+  for (uint32_t m = s.likely_types; m; m &= m - 1)
+    if (!(type_mask_[static_cast<size_t>(__builtin_ctz(m))] & b)) return false;
+  return s.likely_types != 0;
 }
 
 void AgrModel::deliver(State& s, int part) const {

@@ -64,6 +64,17 @@ struct Shaping {
 // whatever it changed, and the model may be timed (Timing).
 enum class Profile : uint8_t { Ecmr2025, Assist };
 
+// How INSPECT_TYPE answers and when a delivery counts as informed about the type.
+// Published (the K = 2 preset, spec §4, §6): informative only when exactly one type
+// owns an assembled type-specific part; a type-specific delivery is informed once the
+// type is assumed (sticky) and the believed type uses the part.
+// Consistent (any K): informative whenever what is assembled rules out some type but
+// not all (1 ≤ |consistent types| < K; for K = 2 the same as published); a delivery is
+// informed when every still-likely type (running estimate ≥ 1 − p*, p* the entropy
+// test's bound, 0.110 at ε = 0.5) uses the part, so a type with no part of its own can
+// be recognised and a part shared by the remaining candidates may be brought early.
+enum class TypeRule : uint8_t { Published, Consistent };
+
 // Assist profile: how long each robot action takes and how often the worker makes a
 // decision, so that one model step is one robot action of its real duration (a
 // delivery lasts about ten perceptions). During an action of d seconds the worker makes
@@ -82,6 +93,7 @@ struct Timing {
 // Everything that defines one hotel instance; built from a world file's hotel section.
 struct HotelDescription {
   Profile profile = Profile::Ecmr2025;
+  TypeRule type_rule = TypeRule::Published;
   std::vector<std::string> part_names;
   std::vector<std::string> type_names;
   std::vector<std::vector<int>> types;  // part indices per type (order kept: the worker samples it)
@@ -124,6 +136,7 @@ struct AgrState {
   bool type_assumed = false;  // sticky: set once the type estimate passes the entropy test
   bool type_reliable = false; // cached: the type estimate passes the entropy test now
   uint8_t believed_type = 0;  // cached: the most probable type (ties to the later type)
+  uint8_t likely_types = 0;   // cached: types whose estimate is >= 1 − p* (TypeRule::Consistent)
 };
 
 // The quantities of a state that RAGE's Δ reads before a step (spec §8), so that
@@ -183,6 +196,13 @@ class AgrModel {
   uint64_t observe_workspace(const State& s, Rng& rng) const;
   uint64_t observe_inventory(const State& s, Rng& rng) const;
   uint64_t observe_type(const State& s, Rng& rng) const;
+  // Types whose part set contains every assembled part (bit t = type t).
+  uint32_t consistent_types(uint32_t assembled) const;
+  // Whether INSPECT_TYPE gives an informative answer with these parts assembled.
+  bool type_informative(uint32_t assembled) const;
+  // P(obs | s) of a perception action, exactly as observe_* generate it: the exact
+  // belief weighs states with it.
+  double observation_likelihood(const State& s, int action, uint64_t obs) const;
   // MSB-first encoding of a part mask (spec §4) and back.
   uint64_t encode(uint32_t mask) const;
   uint32_t decode(uint64_t obs) const;
@@ -191,6 +211,8 @@ class AgrModel {
   void update_assembled(State& s, uint64_t obs) const;
   void update_inventory(State& s, uint64_t obs) const;
   void update_type(State& s, uint64_t obs) const;
+  // A successful delivery of `part`: restock it and reset its container's estimate.
+  void deliver(State& s, int part) const;
 
   // --- Rewards and shaping (spec §6, §8) ---
   double bring_reward(const State& s, int part) const;
@@ -232,7 +254,8 @@ class AgrModel {
   StepResult timed_step(State& s, int action, Rng& rng) const;
   void sense(State& s, int action, Rng& rng, StepResult& out) const;  // a perception action
   void bring(State& s, int part, Rng& rng, StepResult& out) const;     // a delivery
-  void deliver(State& s, int part) const;
+  // The type rule of a delivery of a type-specific part (bit b): see TypeRule.
+  bool type_informed(const State& s, uint32_t b) const;
   bool assembled_reliable(const State& s, int p) const;
   void refresh_type(State& s) const;
   bool perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) const;  // spec §7 moves
@@ -258,6 +281,7 @@ class AgrModel {
   bool finite_storage_ = false;  // a delivery takes the part's box
   // Reliability thresholds derived once from α and ε.
   int inv_threshold_ = 0;   // reliable iff |evidence| >= this (0: never reliable)
+  double likely_floor_ = 0.0;  // TypeRule::Consistent: a type is still likely from here
   double log_alpha_ = 0, log_miss_ = 0, log_floor_ = 0, logit_threshold_ = 0;
 };
 

@@ -31,6 +31,12 @@ struct SearchParams {
   bool ire = false;            // RAGE option: relevance estimation of parts
   int transforms = -1;         // reinvigoration per update; -1: max(1, S/16)
   int transform_attempts = 1000;  // attempts per transform
+  // Root rule (beyond the paper): sequential halving over the root actions instead of
+  // UCB1 when the budget is a simulation count. Every legal root action gets the same
+  // share in the first round, the better half goes on, and so on; the last one left is
+  // the decision. UCB1 lets the first-explored action grow a deep subtree whose value
+  // outruns the others', which come from weaker rollouts.
+  bool root_halving = false;
 };
 
 struct ActionStats {
@@ -100,7 +106,9 @@ class Pomcp {
     clear_tree();
     long done = 0;
     max_tree_depth_ = 0;
-    for (;;) {
+    if (p_.root_halving && simulations > 0) {
+      done = halving(simulations);
+    } else for (;;) {
       if (simulations > 0 && done >= simulations) break;
       if (time_limit > 0 && (done & 15) == 0 &&
           seconds_since(start) >= time_limit && done > 0)
@@ -111,7 +119,8 @@ class Pomcp {
       ++done;
     }
     last_simulations_ = done;
-    out.action = greedy(0);
+    out.action = halving_choice_ >= 0 ? halving_choice_ : greedy(0);
+    halving_choice_ = -1;
     out.simulations = done;
     out.seconds = seconds_since(start);
     out.tree_nodes = vnodes_.size();
@@ -157,6 +166,14 @@ class Pomcp {
     if (particles_.empty()) out_of_particles_ = true;
     clear_tree();
     return !particles_.empty();
+  }
+
+  // Replace the root belief with these particles (sampled from a belief kept outside
+  // the search, e.g. the exact one) and clear the tree.
+  void set_particles(std::vector<State> particles) {
+    particles_ = std::move(particles);
+    out_of_particles_ = particles_.empty();
+    clear_tree();
   }
 
   const std::vector<State>& particles() const { return particles_; }
@@ -260,6 +277,38 @@ class Pomcp {
       }
     }
     return choice;
+  }
+
+  // Sequential halving at the root (SearchParams::root_halving); returns the
+  // simulations run and leaves the decision in halving_choice_.
+  long halving(long simulations) {
+    std::vector<int> alive;
+    for (int a = 0; a < num_actions_; ++a)
+      if (((vnodes_[0].legal >> a) & 1u) && allowed(a, true)) alive.push_back(a);
+    if (alive.empty()) alive.push_back(0);
+    int rounds = 0;
+    for (size_t n = alive.size(); n > 1; n = (n + 1) / 2) ++rounds;
+    long done = 0;
+    for (int round = 0; round < std::max(rounds, 1); ++round) {
+      const long share = std::max(1L, (simulations - done) / (rounds - round > 0 ? rounds - round : 1) /
+                                          static_cast<long>(alive.size()));
+      for (int a : alive) {
+        for (long i = 0; i < share; ++i) {
+          State s = particles_[rng_.below(static_cast<uint32_t>(particles_.size()))];
+          double feature = 0.0;
+          simulate_q(s, 0, a, 0, feature);
+          ++vnodes_[0].visits;
+          ++done;
+        }
+      }
+      const uint32_t first = vnodes_[0].first_q;
+      std::stable_sort(alive.begin(), alive.end(), [&](int x, int y) {
+        return qnodes_[first + static_cast<uint32_t>(x)].value > qnodes_[first + static_cast<uint32_t>(y)].value;
+      });
+      if (alive.size() > 1) alive.resize((alive.size() + 1) / 2);
+    }
+    halving_choice_ = alive.front();
+    return done;
   }
 
   // UCB1; an untried action scores +∞.
@@ -444,6 +493,7 @@ class Pomcp {
   std::vector<std::vector<State>> depth1_;
   size_t depth1_used_ = 0;
   int max_tree_depth_ = 0;
+  int halving_choice_ = -1;
   std::vector<int> buffer_;
   std::vector<Feature> features_;
   std::vector<double> relevance_;

@@ -1,0 +1,85 @@
+"""The ``bayes-rage`` planner: RAGE's native search from the exact Bayesian belief.
+
+Why it exists (README, "Decision quality"): RAGE's particle belief is refilled by
+local moves that weigh a changed fact only against the particle's own recorded
+answers, so a single contradicting INSPECT_TYPE answer could flip the type against a
+mounted part that only the true type uses, and a wrong-type delivery followed. This
+planner keeps the exact posterior over the hidden world (``agr._native.ExactBelief``,
+the model's own transition enumerated and its observation likelihood applied) and
+draws every decision's root states from it; the search is RAGE's, in C++, with the
+root rule chosen by ``root``: ``ucb`` (RAGE's UCB1) or ``halving`` (sequential halving
+over the root actions, so that the first-explored action cannot outgrow the others).
+
+Where a world is too large for the exact belief (type × 2^N × 2^N above 2^20 states)
+the planner keeps RAGE's particle belief and says so in its diagnostics.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+from typing import Any, ClassVar, Literal
+
+from agr import _native
+from agr.app.pomdp import Problem
+from agr.plugins.api import BeliefSummary, Budget, Decision
+
+from ._belief import summary_from_native
+from .native import NativePlanner
+
+RootRule = Literal["ucb", "halving"]
+
+
+class BayesRagePlanner(NativePlanner):
+    """RAGE over root states drawn from the exact belief (particles when too large)."""
+
+    name: ClassVar[str] = "bayes-rage"
+    shaping: ClassVar[bool] = True
+
+    def __init__(
+        self, *, exploration: float = 30.0, root: RootRule = "ucb", exact: bool = True
+    ) -> None:
+        super().__init__(exploration=exploration)
+        if root not in ("ucb", "halving"):
+            raise ValueError(f"root: expected 'ucb' or 'halving', got {root!r}")
+        self.params.root_halving = root == "halving"
+        self.root: RootRule = root
+        self.exact = exact
+        self._planner: _native.BeliefPlanner | None = None
+
+    @property
+    def belief_planner(self) -> _native.BeliefPlanner:
+        if self._planner is None:
+            raise RuntimeError("reset() first")
+        return self._planner
+
+    def _reset(self, problem: Problem, seed: int, particles: int) -> None:
+        self._planner = _native.BeliefPlanner(problem.model, self.params, seed, self.exact)
+        self._planner.reset(particles)
+
+    def _plan(self, budget: Budget) -> Decision:
+        raw = self.belief_planner.plan(budget.simulations or 0, budget.time_limit or 0.0)
+        decision = self._decision(raw)
+        return replace(decision, extra={**decision.extra, **self._belief_stats()})
+
+    def _belief_stats(self) -> dict[str, Any]:
+        raw = self.belief_planner.belief()
+        if "exact" not in raw:
+            return {"belief": "particles"}
+        exact: Mapping[str, Any] = raw["exact"]
+        return {
+            "belief": "exact",
+            "belief_states": int(exact["states"]),
+            "belief_pruned_mass": float(exact["pruned_mass"]),
+            "belief_unexplained": int(exact["unexplained"]),
+        }
+
+    def _update(self, action: int, observation: int) -> None:
+        self.belief_planner.update(action, observation)
+
+    def _belief(self) -> BeliefSummary:
+        return summary_from_native(self.problem, self.belief_planner.belief())
+
+    @property
+    def out_of_particles(self) -> bool:
+        return self._planner is not None and self._planner.out_of_particles

@@ -1,0 +1,60 @@
+"""The ``bayes-rage`` planner: RAGE's search from the exact belief, as an installed plugin."""
+
+from __future__ import annotations
+
+import pytest
+
+from agr import _native
+from agr.app.pomdp import Problem
+from agr.plugins import conformance
+from agr.plugins.api import PLANNER_GROUP, Budget, load_plugin
+from agr.plugins.planners.bayes_rage import BayesRagePlanner
+
+
+@pytest.mark.parametrize("check", conformance.CHECKS, ids=lambda c: c.__name__)
+def test_bayes_rage_conforms(check: conformance.Callable[..., None]) -> None:
+    check(load_plugin(PLANNER_GROUP, "bayes-rage"))
+
+
+def test_its_belief_is_the_exact_posterior(workshop: Problem) -> None:
+    planner = load_plugin(PLANNER_GROUP, "bayes-rage")()
+    planner.reset(workshop, seed=3, particles=256)
+    reference = _native.ExactBelief(workshop.model)
+    m = workshop.model
+    red = 1 << workshop.hotel.index("red")
+    for action, obs in [(_native.PERCEIVE, m.encode(red)), (_native.INSPECT_TYPE, 1)]:
+        planner.update(action, obs)
+        reference.update(action, obs)
+    belief = planner.belief()
+    assert list(belief.p_type.values()) == pytest.approx(reference.p_type)
+    assert list(belief.p_assembled.values()) == pytest.approx(reference.p_assembled)
+    decision = planner.plan(Budget(simulations=256))
+    assert decision.extra["belief"] == "exact"
+    assert decision.extra["belief_states"] == len(reference)
+    assert decision.simulations == 256
+
+
+@pytest.mark.parametrize("root", ["ucb", "halving"])
+def test_root_rules_spend_the_budget_and_pick_a_legal_action(small: Problem, root: str) -> None:
+    planner = BayesRagePlanner(root=root)  # type: ignore[arg-type]
+    planner.reset(small, seed=1, particles=512)
+    decision = planner.plan(Budget(simulations=512))
+    assert 0 <= decision.action < small.num_actions
+    assert sum(a.visits for a in decision.actions) == 512
+    if root == "halving":
+        # the first round gives every root action the same share
+        assert min(a.visits for a in decision.actions) >= 512 // small.num_actions // 3
+
+
+def test_a_bad_root_rule_is_refused() -> None:
+    with pytest.raises(ValueError, match="root"):
+        BayesRagePlanner(root="best")  # type: ignore[arg-type]
+
+
+def test_without_the_exact_belief_it_keeps_rage_particles() -> None:
+    from agr.app.pomdp import load_problem
+
+    problem = load_problem("small_hotel")
+    planner = BayesRagePlanner(exact=False)
+    planner.reset(problem, seed=2, particles=128)
+    assert planner.plan(Budget(simulations=128)).extra["belief"] == "particles"
