@@ -20,6 +20,7 @@ find_package(pybind11 CONFIG REQUIRED)
 add_library(agr_core STATIC
   src/agr_model.cpp
   src/exact_belief.cpp
+  src/guided_rollout.cpp
   src/rocksample.cpp
 )
 target_include_directories(agr_core PUBLIC include)

@@ -105,13 +105,35 @@ def type_specific(hotel: HotelSpec) -> dict[str, frozenset[str]]:
     return {name: frozenset(m) - every for name, m in hotel.types.items()}
 
 
+def consistent_types(hotel: HotelSpec, assembled: Collection[str]) -> list[int]:
+    """Indices of the types whose parts include every assembled part."""
+    present = set(assembled)
+    return [k for k, name in enumerate(hotel.type_names) if present <= set(hotel.types[name])]
+
+
+def type_informative(hotel: HotelSpec, assembled: Collection[str]) -> bool:
+    """Whether INSPECT_TYPE answers with a type (the model's rule, ``model.type_rule``).
+
+    'consistent': the assembled parts rule out some types but not all; 'published':
+    see :func:`indicated_type`. The native core's ``AgrModel.type_informative`` is the
+    reference; ``tests/perception/test_type_rule.py`` checks that the two agree.
+    """
+    if hotel.model.type_rule == "consistent":
+        return 1 <= len(consistent_types(hotel, assembled)) < len(hotel.types)
+    return indicated_type(hotel, assembled) is not None
+
+
 def indicated_type(hotel: HotelSpec, assembled: Collection[str]) -> int | None:
     """The type index the assembled type-specific parts point to, None if ambiguous.
 
     For two types this is spec §4's test: uA = some A-only part assembled, uB = some
     B-only part; informative iff uA ≠ uB. With K types: informative iff exactly one
-    type has an assembled type-specific part of its own.
+    type has an assembled type-specific part of its own. Under the 'consistent' type
+    rule: the one type consistent with the assembled parts (a camera cannot tell more).
     """
+    if hotel.model.type_rule == "consistent":
+        left = consistent_types(hotel, assembled)
+        return left[0] if len(left) == 1 else None
     specific = type_specific(hotel)
     hits = [k for k, name in enumerate(hotel.type_names) if specific[name] & set(assembled)]
     return hits[0] if len(hits) == 1 else None

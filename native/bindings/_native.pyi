@@ -126,6 +126,8 @@ class SearchParams:
     transforms: int
     transform_attempts: int
     root_halving: bool
+    guided_rollouts: bool
+    max_backup: int
     def __init__(self) -> None: ...
 
 class AgrPlanner:
@@ -196,6 +198,7 @@ class BeliefPlanner:
     def plan(self, simulations: int = 0, time_limit: float = 0.0) -> dict[str, Any]: ...
     def update(self, action: int, observation: int) -> bool: ...
     def belief(self) -> dict[str, Any]: ...
+    def support(self) -> list[tuple[World, float]]: ...
 
 def run_quality_episodes(
     model: AgrModel,

@@ -388,7 +388,9 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("ire", &SearchParams::ire)
       .def_readwrite("transforms", &SearchParams::transforms)
       .def_readwrite("transform_attempts", &SearchParams::transform_attempts)
-      .def_readwrite("root_halving", &SearchParams::root_halving);
+      .def_readwrite("root_halving", &SearchParams::root_halving)
+      .def_readwrite("guided_rollouts", &SearchParams::guided_rollouts)
+      .def_readwrite("max_backup", &SearchParams::max_backup);
 
   bind_planner<AgrModel>(m, "AgrPlanner", "POMCP / RAGE over the AGR-POMDP.");
   m.def(
@@ -470,6 +472,15 @@ PYBIND11_MODULE(_native, m) {
           },
           py::arg("action"), py::arg("observation"))
       .def_property_readonly("exact", &BeliefPlanner::exact)
+      .def("support",
+           [](const BeliefPlanner& self) {
+             py::list out;
+             if (const ExactBelief* b = self.belief())
+               for (size_t i = 0; i < b->size(); ++i)
+                 out.append(py::make_tuple(world_tuple(b->world(i)), b->probability(i)));
+             return out;
+           },
+           "The exact belief's support [(world, probability)] (empty without the exact belief).")
       .def_property_readonly("out_of_particles",
                              [](const BeliefPlanner& self) { return !self.exact() && self.search().out_of_particles(); })
       .def("belief", [](const BeliefPlanner& self) {

@@ -21,7 +21,7 @@ from agr.perception.observations import (
     ObservationKind,
     bits_of,
     encode_bits,
-    indicated_type,
+    type_informative,
     type_value,
 )
 from agr.worlds.hotel import HotelSpec
@@ -98,7 +98,7 @@ class OraclePerception:
         assembled = truth.assembled_parts()
         bits = bits_of(hotel, assembled)
         parts = tuple(hotel.part_names)
-        if indicated_type(hotel, assembled) is None:
+        if not type_informative(hotel, assembled):
             return Observation("inspect_type", 0, parts, bits)
         types = hotel.type_names
         true = types.index(truth.hotel_type())

@@ -230,6 +230,9 @@ class AgrModel {
     const double delta = shaping_delta(before, after, action);
     return d_.profile == Profile::Assist ? reward + d_.shaping.weight * delta : delta;
   }
+  // The guided rollout policy (guided_rollout.cpp): what a robot that knew this
+  // sampled world would do next, given the running estimates the rewards read.
+  int guided_action(const State& s, Rng& rng) const;
   // RAGE rollout's legal set: PERCEIVE, INSPECT_TYPE while the type is not assumed,
   // INSPECT_INVENTORY, and BRING p for every active part.
   int pgs_actions(const State& s, uint32_t active_parts, int* out) const;

@@ -37,6 +37,15 @@ struct SearchParams {
   // the decision. UCB1 lets the first-explored action grow a deep subtree whose value
   // outruns the others', which come from weaker rollouts.
   bool root_halving = false;
+  // Rollout policy (beyond the paper): the domain's guided_action, which acts on the
+  // rollout state's true world (see guided_rollout.cpp); overrides pgs_rollouts.
+  bool guided_rollouts = false;
+  // Backup (beyond the paper): > 0 returns, from a node below the root, the best value
+  // among its actions with at least this many visits instead of the sampled return.
+  // UCB1 tries every action of every new node, and with 2^N observations a look opens
+  // many new nodes: the mean return under a look is dragged down by the deliveries
+  // tried there, a delivery's (one observation) is not. 0: the published mean backup.
+  int max_backup = 0;
 };
 
 struct ActionStats {
@@ -348,6 +357,16 @@ class Pomcp {
     const int action = select_ucb(v, depth == 0);
     const double total = simulate_q(s, v, action, depth, feature);
     ++vnodes_[v].visits;
+    if (p_.max_backup > 0 && depth > 0) {
+      // The node's value is its best action's, not the mean of every explored return.
+      double best = -std::numeric_limits<double>::infinity();
+      const VNode& node = vnodes_[v];
+      for (int a = 0; a < num_actions_; ++a) {
+        const QNode& q = qnodes_[node.first_q + static_cast<uint32_t>(a)];
+        if (q.visits >= static_cast<uint32_t>(p_.max_backup)) best = std::max(best, q.value);
+      }
+      if (best > -std::numeric_limits<double>::infinity()) return best;
+    }
     return total;
   }
 
@@ -373,6 +392,7 @@ class Pomcp {
 
   int rollout_action(const State& s) {
     if constexpr (D::kHasShaping) {
+      if (p_.guided_rollouts) return d_.guided_action(s, rng_);
       if (p_.pgs_rollouts) return pgs_action(s);
     }
     int* out = buffer_.data();
