@@ -18,6 +18,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -30,16 +32,19 @@ from py_trees.common import Status
 from agr.app import events
 from agr.app.control import RunControl
 from agr.app.nodes.decision import DecisionState, make_state_factory
-from agr.app.pomdp import make_problem
 from agr.app.scenario import Scenario, load_scenario
 from agr.app.summary import summarise
 from agr.app.timeline import draw_timeline
 from agr.app.tree.context import BuildContext
 from agr.app.tree.loader import LoadedTree, build_tree, load_tree
 from agr.app.tree.render import describe_nodes
+from agr.plugins.pomdp import TrueState, make_problem, world_storage
 from agr.worlds.yamlio import ConfigError
 
 Progress = Callable[[str], None]
+
+HOLD_WAIT = 0.005
+"""Wall seconds the loop waits for a due plan before it ticks the tree again."""
 
 
 @dataclass
@@ -86,8 +91,10 @@ class ScenarioRun:
         control: RunControl | None = None,
         progress: Progress | None = None,
         perception_override: str | None = None,
+        planner_override: str | None = None,
     ) -> None:
         self.scenario = scenario
+        self.planner_override = planner_override
         self.out_dir = out_dir
         self.bus = bus or events.EventBus()
         self.control = control or RunControl()
@@ -95,6 +102,72 @@ class ScenarioRun:
         self.plugin_name = perception_override or scenario.spec.perception.plugin
         self._log: events.JsonlLog | None = None
         self._frames = 0
+        self._interrupted: str | None = None
+        self._ended = "time_limit"
+        self._wall_start = time.perf_counter()
+        self._finished = threading.Event()
+        self._folder_lock = threading.Lock()
+        self.max_tick_seconds = 0.0
+        self._reload_warning: str | None = None
+
+    # --- interruption ------------------------------------------------------------
+    def interrupt(self, why: str) -> None:
+        """End the run at the next simulation step, cleanly (a signal handler calls this).
+
+        The run then logs "interrupted at t = … s", and writes a partial summary marked
+        ``"interrupted": true``.
+        """
+        if self._interrupted is None:
+            self._interrupted = why
+        self.control.stop()
+
+    @property
+    def interrupted(self) -> str | None:
+        """Why the run was interrupted (the signal's name), or None."""
+        return self._interrupted
+
+    def write_partial(self, why: str) -> None:
+        """Close the run folder now, from any thread, whatever the loop is doing.
+
+        For an exit that cannot wait for the loop (a second Ctrl-C, a loop stuck in a
+        plugin): the log gets the interruption and a final event, and ``summary.json``
+        a partial summary marked interrupted. Safe to call while the loop still writes
+        (each log line is one system call); the caller then leaves with ``os._exit``.
+        """
+        got = self._folder_lock.acquire(timeout=1.0)  # the loop may be closing it right now
+        try:
+            if self._finished.is_set() or self._log is None or self._log.closed:
+                return
+            self._write_partial(why)
+            self._finished.set()
+        finally:
+            if got:
+                self._folder_lock.release()
+
+    def _write_partial(self, why: str) -> None:
+        assert self._log is not None
+        self._interrupted = self._interrupted or why
+        now = self._now()
+        message = f"interrupted at t = {now:.1f} s ({why}); the run folder was closed at once"
+        summary = self._summary(ended="interrupted")
+        for event in (
+            events.LogMessage(t=now, level="warning", message=message, source="runner"),
+            events.RunFinished(t=now, summary=summary),
+        ):
+            self._log.write_now(event)
+        self._log.close()
+        _write_json(self.out_dir / "summary.json", summary)
+        self.progress(f"[{now:7.1f} s] {message}")
+
+    def _summary(self, ended: str) -> dict[str, Any]:
+        history = list(self.bus.history)
+        summary = summarise(history, self.scenario, time.perf_counter() - self._wall_start)
+        summary["interrupted"] = self._interrupted is not None
+        summary["ended"] = "interrupted" if self._interrupted is not None else ended
+        if self._interrupted is not None:
+            summary["interrupted_by"] = self._interrupted
+        summary.update(self._decision_summary())
+        return summary
 
     # --- set-up ------------------------------------------------------------------
     def _setup(self) -> None:
@@ -129,8 +202,7 @@ class ScenarioRun:
             )
         self.perception.setup(hotel, s.seed)
         # Under 'assist' the model knows that a delivery takes the part's only box.
-        storage = [b.part for b in world.storage.boxes] if hotel.model.profile == "assist" else []
-        self.problem = make_problem(hotel, storage=storage)
+        self.problem = make_problem(hotel, storage=world_storage(world))
         self.accuracy = hotel.model.accuracy
 
         def robot_camera(part: str) -> tuple[Any, str | None]:
@@ -161,7 +233,7 @@ class ScenarioRun:
             return self.view.frame("robot"), None
 
         overrides = {
-            "planner": s.planner.name,
+            "planner": self.planner_override or s.planner.name,
             "simulations": s.planner.simulations,
             "time_limit": s.planner.time_limit,
             "charge": s.planner.charge,
@@ -176,10 +248,30 @@ class ScenarioRun:
                 "perception_view": self.view,
                 "robot_camera": robot_camera,
                 "bus": self.bus,
-                "decision_factory": make_state_factory(self.problem, s.seed, self.bus, overrides),
+                "decision_factory": make_state_factory(
+                    self.problem,
+                    s.seed,
+                    self.bus,
+                    overrides,
+                    say=self.progress,
+                    truth=self._truth,
+                ),
                 "camera_sink": self._camera_image,
             },
         )
+
+    def _truth(self) -> TrueState:
+        """The true world now: what a reference planner is shown before each plan."""
+        return TrueState(
+            hotel_type=self.scenario.spec.hotel_type,
+            inventory=frozenset(self.scene.available_parts()),
+            assembled=frozenset(self.scene.assembled_parts()),
+            in_storage=frozenset(p for p in self.scene.box_parts() if self.scene.box_in_storage(p)),
+        )
+
+    def _decision_states(self) -> list[DecisionState]:
+        ctx = getattr(self, "ctx", None)
+        return list(ctx.services.get("decision_states", {}).values()) if ctx is not None else []
 
     def _camera_image(self, camera: str, detections: list[dict[str, Any]]) -> None:
         """Save the camera's current image next to the log and announce it (dashboard)."""
@@ -193,8 +285,10 @@ class ScenarioRun:
         folder.mkdir(exist_ok=True)
         path = folder / f"{camera}-{self._frames:04d}.png"
         image.imsave(path, frame.rgb)
+        # Relative to the run folder: a replay reads images inside its folder only.
+        relative = path.relative_to(self.out_dir).as_posix()
         self.bus.publish(
-            events.CAMERA, self.clock.now, name=camera, path=str(path), detections=detections
+            events.CAMERA, self.clock.now, name=camera, path=relative, detections=detections
         )
 
     def _accuracy(self) -> float | None:
@@ -217,7 +311,7 @@ class ScenarioRun:
 
     # --- the tree ----------------------------------------------------------------
     def _load(self) -> _Tree:
-        loaded = load_tree(self.scenario.tree_path)
+        loaded = load_tree(self.scenario.tree_path, folders=self.scenario.folders)
         root = build_tree(loaded, self.ctx)
         root.setup_with_descendants()
         return _Tree(loaded, root, _mtimes(loaded.files))
@@ -243,19 +337,40 @@ class ScenarioRun:
         if now == tree.mtimes:
             return
         tree.mtimes = now
+        before = {st: name for name, st in self.ctx.services.get("decision_states", {}).items()}
         try:
             fresh = self._load()
-        except ConfigError as exc:
+        except Exception as exc:  # whatever a new tree does, the run goes on
+            # A located ConfigError is the expected case; anything else (a loader bug, a
+            # RecursionError from a self-referencing anchor, a node that fails to build)
+            # is reported the same way, with its type, and the old tree keeps running.
+            error = str(exc) if isinstance(exc, ConfigError) else f"{type(exc).__name__}: {exc}"
             self.bus.publish(
                 events.RELOAD,
                 self.clock.now,
                 file=str(self.scenario.tree_path),
                 accepted=False,
-                error=str(exc),
+                error=error,
             )
-            self.progress(f"[{self.clock.now:7.1f} s] tree edit rejected: {exc}")
+            self.progress(f"[{self.clock.now:7.1f} s] tree edit rejected: {error}")
             return
+        self._reload_warning = self._lost_beliefs(fresh, before)
         pending[:] = [fresh]
+
+    def _lost_beliefs(self, fresh: _Tree, before: dict[DecisionState, str]) -> str | None:
+        """A warning when the new tree's decision nodes do not carry on a belief of the
+        old one (a renamed node starts a fresh planner); None when every belief is kept."""
+        kept = {getattr(b, "state", None) for b in fresh.root.iterate()}
+        lost = sorted(name for st, name in before.items() if st not in kept)
+        if not lost:
+            return None
+        message = (
+            f"the edited tree has no decision node named {', '.join(map(repr, lost))}: "
+            "its belief is dropped and a fresh planner starts (keep the node's name to "
+            "keep the belief)"
+        )
+        self.progress(f"[{self.clock.now:7.1f} s] warning: {message}")
+        return message
 
     # --- the loop ----------------------------------------------------------------
     def run(self) -> RunResult:
@@ -263,8 +378,9 @@ class ScenarioRun:
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self._log = events.JsonlLog(self.out_dir / "events.jsonl")
         self.bus.listen(self._log)
+        self.bus.listen(self._on_event)
         py_trees.blackboard.Blackboard.clear()
-        wall_start = time.perf_counter()
+        self._wall_start = time.perf_counter()
         try:
             self._setup()
             hotel = self.scenario.world.hotel
@@ -276,28 +392,69 @@ class ScenarioRun:
                 tree=str(self.scenario.tree_path),
                 seed=s.seed,
                 hotel_type=s.hotel_type,
-                planner=s.planner.name,
+                planner=self.planner_override or s.planner.name,
                 simulations=s.planner.simulations,
+                charge=s.planner.charge,
                 faults=s.faults,
                 perception=self.plugin_name,
                 accuracy=self.accuracy,
                 inventory=list(self.scenario.world.inventory.parts),
                 parts=[{"name": p.name, "colour": list(p.colour)} for p in hotel.parts],
                 types={k: list(v) for k, v in hotel.types.items()},
+                run_dir=str(self.out_dir),
             )
             tree = self._load()
             self._publish_tree(tree)
             self._loop(tree)
         except Exception as exc:
             # The run log keeps the reason, whatever went wrong; the caller still sees it.
-            self.bus.publish(events.LOG, self._now(), level="error", message=str(exc))
+            self._ended = "error"
+            self.bus.publish(
+                events.LOG,
+                self._now(),
+                level="error",
+                message=f"the run failed: {exc}",
+                source="runner",
+            )
             raise
         finally:
-            summary = summarise(self.bus.history, self.scenario, time.perf_counter() - wall_start)
+            if self._interrupted is not None:
+                message = f"interrupted at t = {self._now():.1f} s ({self._interrupted})"
+                self.bus.publish(events.LOG, self._now(), level="warning", message=message)
+                self.progress(f"[{self._now():7.1f} s] {message}")
+            summary = self._summary(self._ended)
             self.bus.publish(events.RUN_FINISHED, self._now(), summary=summary)
-            self._close()
+            # The folder is complete before anything is shut down: closing may meet a
+            # plugin thread that never returns, and is never waited for.
             result = self._write(summary)
+            self.bus.unlisten(self._log)  # a restarted run on the same bus logs elsewhere
+            self.bus.unlisten(self._on_event)
+            self._close()
         return result
+
+    def _decision_summary(self) -> dict[str, Any]:
+        """What the decision nodes add to the summary: a reference run is marked, and
+        the watchdog's figures (wall seconds of the slowest tick and plan)."""
+        states = self._decision_states()
+        plans = [t for st in states for t in st.plan_seconds]
+        return {
+            "reference": any(st.reference for st in states),
+            "planner": next((st.name for st in states), self.planner_override),
+            "max_tick_seconds": self.max_tick_seconds,
+            "max_decision_tick_seconds": max((st.max_update_seconds for st in states), default=0.0),
+            "max_decision_tick_cpu_seconds": max(
+                (st.max_update_cpu_seconds for st in states), default=0.0
+            ),
+            "max_plan_seconds": max(plans) if plans else None,
+            "planner_warnings": sum(len(st.warnings) for st in states),
+            "belief_updates": sum(st.updates for st in states),
+            "belief_resets": sum(st.resets for st in states),
+            "plans_left_behind": sum(len(st.left_behind) for st in states),
+        }
+
+    def _on_event(self, event: events.Event) -> None:
+        if isinstance(event, events.DecisionMade):
+            self.control.decision_made()  # stepping by decision pauses here
 
     def _now(self) -> float:
         clock = getattr(self, "clock", None)
@@ -314,11 +471,17 @@ class ScenarioRun:
         step = 0
         while self.clock.now < s.limits.sim_seconds:
             if not self.control.wait_turn(self.clock.now):
-                self.bus.publish(events.LOG, self.clock.now, level="info", message="run stopped")
+                if self._interrupted is None:
+                    self._ended = "stopped"
+                    self.bus.publish(
+                        events.LOG, self.clock.now, level="info", message="run stopped"
+                    )
                 break
             if step % tick_every == 0:
+                started = time.perf_counter()
                 for _ in tree.root.tick():
                     pass
+                self.max_tick_seconds = max(self.max_tick_seconds, time.perf_counter() - started)
                 statuses = _statuses(tree.root)
                 changes = {k: v for k, v in statuses.items() if last_status.get(k) != v}
                 if changes:
@@ -332,7 +495,12 @@ class ScenarioRun:
                     )
                 last_status = statuses
                 if self.worker.complete:
+                    self._ended = "completed"
                     break
+                held = [st for st in self._decision_states() if st.holds_clock(self.clock.now)]
+                if held:  # a plan is due: the simulation waits for it (wall time only)
+                    held[0].wait(HOLD_WAIT)
+                    continue
             if step % pose_every == 0:
                 self._publish_poses()
             if step % watch_every == 0:
@@ -347,6 +515,7 @@ class ScenarioRun:
                     file=str(self.scenario.tree_path),
                     accepted=True,
                     error=None,
+                    warning=self._reload_warning,
                 )
                 self._publish_tree(tree)
                 self.progress(f"[{self.clock.now:7.1f} s] tree reloaded")
@@ -381,23 +550,38 @@ class ScenarioRun:
         self.bus.publish(events.POSES, self.clock.now, bodies=bodies, joints=joints)
 
     def _close(self) -> None:
-        for state in (
-            self.ctx.services.get("decision_states", {}).values() if hasattr(self, "ctx") else ()
-        ):
+        for state in self._decision_states():
             state.close()
         if hasattr(self, "scene"):
             self.scene.close()
 
     def _write(self, summary: dict[str, Any]) -> RunResult:
         assert self._log is not None
-        self._log.close()
         summary_path = self.out_dir / "summary.json"
-        summary_path.write_text(json.dumps(summary, indent=2, sort_keys=True))
+        with self._folder_lock:
+            if self._finished.is_set():  # write_partial closed the folder already
+                return RunResult(
+                    self.out_dir,
+                    summary,
+                    self._log.path,
+                    self.out_dir / "timeline.png",
+                    summary_path,
+                )
+            self._log.close()
+            _write_json(summary_path, summary)
+            self._finished.set()
         timeline_path = self.out_dir / "timeline.png"
         draw_timeline(events.read_events(self.out_dir / "events.jsonl"), timeline_path)
         return RunResult(
             self.out_dir, summary, self.out_dir / "events.jsonl", timeline_path, summary_path
         )
+
+
+def _write_json(path: Path, data: dict[str, Any]) -> None:
+    """Write ``data`` so that ``path`` is always either absent or complete (rename)."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(data, indent=2, sort_keys=True))
+    os.replace(tmp, path)
 
 
 def apply_next_run(scenario: Scenario, control: RunControl) -> Scenario:
@@ -431,6 +615,28 @@ def apply_next_run(scenario: Scenario, control: RunControl) -> Scenario:
     return dataclasses.replace(scenario, spec=dataclasses.replace(spec, **changes), world=world)
 
 
+def new_run_dir(name: str, root: Path = Path("runs")) -> Path:
+    """A fresh, empty run folder ``root/NAME-DATE-TIME`` (``-2``, ``-3``… if taken).
+
+    Created here, so two runs started in the same second (a restart) never share a
+    folder and no run's log is ever overwritten.
+    """
+    return fresh_dir(root / time.strftime(f"{name}-%Y%m%d-%H%M%S"))
+
+
+def fresh_dir(wanted: Path) -> Path:
+    """``wanted``, or ``wanted-2``, ``wanted-3``… : the first that did not exist (created)."""
+    wanted.parent.mkdir(parents=True, exist_ok=True)
+    for n in range(1, 10_000):
+        candidate = wanted if n == 1 else wanted.with_name(f"{wanted.name}-{n}")
+        try:
+            candidate.mkdir()
+        except FileExistsError:
+            continue
+        return candidate
+    raise OSError(f"{wanted}: no free run folder name")
+
+
 def run_scenario(
     scenario_path: str | Path,
     *,
@@ -439,6 +645,7 @@ def run_scenario(
     out_dir: str | Path | None = None,
     progress: Progress | None = None,
     perception: str | None = None,
+    planner: str | None = None,
 ) -> RunResult:
     """Load a scenario file and run it; the dashboard calls this on a background thread.
 
@@ -448,11 +655,13 @@ def run_scenario(
     scenario = load_scenario(scenario_path)
     if control is not None:
         scenario = apply_next_run(scenario, control)
-    out = (
-        Path(out_dir)
-        if out_dir is not None
-        else Path("runs") / time.strftime(f"{scenario.spec.scenario}-%Y%m%d-%H%M%S")
-    )
+    out = Path(out_dir) if out_dir is not None else new_run_dir(scenario.spec.scenario)
     return ScenarioRun(
-        scenario, out, bus=bus, control=control, progress=progress, perception_override=perception
+        scenario,
+        out,
+        bus=bus,
+        control=control,
+        progress=progress,
+        perception_override=perception,
+        planner_override=planner,
     ).run()

@@ -112,13 +112,13 @@ def consistent_types(hotel: HotelSpec, assembled: Collection[str]) -> list[int]:
 
 
 def type_informative(hotel: HotelSpec, assembled: Collection[str]) -> bool:
-    """Whether INSPECT_TYPE answers with a type (the model's rule, ``model.type_rule``).
+    """Whether INSPECT_TYPE answers with a type (the model's rule switch ``consistent_types``).
 
-    'consistent': the assembled parts rule out some types but not all; 'published':
+    consistent_types: the assembled parts rule out some types but not all; otherwise:
     see :func:`indicated_type`. The native core's ``AgrModel.type_informative`` is the
-    reference; ``tests/perception/test_type_rule.py`` checks that the two agree.
+    reference; ``tests/native/test_type_rule.py`` checks that the two agree.
     """
-    if hotel.model.type_rule == "consistent":
+    if hotel.model.rules.consistent_types:
         return 1 <= len(consistent_types(hotel, assembled)) < len(hotel.types)
     return indicated_type(hotel, assembled) is not None
 
@@ -128,10 +128,10 @@ def indicated_type(hotel: HotelSpec, assembled: Collection[str]) -> int | None:
 
     For two types this is spec §4's test: uA = some A-only part assembled, uB = some
     B-only part; informative iff uA ≠ uB. With K types: informative iff exactly one
-    type has an assembled type-specific part of its own. Under the 'consistent' type
-    rule: the one type consistent with the assembled parts (a camera cannot tell more).
+    type has an assembled type-specific part of its own. Under the rule
+    consistent_types: the one type consistent with the assembled parts (a camera cannot tell more).
     """
-    if hotel.model.type_rule == "consistent":
+    if hotel.model.rules.consistent_types:
         left = consistent_types(hotel, assembled)
         return left[0] if len(left) == 1 else None
     specific = type_specific(hotel)

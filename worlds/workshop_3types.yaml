@@ -1,6 +1,6 @@
 # The workshop with a third hotel type (the decision-quality issue): C is built from
 # the same eight parts but has no part of its own (dark green from A, orange from B),
-# so only the 'consistent' type rule can name it: INSPECT_TYPE answers once the
+# so only the K-type rule (rules: consistent_types) can name it: INSPECT_TYPE answers once the
 # assembled parts rule out a type, and a delivery is informed when every type still
 # likely uses the part. Room, storage and cameras are the workshop's.
 hotel:
@@ -23,7 +23,8 @@ hotel:
     # belief moves respect the evidence each particle records; the model is timed and
     # knows that storage holds one box per part.
     profile: assist
-    type_rule: consistent
+    # Any number of types (see the header): the K-type rule switch.
+    rules: {consistent_types: true}
     accuracy: 0.95
     expertise: 0.9
     # One model step is one robot action of its real duration (measured in the

@@ -1,8 +1,8 @@
 # The workshop with four hotel types (the decision-quality issue): every type is the
 # four common parts plus two of the four others (A dark green + red, B black +
 # orange, C dark green + orange, D red + black), so no type has a part of its own
-# and one mounted type-specific part leaves two candidates. Needs the 'consistent'
-# type rule. Room, storage and cameras are the workshop's.
+# and one mounted type-specific part leaves two candidates. Needs the K-type rule
+# (rules: consistent_types). Room, storage and cameras are the workshop's.
 hotel:
   parts:
     - {name: bright_green, colour: [0.30, 0.95, 0.20], role: left_wall}
@@ -24,7 +24,8 @@ hotel:
     # belief moves respect the evidence each particle records; the model is timed and
     # knows that storage holds one box per part.
     profile: assist
-    type_rule: consistent
+    # Any number of types (see the header): the K-type rule switch.
+    rules: {consistent_types: true}
     accuracy: 0.95
     expertise: 0.9
     # One model step is one robot action of its real duration (measured in the

@@ -75,10 +75,11 @@ void validate(const HotelDescription& d) {
   require(tm.pace >= 0.0, "hotel.model.timing.pace", "must not be negative");
   require(tm.perceive >= 0.0 && tm.inspect_type >= 0.0 && tm.inspect_inventory >= 0.0 && tm.bring >= 0.0,
           "hotel.model.timing", "action durations must not be negative");
-  require(tm.pace == 0.0 || d.profile == Profile::Assist, "hotel.model.timing",
-          "timing goes beyond the published model: it needs profile 'assist'");
-  require(d.storage_parts.empty() || d.profile == Profile::Assist, "storage",
-          "finite storage goes beyond the published model: it needs profile 'assist'");
+  require(tm.pace == 0.0 || d.rules.timed_steps, "hotel.model.timing",
+          "timing goes beyond the published model: it needs profile 'assist' (rule timed_steps)");
+  require(d.storage_parts.empty() || d.rules.finite_storage, "storage",
+          "finite storage goes beyond the published model: it needs profile 'assist' "
+          "(rule finite_storage)");
   for (int p : d.storage_parts)
     require(p >= 0 && p < n, "storage", "part index " + std::to_string(p) + " is out of range");
 }
@@ -104,6 +105,11 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
     some |= m;
   }
   specific_ = some & ~every;
+  for (int t = 0; t < k_; ++t) {
+    const double size = type_size_[static_cast<size_t>(t)];
+    for (int u = 0; u <= type_size_[static_cast<size_t>(t)]; ++u)
+      draw_miss_[static_cast<size_t>(t)][static_cast<size_t>(u)] = std::pow((size - u) / size, size + 1.0);
+  }
   for (int t = 0; t < k_; ++t)
     unique_evidence_[static_cast<size_t>(t)] = type_mask_[static_cast<size_t>(t)] & specific_;
 
@@ -113,6 +119,7 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
   log_floor_ = std::log(d_.assembled_floor);
   // Containers: P(empty) after k net "present" answers is (1-α)^k / ((1-α)^k + α^k).
   inv_threshold_ = 0;
+  if (a >= 1.0 && !d_.rules.certain_unreliable) inv_threshold_ = 1;  // one answer is certain
   if (a > 0.5 && a < 1.0) {
     for (int k = 1; k < 4096; ++k) {
       const double le = std::pow(1.0 - a, k), lne = std::pow(a, k);
@@ -150,8 +157,9 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
 }
 
 bool AgrModel::entropy_reliable(double p) const {
-  // Quirk (spec §4): p exactly 0 or 1 is not reliable; an undefined p is not either.
-  if (!(p > 0.0 && p < 1.0)) return false;
+  if (std::isnan(p)) return false;  // an undefined estimate is never reliable
+  // Rule certain_unreliable (quirk, spec §4): p exactly 0 or 1 is not reliable.
+  if (p <= 0.0 || p >= 1.0) return !d_.rules.certain_unreliable;
   return binary_entropy(p) <= d_.entropy_threshold;
 }
 
@@ -192,7 +200,7 @@ uint32_t AgrModel::consistent_types(uint32_t assembled) const {
 }
 
 bool AgrModel::type_informative(uint32_t assembled) const {
-  if (d_.type_rule == TypeRule::Consistent) {
+  if (d_.rules.consistent_types) {
     const int c = __builtin_popcount(consistent_types(assembled));
     return c >= 1 && c < k_;
   }
@@ -228,13 +236,22 @@ double AgrModel::observation_likelihood(const State& s, int action, uint64_t obs
   return wrong == 1 ? (1.0 - a) / n_ : 0.0;
 }
 
-bool AgrModel::assembled_reliable(const State& s, int p) const {
+void AgrModel::assembled_log_likelihoods(const State& s, int p, double& la, double& lna) const {
   const auto i = static_cast<size_t>(p);
   const int yes = s.asm_present[i], no = s.asm_absent[i];
-  // Quirk (spec §4): both likelihoods are clamped at the floor after every update;
-  // clamping is absorbing, so the clamped value is max(floor, product).
-  const double la = std::max(log_floor_, evidence_term(yes, log_alpha_) + evidence_term(no, log_miss_));
-  const double lna = std::max(log_floor_, evidence_term(no, log_alpha_) + evidence_term(yes, log_miss_));
+  la = evidence_term(yes, log_alpha_) + evidence_term(no, log_miss_);
+  lna = evidence_term(no, log_alpha_) + evidence_term(yes, log_miss_);
+  // Rule clamp_assembled (quirk, spec §4): both likelihoods are clamped at the floor
+  // after every update; clamping is absorbing, so the clamped value is max(floor, product).
+  if (d_.rules.clamp_assembled) {
+    la = std::max(log_floor_, la);
+    lna = std::max(log_floor_, lna);
+  }
+}
+
+bool AgrModel::assembled_reliable(const State& s, int p) const {
+  double la, lna;
+  assembled_log_likelihoods(s, p, la, lna);
   return std::fabs(la - lna) >= logit_threshold_;
 }
 
@@ -250,47 +267,82 @@ void AgrModel::update_assembled(State& s, uint64_t obs) const {
   s.asm_reliable = reliable;
 }
 
-void AgrModel::update_inventory(State& s, uint64_t obs) const {
-  const uint32_t seen = decode(obs);
+namespace {
+// One inventory answer's change of a container's net "present" count, saturating.
+int16_t counted(int16_t e, bool present) {
+  if (present) return e < std::numeric_limits<int16_t>::max() ? static_cast<int16_t>(e + 1) : e;
+  return e > std::numeric_limits<int16_t>::min() ? static_cast<int16_t>(e - 1) : e;
+}
+}  // namespace
+
+uint32_t AgrModel::inventory_reliable_after(const State& s, uint32_t seen) const {
+  if (inv_threshold_ <= 0) return 0;
   uint32_t reliable = 0;
   for (int p = 0; p < n_; ++p) {
-    auto& e = s.inv_evidence[static_cast<size_t>(p)];
-    if (seen & bit(p)) {
-      if (e < std::numeric_limits<int16_t>::max()) ++e;
-    } else if (e > std::numeric_limits<int16_t>::min()) {
-      --e;
-    }
-    if (inv_threshold_ > 0 && std::abs(static_cast<int>(e)) >= inv_threshold_) reliable |= bit(p);
+    const int e = counted(s.inv_evidence[static_cast<size_t>(p)], (seen & bit(p)) != 0);
+    if (std::abs(e) >= inv_threshold_) reliable |= bit(p);
   }
-  s.inv_reliable = reliable;
+  return reliable;
+}
+
+void AgrModel::update_inventory(State& s, uint64_t obs) const {
+  const uint32_t seen = decode(obs);
+  s.inv_reliable = inventory_reliable_after(s, seen);
+  for (int p = 0; p < n_; ++p) {
+    auto& e = s.inv_evidence[static_cast<size_t>(p)];
+    e = counted(e, (seen & bit(p)) != 0);
+  }
   s.inv_delivered = 0;  // P(empty) is recomputed from the likelihoods again
   s.inv_flipped = 0;
 }
 
 double AgrModel::type_log_likelihoods(const State& s, std::array<double, kMaxTypes>& logl) const {
+  return type_log_likelihoods(s.type_hits, s.type_answers, logl);
+}
+
+double AgrModel::type_log_likelihoods(const std::array<uint16_t, kMaxTypes>& type_hits, int answers,
+                                      std::array<double, kMaxTypes>& logl) const {
   // L_t = α^hits_t · ((1−α)/(K−1))^(answers − hits_t); for two types this is the
   // published (L_T, L_NT) pair. Returns the largest log-likelihood (−∞: all are 0).
   const double log_other = d_.accuracy < 1.0 ? std::log((1.0 - d_.accuracy) / (k_ - 1))
                                              : -std::numeric_limits<double>::infinity();
   double top = -std::numeric_limits<double>::infinity();
   for (int t = 0; t < k_; ++t) {
-    const int hits = s.type_hits[static_cast<size_t>(t)];
-    logl[static_cast<size_t>(t)] = evidence_term(hits, log_alpha_) + evidence_term(s.type_answers - hits, log_other);
+    const int hits = type_hits[static_cast<size_t>(t)];
+    logl[static_cast<size_t>(t)] = evidence_term(hits, log_alpha_) + evidence_term(answers - hits, log_other);
     top = std::max(top, logl[static_cast<size_t>(t)]);
   }
   return top;
 }
 
 void AgrModel::refresh_type(State& s) const {
+  type_estimate(s.type_hits, s.type_answers, s.type_reliable, s.believed_type);
+  if (!d_.rules.consistent_types) return;
+  // Rule consistent_types: the types still likely, for informed deliveries.
   std::array<double, kMaxTypes> logl{};
-  const double top = type_log_likelihoods(s, logl);
+  const double top = type_log_likelihoods(s.type_hits, s.type_answers, logl);
+  uint8_t likely = 0;
+  if (!std::isfinite(top)) {
+    likely = static_cast<uint8_t>(bit(k_) - 1u);  // undefined estimate: every type
+  } else {
+    double total = 0.0;
+    for (int t = 0; t < k_; ++t) total += std::exp(logl[static_cast<size_t>(t)] - top);
+    for (int t = 0; t < k_; ++t)
+      if (std::exp(logl[static_cast<size_t>(t)] - top) / total >= likely_floor_) likely |= static_cast<uint8_t>(bit(t));
+  }
+  s.likely_types = likely;
+}
+
+void AgrModel::type_estimate(const std::array<uint16_t, kMaxTypes>& hits, int answers,
+                             bool& reliable, uint8_t& believed_type) const {
+  std::array<double, kMaxTypes> logl{};
+  const double top = type_log_likelihoods(hits, answers, logl);
   if (!std::isfinite(top)) {
     // Rule: contradictory answers under a perfect sensor leave every likelihood at 0;
     // the estimate is undefined, hence unreliable, and the believed type is the last
     // one (what "P(A) > 0.5" gives for two types).
-    s.type_reliable = false;
-    s.believed_type = static_cast<uint8_t>(k_ - 1);
-    s.likely_types = static_cast<uint8_t>(bit(k_) - 1u);
+    reliable = false;
+    believed_type = static_cast<uint8_t>(k_ - 1);
     return;
   }
   std::array<double, kMaxTypes> prob{};
@@ -309,13 +361,9 @@ void AgrModel::refresh_type(State& s) const {
     }
   }
   entropy /= std::log2(static_cast<double>(k_));
-  // Quirk (spec §4): a probability of exactly 1 is not reliable.
-  s.type_reliable = !certain && entropy <= d_.entropy_threshold;
-  s.believed_type = static_cast<uint8_t>(believed);
-  uint8_t likely = 0;
-  for (int t = 0; t < k_; ++t)
-    if (prob[static_cast<size_t>(t)] / total >= likely_floor_) likely |= static_cast<uint8_t>(bit(t));
-  s.likely_types = likely;
+  // Rule certain_unreliable (quirk, spec §4): a probability of exactly 1 is not reliable.
+  reliable = certain ? !d_.rules.certain_unreliable : entropy <= d_.entropy_threshold;
+  believed_type = static_cast<uint8_t>(believed);
 }
 
 void AgrModel::update_type(State& s, uint64_t obs) const {
@@ -338,7 +386,7 @@ double AgrModel::bring_reward(const State& s, int part) const {
 }
 
 bool AgrModel::type_informed(const State& s, uint32_t b) const {
-  if (d_.type_rule == TypeRule::Published)
+  if (!d_.rules.consistent_types)
     return s.type_assumed && (type_mask_[s.believed_type] & b);
   for (uint32_t m = s.likely_types; m; m &= m - 1)
     if (!(type_mask_[static_cast<size_t>(__builtin_ctz(m))] & b)) return false;
@@ -347,15 +395,27 @@ bool AgrModel::type_informed(const State& s, uint32_t b) const {
 
 void AgrModel::deliver(State& s, int part) const {
   const uint32_t b = bit(part);
-  // Quirk (spec §5): the container's likelihoods reset to 1 but P(empty) is set to
-  // exactly 0, which the entropy test judges unreliable until the next inspection.
+  // Rule delivery_zeroes_empty (quirk, spec §5): the container's likelihoods reset to
+  // 1 but P(empty) is set to exactly 0, which the entropy test judges unreliable until
+  // the next inspection (unless rule certain_unreliable is off); without the rule
+  // P(empty) is the 0.5 of reset likelihoods, never reliable.
   s.inv_evidence[static_cast<size_t>(part)] = 0;
-  s.inv_delivered |= b;
   s.inv_flipped &= ~b;
-  s.inv_reliable &= ~b;
+  s.inv_reliable = delivered_reliable(s.inv_reliable, part);
+  if (d_.rules.delivery_zeroes_empty) {
+    s.inv_delivered |= b;
+  } else {
+    s.inv_delivered &= ~b;
+  }
   s.available |= b;
   s.needed &= ~b;
   if (finite_storage_) s.stocked &= ~b;
+}
+
+uint32_t AgrModel::delivered_reliable(uint32_t inv_reliable, int part) const {
+  const uint32_t b = bit(part);
+  const bool zero_is_reliable = d_.rules.delivery_zeroes_empty && !d_.rules.certain_unreliable;
+  return zero_is_reliable ? (inv_reliable | b) : (inv_reliable & ~b);
 }
 
 int AgrModel::draw_part(const State& s, Rng& rng) const {
@@ -364,17 +424,30 @@ int AgrModel::draw_part(const State& s, Rng& rng) const {
     const auto o = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
     t = o >= t ? o + 1 : o;
   }
+  // The spec's len(type) + 1 draws with replacement, in closed form: with u of the
+  // type's `size` parts not mounted, every draw hits a mounted part with probability
+  // ((size − u) / size)^(size + 1), and the first draw that does not is uniform over
+  // the u open parts. Two random numbers instead of up to size + 1.
   const auto ti = static_cast<size_t>(t);
-  const uint32_t size = type_size_[ti];
-  for (uint32_t i = 0; i <= size; ++i) {  // sampling with replacement
-    const uint8_t p = type_parts_[ti][rng.below(size)];
-    if (!(s.assembled & bit(p))) return p;
-  }
-  return -1;
+  const uint32_t open = type_mask_[ti] & ~s.assembled;
+  const int u = __builtin_popcount(open);
+  if (u == 0) return -1;
+  if (rng.uniform() < draw_miss_[ti][static_cast<size_t>(u)]) return -1;
+  return nth_bit(open, rng.below(static_cast<uint32_t>(u)));
+}
+
+WorkerChoice AgrModel::worker_choice(const State& s, Rng& rng) const {
+  const uint32_t required = type_mask_[s.type];
+  const uint32_t wrong = s.assembled & ~required;
+  if ((s.assembled & required) == required && wrong == 0) return {WorkerMove::Complete, -1};
+  if (wrong && rng.bernoulli(d_.expertise))  // lowest index first
+    return {WorkerMove::Remove, __builtin_ctz(wrong)};
+  if (rng.bernoulli(d_.pause)) return {WorkerMove::Pause, -1};
+  const int p = draw_part(s, rng);
+  return p < 0 ? WorkerChoice{WorkerMove::Idle, -1} : WorkerChoice{WorkerMove::Fetch, p};
 }
 
 void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const {
-  const double e = d_.expertise;
   if (s.complete) {
     s.activity = Activity::None;
     s.object = kNoPart;
@@ -388,18 +461,11 @@ void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const
       s.activity = Activity::None;
       s.object = kNoPart;
     } else if (s.activity == Activity::None) {
-      if (wrong && rng.bernoulli(e)) {
-        s.activity = Activity::Remove;
-        s.object = static_cast<uint8_t>(__builtin_ctz(wrong));  // lowest index first
-      } else {
-        s.object = kNoPart;
-        if (!rng.bernoulli(d_.pause)) {
-          const int p = draw_part(s, rng);
-          if (p >= 0) {
-            s.activity = Activity::Assemble;
-            s.object = static_cast<uint8_t>(p);
-          }
-        }
+      const WorkerChoice c = worker_choice(s, rng);
+      s.object = kNoPart;
+      if (c.move == WorkerMove::Remove || c.move == WorkerMove::Fetch) {
+        s.activity = c.move == WorkerMove::Remove ? Activity::Remove : Activity::Assemble;
+        s.object = static_cast<uint8_t>(c.part);
       }
     } else if (s.activity == Activity::Assemble) {
       s.activity = s.result == WorkerResult::Ok ? Activity::None : Activity::Wait;
@@ -410,9 +476,10 @@ void AgrModel::worker_step(State& s, Rng& rng, double& reward, bool& done) const
   const auto& r = d_.rewards;
   s.result = WorkerResult::Ok;
   if (s.activity == Activity::None && s.complete) {
-    // Quirk (spec §5): paid on the completion step and again on the terminal step.
+    // Rule completion_paid_twice (quirk, spec §5): paid on the completion step and
+    // again on the terminal step.
     s.result = WorkerResult::Done;
-    reward += r.complete;
+    if (!done || d_.rules.completion_paid_twice) reward += r.complete;
   } else if (s.activity == Activity::Assemble) {
     const uint32_t b = bit(s.object);
     if (s.available & b) {
@@ -482,54 +549,64 @@ StepResult AgrModel::timed_step(State& s, int action, Rng& rng) const {
   StepResult out;
   out.observation = 1;
   if (action < kFirstBring) sense(s, action, rng, out);
-  if (s.complete) {
-    // The step after completion is terminal, whatever its duration (spec §5, with the
-    // quirk of the second completion reward).
-    s.activity = Activity::None;
-    s.object = kNoPart;
-    s.result = WorkerResult::Done;
-    out.reward += d_.rewards.complete;
-    out.terminal = true;
-  } else {
-    const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
-    int decisions = decisions_whole_[kind] + (rng.bernoulli(decisions_frac_[kind]) ? 1 : 0);
-    for (; decisions > 0 && !s.complete; --decisions) worker_decision(s, rng, out.reward);
-  }
+  advance_worker(s, action, rng, out);
   if (action >= kFirstBring) bring(s, action - kFirstBring, rng, out);
   return out;
 }
 
-void AgrModel::worker_decision(State& s, Rng& rng, double& reward) const {
-  const auto& r = d_.rewards;
-  const double e = d_.expertise;
-  const uint32_t required = type_mask_[s.type];
-  const uint32_t wrong = s.assembled & ~required;
-  // A worker waiting for a part that has arrived takes it at once.
-  const bool arrived = s.activity == Activity::Wait && (s.available & bit(s.object));
-  s.result = WorkerResult::Ok;
-  if (!arrived && (s.assembled & required) == required && wrong == 0) {
-    s.complete = true;
+int AgrModel::worker_decisions(int action, Rng& rng) const {
+  const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
+  return decisions_whole_[kind] + (rng.bernoulli(decisions_frac_[kind]) ? 1 : 0);
+}
+
+void AgrModel::advance_worker(State& s, int action, Rng& rng, StepResult& out) const {
+  const int decisions = s.complete ? 0 : worker_decisions(action, rng);
+  advance_worker_by(s, decisions, out, rng);
+}
+
+void AgrModel::advance_worker_by(State& s, int decisions, StepResult& out, Rng& rng) const {
+  if (s.complete) {
+    // The step after completion is terminal, whatever its duration (spec §5, with the
+    // second completion reward of rule completion_paid_twice).
     s.activity = Activity::None;
     s.object = kNoPart;
     s.result = WorkerResult::Done;
-    reward += r.complete;
-    return;
+    if (d_.rules.completion_paid_twice) out.reward += d_.rewards.complete;
+    out.terminal = true;
+  } else {
+    for (; decisions > 0 && !s.complete; --decisions) worker_decision(s, rng, out.reward);
   }
-  int target = arrived ? s.object : -1;
-  if (!arrived && wrong && rng.bernoulli(e)) {
-    const int p = __builtin_ctz(wrong);  // lowest index first; it is mounted, so this succeeds
-    s.assembled &= ~bit(p);
-    s.available |= bit(p);
-    s.activity = Activity::Remove;
-    s.object = static_cast<uint8_t>(p);
-    return;
-  }
-  s.activity = Activity::None;
-  s.object = kNoPart;
-  if (target < 0) {
-    if (rng.bernoulli(d_.pause)) return;
-    target = draw_part(s, rng);
-    if (target < 0) return;  // every draw hit a mounted part: idle
+}
+
+void AgrModel::worker_decision(State& s, Rng& rng, double& reward) const {
+  const auto& r = d_.rewards;
+  // A worker waiting for a part that has arrived takes it at once.
+  const bool arrived = s.activity == Activity::Wait && (s.available & bit(s.object));
+  s.result = WorkerResult::Ok;
+  int target = s.object;
+  if (!arrived) {
+    const WorkerChoice c = worker_choice(s, rng);
+    s.activity = Activity::None;
+    s.object = kNoPart;
+    switch (c.move) {
+      case WorkerMove::Complete:
+        s.complete = true;
+        s.result = WorkerResult::Done;
+        reward += r.complete;
+        return;
+      case WorkerMove::Remove:  // it is mounted, so this succeeds
+        s.assembled &= ~bit(c.part);
+        s.available |= bit(c.part);
+        s.activity = Activity::Remove;
+        s.object = static_cast<uint8_t>(c.part);
+        return;
+      case WorkerMove::Pause:
+      case WorkerMove::Idle:  // every draw hit a mounted part
+        return;
+      case WorkerMove::Fetch:
+        target = c.part;
+        break;
+    }
   }
   const uint32_t b = bit(target);
   s.object = static_cast<uint8_t>(target);
@@ -588,11 +665,13 @@ bool AgrModel::assist_move(State& s, int last_action, uint64_t last_obs, Rng& rn
 }
 
 bool AgrModel::local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const {
-  if (d_.profile == Profile::Ecmr2025) return perturb(s, last_action, last_obs, rng);
-  if (!assist_move(s, last_action, last_obs, rng)) return false;
-  // Assist profile: every transformed particle must explain the last observation,
-  // whichever fact the move changed (the published moves check only their own fact,
-  // so with 2^N observation values most transforms ignored what was just seen).
+  const bool moved = d_.rules.evidence_moves ? assist_move(s, last_action, last_obs, rng)
+                                             : perturb(s, last_action, last_obs, rng);
+  if (!moved) return false;
+  if (!d_.rules.explain_last_observation) return true;
+  // Rule explain_last_observation: every transformed particle must explain the last
+  // observation, whichever fact the move changed (the published moves check only their
+  // own fact, so with 2^N observation values most transforms ignored what was just seen).
   switch (last_action) {
     case kPerceive: return observe_workspace(s, rng) == last_obs;
     case kInspectInventory: return observe_inventory(s, rng) == last_obs;
@@ -626,24 +705,25 @@ bool AgrModel::perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) c
   }
 }
 
-double AgrModel::potential(const State& s) const {
+double AgrModel::potential(const Outcome& s) const {
   const auto& sh = d_.shaping;
   double phi = s.complete ? sh.goal : sh.uncertain;
   phi += sh.not_goal * __builtin_popcount(s.needed & all_);
   phi += s.type_reliable ? 0.0 : sh.uncertain;
-  phi += sh.uncertain * unreliable_containers(s);
+  phi += sh.uncertain * unreliable_containers(s.inv_reliable);
   return phi;
 }
 
-double AgrModel::shaping_delta(const Probe& before, const State& after, int action) const {
-  // Assist profile: Δ is the exact potential difference Φ(s') − Φ(s), which is
+double AgrModel::shaping_delta(const Probe& before, const Outcome& after, int action) const {
+  // Without rule published_delta, Δ is the exact potential difference Φ(s') − Φ(s), which is
   // potential-based shaping proper and so cannot change which policy is optimal. The
   // published Δ is not: it pays for delivering a needed part but never charges for the
   // worker's failure that made it needed, so it rewards letting the worker fail, and it
   // ignores the P(empty) reset of a delivery, so that delivering and re-inspecting
   // earns the inventory bonus again and again.
-  if (d_.profile == Profile::Assist) return potential(after) - before.phi;
-  // Quirk (spec §8): Δ ignores new `needed` flags and the P(empty) reset of a delivery.
+  if (!d_.rules.published_delta) return potential(after) - before.phi;
+  // Rule published_delta (quirk, spec §8): Δ ignores new `needed` flags and the
+  // P(empty) reset of a delivery.
   const auto& sh = d_.shaping;
   double delta = 0.0;
   if (after.activity == Activity::None && after.result == WorkerResult::Done) delta += sh.done_bonus;
@@ -652,7 +732,7 @@ double AgrModel::shaping_delta(const Probe& before, const State& after, int acti
   if (action == kInspectType)
     delta += sh.uncertain * (static_cast<int>(!after.type_reliable) - static_cast<int>(!before.type_reliable));
   if (action == kInspectInventory)
-    delta += sh.uncertain * (unreliable_containers(after) - before.inv_unreliable);
+    delta += sh.uncertain * (unreliable_containers(after.inv_reliable) - before.inv_unreliable);
   return delta;
 }
 
@@ -666,6 +746,123 @@ int AgrModel::pgs_actions(const State& s, uint32_t active_parts, int* out) const
   return count;
 }
 
+int AgrModel::rollout_policy(const State& s, uint32_t active_parts, Rng& rng) const {
+  std::array<RolloutTrial, kMaxParts + kFirstBring> trials{};
+  const int count = rollout_trials(s, active_parts, rng, trials.data());
+  double best = -std::numeric_limits<double>::infinity();
+  int choice = trials[0].action;
+  uint32_t ties = 0;
+  for (int i = 0; i < count; ++i) {
+    const RolloutTrial& t = trials[static_cast<size_t>(i)];
+    if (t.score > best) {
+      best = t.score;
+      choice = t.action;
+      ties = 1;
+    } else if (t.score == best && rng.below(++ties) == 0) {
+      choice = t.action;
+    }
+  }
+  return choice;
+}
+
+int AgrModel::rollout_trials(const State& s, uint32_t active_parts, Rng& rng, RolloutTrial* out) const {
+  std::array<int, kMaxParts + kFirstBring> actions{};
+  const int count = pgs_actions(s, active_parts, actions.data());
+  if (timed_) return timed_trials(s, actions.data(), count, rng, out);
+  // The published chain: the worker moves after the robot, so a delivery changes what
+  // the worker does in the same step; every trial is a step of a copy of its own.
+  const Probe before = probe(s);
+  for (int i = 0; i < count; ++i) {
+    const int a = actions[static_cast<size_t>(i)];
+    State trial = s;
+    const StepResult r = step(trial, a, rng);
+    out[i] = {a, pgs_score(before, trial, a, r.reward)};
+  }
+  return count;
+}
+
+int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& rng,
+                           RolloutTrial* out) const {
+  // In the timed model a look observes the state before the worker moves and changes
+  // only the estimates, which the worker never reads; a delivery arrives after the
+  // worker's decisions during the trip. So the worker's decisions do not depend on
+  // which look or which part it is: one sample of them per duration serves every
+  // trial of that duration (common random numbers; each trial's score keeps the
+  // distribution of a trial stepped on a copy of its own). The trials then add their
+  // own effect on the few bits the score reads (Outcome), without copying the state.
+  // tests/native/test_rollout_trials.py checks the scores against stepped copies.
+  const Probe before = probe(s);
+  const auto& rw = d_.rewards;
+  struct WorkerSample {
+    int decisions = -1;  // -1: not drawn yet
+    Outcome outcome;
+    double reward = 0.0;
+  };
+  std::array<WorkerSample, 4> samples{};  // by action kind: perceive, type, inventory, bring
+  State trip;                             // the state at the delivery's arrival
+  auto sample_for = [&](int action) -> const WorkerSample& {
+    const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
+    // A look shares the sample of an earlier look of the same duration.
+    for (size_t k = 0; k < kind && kind < kFirstBring; ++k) {
+      if (samples[k].decisions >= 0 && decisions_whole_[k] == decisions_whole_[kind] &&
+          decisions_frac_[k] == decisions_frac_[kind])
+        return samples[k];
+    }
+    WorkerSample& w = samples[kind];
+    if (w.decisions >= 0) return w;
+    w.decisions = s.complete ? 0 : worker_decisions(action, rng);
+    if (w.decisions == 0 && !s.complete) {
+      w.outcome = outcome(s);
+      return w;
+    }
+    State moved = s;
+    StepResult r;
+    advance_worker_by(moved, w.decisions, r, rng);
+    w.outcome = outcome(moved);
+    w.reward = r.reward;
+    if (kind == kFirstBring) trip = moved;
+    return w;
+  };
+  for (int i = 0; i < count; ++i) {
+    const int a = actions[i];
+    const WorkerSample& w = sample_for(a);
+    Outcome o = w.outcome;
+    double reward = w.reward;
+    if (a == kPerceive) {
+      // Φ and Δ do not read the PERCEIVE estimates (Outcome has none), so the look's
+      // observation and update change nothing the score sees.
+      reward += rw.perceive;
+    } else if (a == kInspectInventory) {
+      reward += rw.inspect_inventory;
+      const uint64_t obs = observe_inventory(s, rng);
+      o.inv_reliable = inventory_reliable_after(s, decode(obs));
+    } else if (a == kInspectType) {
+      const uint64_t obs = observe_type(s, rng);
+      reward += obs == 0 ? rw.inspect_type_ambiguous : rw.inspect_type;
+      if (obs != 0) {
+        auto hits = s.type_hits;
+        const auto t = static_cast<size_t>(obs - 1);
+        if (hits[t] < std::numeric_limits<uint16_t>::max()) ++hits[t];
+        const int answers = std::min<int>(s.type_answers + 1, std::numeric_limits<uint16_t>::max());
+        uint8_t believed = 0;
+        type_estimate(hits, answers, o.type_reliable, believed);
+      }
+    } else {
+      const int part = a - kFirstBring;
+      const State& arrival = (w.decisions == 0 && !s.complete) ? s : trip;
+      if (rng.bernoulli(d_.bring_success)) {
+        reward += bring_reward(arrival, part);
+        o.needed &= ~bit(part);
+        o.inv_reliable = delivered_reliable(o.inv_reliable, part);
+      } else {
+        reward += rw.bring_failed;
+      }
+    }
+    out[i] = {a, pgs_score(before, o, a, reward)};
+  }
+  return count;
+}
+
 double AgrModel::p_type(const State& s, int t) const {
   std::array<double, kMaxTypes> logl{};
   const double top = type_log_likelihoods(s, logl);
@@ -676,10 +873,8 @@ double AgrModel::p_type(const State& s, int t) const {
 }
 
 double AgrModel::p_assembled(const State& s, int p) const {
-  const auto i = static_cast<size_t>(p);
-  const int yes = s.asm_present[i], no = s.asm_absent[i];
-  const double la = std::max(log_floor_, evidence_term(yes, log_alpha_) + evidence_term(no, log_miss_));
-  const double lna = std::max(log_floor_, evidence_term(no, log_alpha_) + evidence_term(yes, log_miss_));
+  double la, lna;
+  assembled_log_likelihoods(s, p, la, lna);
   return 1.0 / (1.0 + std::exp(lna - la));
 }
 

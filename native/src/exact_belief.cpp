@@ -436,6 +436,7 @@ void ExactBelief::sample(size_t count, Rng& rng, std::vector<AgrState>& out) con
 std::vector<double> ExactBelief::p_type() const {
   std::vector<double> out(static_cast<size_t>(m_.num_types()), 0.0);
   for (size_t i = 0; i < keys_.size(); ++i) out[unpack(keys_[i]).type] += probs_[i];
+  for (auto& x : out) x = std::min(1.0, std::max(0.0, x));  // rounding of the sums
   return out;
 }
 
@@ -449,6 +450,7 @@ std::vector<double> part_marginal(int n, const std::vector<uint64_t>& keys, cons
     for (int p = 0; p < n; ++p)
       if (m & (1u << p)) out[static_cast<size_t>(p)] += probs[i];
   }
+  for (auto& x : out) x = std::min(1.0, std::max(0.0, x));  // rounding of the sums
   return out;
 }
 }  // namespace

@@ -15,7 +15,7 @@ from functools import cache
 import pytest
 
 from agr import _native
-from agr.app.pomdp import Problem, load_problem
+from agr.plugins.pomdp import Problem, load_problem
 from agr.worlds.hotel import HotelSpec
 
 # (type, assembled, available, needed, activity, object, result, complete)

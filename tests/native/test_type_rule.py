@@ -1,4 +1,4 @@
-"""The K-type rule ('consistent'): INSPECT_TYPE and informed deliveries for any number of types."""
+"""The K-type rule switch consistent_types: INSPECT_TYPE and informed deliveries for K types."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from agr import _native
-from agr.app.pomdp import Problem, load_problem, make_problem
 from agr.perception.observations import type_informative
+from agr.plugins.pomdp import Problem, load_problem, make_problem
 from agr.worlds.hotel import HotelSpec, load_hotel
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
@@ -20,30 +20,34 @@ def k_world(request: pytest.FixtureRequest) -> Problem:
     return load_problem(WORLDS / f"{request.param}.yaml")
 
 
+def with_rule(hotel: HotelSpec, on: bool) -> HotelSpec:
+    """The hotel with the K-type rule switch set."""
+    rules = replace(hotel.model.rules, consistent_types=on)
+    return replace(hotel, model=replace(hotel.model, rules=rules))
+
+
 def names(hotel: HotelSpec, mask: int) -> list[str]:
     return [p for i, p in enumerate(hotel.part_names) if mask >> i & 1]
 
 
 def test_python_and_native_agree_on_informative_answers(k_world: Problem) -> None:
     hotel, model = k_world.hotel, k_world.model
-    assert hotel.model.type_rule == "consistent"
+    assert hotel.model.rules.consistent_types
     for mask in range(2 ** len(hotel.parts)):
         assert model.type_informative(mask) == type_informative(hotel, names(hotel, mask)), mask
 
 
 def test_for_two_types_both_rules_answer_alike(workshop: Problem) -> None:
-    consistent = replace(
-        workshop.hotel, model=replace(workshop.hotel.model, type_rule="consistent")
-    )
+    consistent = with_rule(workshop.hotel, True)
     other = make_problem(consistent).model
     for mask in range(256):
         assert workshop.model.type_informative(mask) == other.type_informative(mask)
 
 
 def test_a_type_without_parts_of_its_own_can_be_named() -> None:
-    """Type C of the 3-type world: the published rule never answers, 'consistent' does."""
+    """Type C of the 3-type world: the published rule never answers, the K-type rule does."""
     hotel = load_hotel(WORLDS / "workshop_3types.yaml")
-    published = make_problem(replace(hotel, model=replace(hotel.model, type_rule="published")))
+    published = make_problem(with_rule(hotel, False))
     consistent = make_problem(hotel)
     c_parts = sum(1 << i for i in hotel.type_parts("C"))
     assert not published.model.type_informative(c_parts)

@@ -5,10 +5,10 @@ from __future__ import annotations
 import pytest
 
 from agr import _native
-from agr.app.pomdp import Problem
 from agr.plugins import conformance
 from agr.plugins.api import PLANNER_GROUP, Budget, load_plugin
 from agr.plugins.planners.bayes_rage import BayesRagePlanner
+from agr.plugins.pomdp import Problem
 
 
 @pytest.mark.parametrize("check", conformance.CHECKS, ids=lambda c: c.__name__)
@@ -52,7 +52,7 @@ def test_a_bad_root_rule_is_refused() -> None:
 
 
 def test_without_the_exact_belief_it_keeps_rage_particles() -> None:
-    from agr.app.pomdp import load_problem
+    from agr.plugins.pomdp import load_problem
 
     problem = load_problem("small_hotel")
     planner = BayesRagePlanner(exact=False)

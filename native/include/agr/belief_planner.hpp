@@ -14,6 +14,7 @@
 // wrong-type deliveries made while the belief gave the true type ≥ 0.9).
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -46,13 +47,17 @@ class BeliefPlanner {
 
   int plan(long simulations, double time_limit, Diagnostics* diag) {
     if (belief_) {
-      // As many root states as the search draws from (the particle count otherwise).
-      const long count = simulations > 0 ? simulations : particles_;
+      // As many root states as simulations (the particle count without a count),
+      // at most 2^18: they are draws with replacement from the exact posterior.
+      const long count = std::min(simulations > 0 ? simulations : particles_, kMaxRoots);
       belief_->sample(static_cast<size_t>(std::max(1L, count)), rng_, roots_);
       search_.set_particles(roots_);
     }
     return search_.plan(simulations, time_limit, diag);
   }
+
+  // End a plan in progress (another thread) after its current simulation.
+  void stop() { search_.stop(); }
 
   bool update(int action, uint64_t observation) {
     if (!belief_) return search_.update(action, observation);
@@ -76,6 +81,7 @@ class BeliefPlanner {
   std::unique_ptr<ExactBelief> belief_;
   std::vector<AgrState> roots_;
   long particles_ = 1;
+  static constexpr long kMaxRoots = 1L << 18;
 };
 
 struct QualityEpisode {

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -57,6 +58,7 @@ struct ActionStats {
 struct Diagnostics {
   int action = -1;
   bool random_fallback = false;  // out of particles: acted uniformly at random
+  bool stopped = false;          // the search ended early on a stop request
   std::vector<ActionStats> actions;
   long simulations = 0;
   double seconds = 0.0;
@@ -74,7 +76,8 @@ class Pomcp {
   static constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 
   Pomcp(const D& domain, SearchParams params, uint64_t seed)
-      : d_(domain), p_(params), rng_(seed), num_actions_(domain.num_actions()) {
+      : d_(domain), p_(params), rng_(seed), anchor_rng_(seed ^ 0x9E3779B97F4A7C15ull),
+        num_actions_(domain.num_actions()) {
     if (p_.max_depth < 1) throw std::invalid_argument("max_depth: must be at least 1");
     if (p_.exploration < 0) throw std::invalid_argument("exploration: must be >= 0");
     if (num_actions_ < 1 || num_actions_ > 64)
@@ -109,7 +112,14 @@ class Pomcp {
     out.particles = particles_.size();
     if (particles_.empty()) {
       out.random_fallback = true;
-      out.action = static_cast<int>(rng_.below(static_cast<uint32_t>(num_actions_)));
+      stop_.store(false, std::memory_order_relaxed);
+      // Uniformly among the actions that were legal when the belief was last known
+      // (a delivery whose box is gone stays illegal without particles too).
+      const uint64_t all = num_actions_ >= 64 ? ~0ull : (1ull << num_actions_) - 1;
+      const uint64_t mask = (last_legal_ & all) ? (last_legal_ & all) : all;
+      uint32_t pick = rng_.below(static_cast<uint32_t>(__builtin_popcountll(mask)));
+      for (int a = 0; a < num_actions_; ++a)
+        if (((mask >> a) & 1u) && pick-- == 0) out.action = a;
       return out.action;
     }
     clear_tree();
@@ -119,6 +129,10 @@ class Pomcp {
       done = halving(simulations);
     } else for (;;) {
       if (simulations > 0 && done >= simulations) break;
+      if (stop_.load(std::memory_order_relaxed) && done > 0) {
+        out.stopped = true;
+        break;
+      }
       if (time_limit > 0 && (done & 15) == 0 &&
           seconds_since(start) >= time_limit && done > 0)
         break;
@@ -127,6 +141,7 @@ class Pomcp {
       simulate_v(s, 0, 0, feature);
       ++done;
     }
+    stop_.store(false, std::memory_order_relaxed);
     last_simulations_ = done;
     out.action = halving_choice_ >= 0 ? halving_choice_ : greedy(0);
     halving_choice_ = -1;
@@ -149,6 +164,7 @@ class Pomcp {
   bool update(int action, uint64_t observation) {
     if (action < 0 || action >= num_actions_)
       throw std::invalid_argument("action: out of range");
+    if (!particles_.empty()) anchor_ = particles_.front();
     std::vector<State> next;
     if (!vnodes_.empty()) {
       const uint32_t child = find_child(vnodes_[0].first_q + static_cast<uint32_t>(action), observation);
@@ -172,7 +188,13 @@ class Pomcp {
       if (p_.ire) update_relevance();
     }
     particles_ = std::move(next);
-    if (particles_.empty()) out_of_particles_ = true;
+    if (particles_.empty()) {
+      // Without a belief, one state follows the real actions so that the random
+      // fallback still knows the legal actions (a delivered box stays gone).
+      out_of_particles_ = true;
+      d_.step(anchor_, action, anchor_rng_);
+      last_legal_ = d_.legal_actions(anchor_);
+    }
     clear_tree();
     return !particles_.empty();
   }
@@ -184,6 +206,10 @@ class Pomcp {
     out_of_particles_ = particles_.empty();
     clear_tree();
   }
+
+  // Ask a running plan() (on another thread) to end after the simulation in progress;
+  // plan() clears the request when it returns. The belief is never touched by plan().
+  void stop() { stop_.store(true, std::memory_order_relaxed); }
 
   const std::vector<State>& particles() const { return particles_; }
   bool out_of_particles() const { return out_of_particles_; }
@@ -219,7 +245,7 @@ class Pomcp {
     for (auto& set : depth1_) set.clear();
     depth1_used_ = 0;
     const uint32_t root = new_vnode();
-    if (!particles_.empty()) vnodes_[root].legal = d_.legal_actions(particles_.front());
+    if (!particles_.empty()) last_legal_ = vnodes_[root].legal = d_.legal_actions(particles_.front());
   }
 
   uint32_t new_vnode() {
@@ -298,11 +324,16 @@ class Pomcp {
     int rounds = 0;
     for (size_t n = alive.size(); n > 1; n = (n + 1) / 2) ++rounds;
     long done = 0;
-    for (int round = 0; round < std::max(rounds, 1); ++round) {
-      const long share = std::max(1L, (simulations - done) / (rounds - round > 0 ? rounds - round : 1) /
-                                          static_cast<long>(alive.size()));
-      for (int a : alive) {
-        for (long i = 0; i < share; ++i) {
+    rounds = std::max(rounds, 1);
+    for (int round = 0; round < rounds; ++round) {
+      // This round's budget, split evenly (the first actions take the remainder); the
+      // last round spends everything left, so the search runs exactly `simulations`.
+      const long budget = round == rounds - 1 ? simulations - done : (simulations - done) / (rounds - round);
+      const auto n = static_cast<long>(alive.size());
+      for (long i = 0; i < n; ++i) {
+        const int a = alive[static_cast<size_t>(i)];
+        const long share = budget / n + (i < budget % n ? 1 : 0);
+        for (long k = 0; k < share && !stop_.load(std::memory_order_relaxed); ++k) {
           State s = particles_[rng_.below(static_cast<uint32_t>(particles_.size()))];
           double feature = 0.0;
           simulate_q(s, 0, a, 0, feature);
@@ -422,31 +453,12 @@ class Pomcp {
     return total;
   }
 
-  // RAGE rollout policy (spec §8): try each legal action once on a copy and keep the
-  // maximisers of the domain's score (Φ(s) + Δ(s, s', a) in the published model; Φ(s)
-  // is the same for every candidate, so the comparison is on Δ alone).
+  // RAGE's rollout policy is the domain's (spec §8: a one-step trial of each
+  // candidate action, the best score wins): only the domain knows which parts of a
+  // trial the candidates may share.
   int pgs_action(const State& s) {
     if constexpr (D::kHasShaping) {
-      int* out = buffer_.data();
-      const uint32_t active = p_.ire ? active_parts_ : d_.part_mask();
-      const int count = d_.pgs_actions(s, active, out);
-      const auto before = d_.probe(s);
-      double best = -std::numeric_limits<double>::infinity();
-      int choice = out[0];
-      uint32_t ties = 0;
-      for (int i = 0; i < count; ++i) {
-        State trial = s;
-        const StepResult r = d_.step(trial, out[i], rng_);
-        const double score = d_.pgs_score(before, trial, out[i], r.reward);
-        if (score > best) {
-          best = score;
-          choice = out[i];
-          ties = 1;
-        } else if (score == best && rng_.below(++ties) == 0) {
-          choice = out[i];
-        }
-      }
-      return choice;
+      return d_.rollout_policy(s, p_.ire ? active_parts_ : d_.part_mask(), rng_);
     } else {
       (void)s;
       return 0;
@@ -518,6 +530,10 @@ class Pomcp {
   std::vector<Feature> features_;
   std::vector<double> relevance_;
   uint32_t active_parts_ = 0;
+  std::atomic<bool> stop_{false};
+  uint64_t last_legal_ = ~0ull;  // legal actions of the root, or of anchor_ without particles
+  State anchor_{};               // the last belief's first particle, stepped on without one
+  Rng anchor_rng_;
 };
 
 }  // namespace agr
