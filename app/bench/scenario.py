@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from agr.app.bench import _scenario_runs as runs
-from agr.app.bench._table import render_table
+from agr.app.bench._table import render_failures, render_table
 from agr.app.bench.sweep import (
     SweepReport,
     UsageError,
@@ -34,6 +34,7 @@ from agr.app.bench.sweep import (
     run_sweep,
     sweep_options,
 )
+from agr.app.commands import args as arg
 
 if TYPE_CHECKING:
     from agr.app.scenario import Scenario
@@ -45,8 +46,10 @@ OMNISCIENT = "omniscient"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="archetypal", help="scenario file or built-in name")
-    parser.add_argument("--runs", type=int, default=20, help="seeds per planner and budget")
-    parser.add_argument("--seed", type=int, default=1, help="seed of the first run")
+    parser.add_argument(
+        "--runs", type=arg.positive_int, default=20, help="seeds per planner and budget"
+    )
+    parser.add_argument("--seed", type=arg.seed, default=1, help="seed of the first run")
     parser.add_argument(
         "--planners",
         "--planner",
@@ -220,7 +223,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "sweep": report.to_json(),
     }
     if args.sims:
-        result["png"] = str(plot_curve(rows, out / "scenario-curve.png", args.scenario))
+        title = f"{Path(args.scenario).stem}, {args.runs} seeds"
+        result["png"] = str(plot_curve(rows, out / "scenario-curve.png", title))
     if len(rows) == 1:  # the single-setting figures at the top level, as before
         result.update({k: v for k, v in rows[0].items() if k not in ("planner", "simulations")})
     return result
@@ -234,10 +238,10 @@ def plot_curve(rows: list[dict[str, Any]], path: Path, title: str) -> Path:
     import matplotlib.pyplot as plt
 
     panels = [
-        ("mean_completion_time", "completion time (s)"),
-        ("mean_worker_waiting_time", "worker waiting (s)"),
-        ("wrong_deliveries", "wrong-type deliveries"),
-        ("redundant_deliveries", "redundant deliveries"),
+        ("mean_completion_time", "completion time (s, completed runs)"),
+        ("mean_worker_waiting_time", "worker waiting (s, mean)"),
+        ("wrong_deliveries", "wrong-type deliveries (all runs)"),
+        ("redundant_deliveries", "redundant deliveries (all runs)"),
     ]
     fig, axes = plt.subplots(2, 2, figsize=(9, 6.5), dpi=110)
     by_planner: dict[str, list[dict[str, Any]]] = defaultdict(list)
@@ -288,8 +292,6 @@ def render_rows(rows: list[dict[str, Any]], first: list[str]) -> str:
 
 
 def render(result: dict[str, Any]) -> str:
-    from agr.app.bench.figure import render_failures
-
     per_run = render_table(
         ["seed", "planner", "sims", "done", "completion s", "waiting s", "brought"],
         [

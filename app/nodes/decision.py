@@ -39,6 +39,7 @@ behaviour, so a hot-reloaded tree carries on with the same belief.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import queue
 import threading
 import time
@@ -52,10 +53,11 @@ from py_trees.common import Access, Status
 
 from agr import _native
 from agr.app import events
-from agr.app.tasks import Task, TaskOutcome
+from agr.app.tasks import TASK_KINDS, Task, TaskOutcome
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
 from agr.plugins.api import (
+    PLANNER_GROUP,
     BeliefSummary,
     Budget,
     Decision,
@@ -68,10 +70,16 @@ from agr.plugins.api import (
     load_planner,
     planner_name,
 )
-from agr.plugins.pomdp import Problem, TrueState
+from agr.plugins.pomdp import Problem, TrueState, rules_of
+from agr.worlds import limits
 from agr.worlds.schema import spec
 from agr.worlds.yamlio import Location
 
+TASK_FIELDS: dict[str, tuple[str, ...]] = {
+    kind: tuple(f.name for f in dataclasses.fields(Task)) for kind in TASK_KINDS
+}
+"""The task kinds this node writes to ``task`` and their fields (from :class:`Task`):
+what a tree's ``task_switch`` branches and ``{task.x}`` placeholders are checked against."""
 SAFE_ACTION = _native.PERCEIVE
 """Looking at the workspace changes nothing in the world: the fallback decision."""
 
@@ -90,20 +98,26 @@ class DecisionParams:
     """Parameters of agr_decision (a scenario file may override them)."""
 
     planner: str = spec("planner plugin (agr.planners entry point)", default="rage")
-    simulations: int = spec("simulations per decision", default=4096, ge=1)
-    time_limit: float = spec("seconds per decision (0: no limit)", default=0.0, ge=0.0)
-    particles: int = spec("particles of the initial belief (0: = simulations)", default=0, ge=0)
+    simulations: int = spec("simulations per decision", default=4096, limit="planner.simulations")
+    time_limit: float = spec(
+        "seconds per decision (0: no limit)", default=0.0, limit="planner.time_limit"
+    )
+    particles: int = spec(
+        "particles of the initial belief (0: = simulations)", default=0, limit="planner.particles"
+    )
     charge: float = spec(
         "simulated seconds each decision takes instead of the measured planning time "
         "(0: measured); with no time_limit this makes runs reproducible",
         default=0.0,
         ge=0.0,
+        le=3600.0,
     )
     watchdog: float = spec(
         "wall seconds after which a plan is abandoned for the fallback when there is no "
         "time_limit (with one: twice the time_limit)",
         default=30.0,
         gt=0.0,
+        le=3600.0,
     )
 
 
@@ -258,17 +272,16 @@ class DecisionState:
         """The longest update() in CPU seconds of the tick thread (the work it did)."""
 
     # --- reporting ---------------------------------------------------------------
-    def publish(self, kind: str, t: float, **data: Any) -> None:
+    def publish(self, event: events.Event) -> None:
         if self.bus is not None:
-            self.bus.publish(kind, t, **data)
+            self.bus.publish(event)
 
     def warn(self, now: float, message: str, detail: str | None = None) -> None:
         """A warning in the log (with the plugin's traceback) and on the console."""
         self.warnings.append(message)
-        data: dict[str, Any] = {"level": "warning", "message": message, "source": self.node}
-        if detail:
-            data["traceback"] = detail
-        self.publish(events.LOG, now, **data)
+        self.publish(
+            events.LogMessage(now, "warning", message, source=self.node, traceback=detail or None)
+        )
         if self.say is not None:
             self.say(f"[{now:7.1f} s] warning: {message}")
 
@@ -399,7 +412,8 @@ class DecisionState:
         self.last_seconds = spent
         failed = self._updated(job, now)
         if failed is not None:
-            return self.fallback(*failed, now)
+            why, detail = failed
+            return self.fallback(why, now, detail)
         if job.error is not None:
             return self.fallback(f"planner '{self.name}' failed: {job.error!r}", now, job.traceback)
         try:
@@ -422,11 +436,8 @@ class DecisionState:
     def _illegal(self, decision: Decision) -> str | None:
         """Why the chosen action is illegal in the true world (a box already taken)."""
         action = self.problem.action(decision.action)
-        if (
-            not action.is_bring
-            or self.truth is None
-            or self.problem.hotel.model.profile != "assist"
-        ):
+        finite = rules_of(self.problem.hotel.model).finite_storage  # the model knows it
+        if not action.is_bring or self.truth is None or not finite:
             return None
         if action.part in self.truth().in_storage:
             return None
@@ -456,7 +467,7 @@ class DecisionState:
             belief = check_belief_summary(self.problem, job.belief, self.name)
         except PlannerError as exc:
             return str(exc), None
-        self.publish(events.BELIEF, now, **belief_data(belief))
+        self.publish(belief_event(belief, now))
         return None
 
     def _abandon(self, job: PlanJob, now: float) -> Decision:
@@ -512,11 +523,13 @@ class DecisionState:
         observation = outcome.observation
         if observation is None:
             self.publish(
-                events.LOG,
-                now,
-                level="info",
-                message=f"{task.label} gave no observation ({outcome.reason}); "
-                "the belief is not updated",
+                events.LogMessage(
+                    now,
+                    "info",
+                    f"{task.label} gave no observation ({outcome.reason}); "
+                    "the belief is not updated",
+                    source=self.node,
+                )
             )
             return None
         try:
@@ -552,32 +565,43 @@ def _request_stop(planner: Planner) -> None:
             stop()
 
 
-def belief_data(belief: BeliefSummary) -> dict[str, Any]:
-    return {
-        "p_type": belief.p_type,
-        "p_assembled": belief.p_assembled,
-        "p_empty": belief.p_empty,
-        "entropy": belief.entropy,
-        "type_assumed": belief.type_assumed,
-        "particles": belief.particles,
-    }
+def belief_event(belief: BeliefSummary, now: float) -> events.BeliefUpdated:
+    """The ``belief`` event of a belief summary."""
+    return events.BeliefUpdated(
+        now,
+        p_type=dict(belief.p_type),
+        p_assembled=dict(belief.p_assembled),
+        p_empty=dict(belief.p_empty),
+        entropy=belief.entropy,
+        type_assumed=belief.type_assumed,
+        particles=belief.particles,
+    )
 
 
-def decision_data(d: Decision, seconds: float | None = None) -> dict[str, Any]:
+def decision_event(
+    d: Decision, now: float, task: Task, seconds: float | None = None
+) -> events.DecisionMade:
     """The ``decision`` event; ``seconds`` is the planning time the node measured."""
-    return {
-        "action": d.action,
-        "name": d.name,
-        "simulations": d.simulations,
-        "seconds": d.seconds if seconds is None else seconds,
-        "planner_seconds": d.seconds,
-        "simulations_per_second": d.simulations_per_second,
-        "particles": d.particles,
-        "tree_nodes": d.tree_nodes,
-        "max_depth": d.max_depth,
-        "fallback": d.fallback,
-        "actions": [vars(a) for a in d.actions],
-    }
+    return events.DecisionMade(
+        now,
+        action=d.action,
+        name=d.name,
+        simulations=d.simulations,
+        seconds=d.seconds if seconds is None else seconds,
+        planner_seconds=d.seconds,
+        simulations_per_second=d.simulations_per_second,
+        particles=d.particles,
+        tree_nodes=d.tree_nodes,
+        max_depth=d.max_depth,
+        fallback=d.fallback,
+        actions=[events.CandidateAction(a.action, a.name, a.visits, a.value) for a in d.actions],
+        task=task_ref(task),
+    )
+
+
+def task_ref(task: Task) -> events.TaskRef:
+    """How events name a task (plain values: the action by its id)."""
+    return events.TaskRef(task.id, task.kind, task.action.id, task.label, task.part, task.kind)
 
 
 StateFactory = Callable[[DecisionParams, str, Location | None], DecisionState]
@@ -604,7 +628,9 @@ def make_state_factory(
         planner = load_planner(name, where)
         time_limit = float(merged["time_limit"]) or None
         budget = Budget(simulations=int(merged["simulations"]), time_limit=time_limit)
-        particles = int(merged["particles"]) or int(merged["simulations"])
+        most = limits.limit("planner.particles")  # the core's largest belief
+        default = min(int(merged["simulations"]), int(most.hi) if most else 1 << 20)
+        particles = int(merged["particles"]) or default
         charge = float(merged["charge"])
         return DecisionState(
             problem,
@@ -673,9 +699,8 @@ class AgrDecision(py_trees.behaviour.Behaviour):
         s.next_id += 1
         s.current = task
         self.bb.task = task
-        data = decision_data(decision, s.last_seconds)
-        s.publish(events.DECISION, now, **data, task=task.as_dict())
-        s.publish(events.TASK_STARTED, now, task=task.kind, params=task.as_dict())
+        s.publish(decision_event(decision, now, task, s.last_seconds))
+        s.publish(events.TaskStarted(now, task.kind, task_ref(task)))
         self.feedback_message = f"task {task.label}"
         return Status.SUCCESS
 
@@ -700,4 +725,6 @@ NODE = NodeType(
     DecisionParams,
     optional_reads=("task_outcome",),
     writes=("task",),
+    plugins=(("planner", PLANNER_GROUP),),
+    tasks=TASK_FIELDS,
 )

@@ -9,37 +9,15 @@ workers share one recording (the first takes a lock and runs it, the others wait
 
 from __future__ import annotations
 
-import fcntl
-import json
 import socket
-from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import pytest
+from recorded_run import RecordedRun, record
 
-from agr.app.events import Event, read_log
 from agr.worlds.hotel import builtin_world
 from agr.worlds.loader import load_world
 from agr.worlds.world import World
-
-QUICK = Path(__file__).resolve().parents[2] / "worlds" / "scenarios" / "quick.yaml"
-
-
-@dataclass(frozen=True)
-class RecordedRun:
-    """The folder of one real run of the quick scenario and what it holds."""
-
-    run_dir: Path
-    events: list[Event]
-    summary: dict[str, Any]
-
-    def first(self, kind: type[Event]) -> Any:
-        return next(e for e in self.events if isinstance(e, kind))
-
-    def all(self, kind: type[Event]) -> list[Any]:
-        return [e for e in self.events if isinstance(e, kind)]
 
 
 @pytest.fixture(scope="session")
@@ -54,21 +32,9 @@ def _shared_dir(factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def recorded(tmp_path_factory: pytest.TempPathFactory) -> Iterator[RecordedRun]:
+def recorded(tmp_path_factory: pytest.TempPathFactory) -> RecordedRun:
     """A real run of the quick scenario, recorded once per session."""
-    from agr.app.runner import run_scenario
-
-    shared = _shared_dir(tmp_path_factory)
-    run_dir = shared / "quick-run"
-    with (shared / "quick-run.lock").open("w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if not (run_dir / "summary.json").is_file():
-            run_scenario(QUICK, out_dir=run_dir)
-        fcntl.flock(lock, fcntl.LOCK_UN)
-    log = read_log(run_dir / "events.jsonl")
-    assert not log.problems, log.problems[:3]
-    summary = json.loads((run_dir / "summary.json").read_text())
-    yield RecordedRun(run_dir, log.events, summary)
+    return record(_shared_dir(tmp_path_factory))
 
 
 @pytest.fixture

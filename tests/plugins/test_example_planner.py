@@ -7,6 +7,8 @@ import json
 import re
 from pathlib import Path
 
+import pytest
+
 from agr.app.cli import main
 from agr.plugins.api import PLANNER_GROUP, load_plugin
 from agr.plugins.conformance import check_planner
@@ -44,6 +46,7 @@ def test_the_example_runs_a_scenario(tmp_path: Path) -> None:
     )
     summary = json.loads((out / "summary.json").read_text())
     assert summary["planner"] == "rollout" and summary["decisions"] >= 5
+    assert summary["reference"] is False  # an ordinary planner: not a reference run
     assert summary["fallbacks"] == 0 and summary["belief_updates"] >= summary["decisions"] - 1
     # The decision node never does more than 50 ms of work in a tick (CPU time of the
     # tick thread: the wall time of a tick on a shared machine includes preemption).
@@ -61,3 +64,14 @@ def test_the_readme_shows_the_file() -> None:
         text = line.split("#")[0].strip()
         if text and "..." not in text:
             assert text in source, f"README line not in rollout.py: {text!r}"
+
+
+def test_the_example_plays_the_figure_experiment(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "fig"
+    args = ["bench", "figure", "--planners", "rollout", "--accuracies", "0.85", "--sims", "16"]
+    assert main([*args, "--runs", "2", "--jobs", "1", "--quiet", "--out", str(out), "--json"]) == 0
+    (row,) = json.loads(capsys.readouterr().out)["rows"]
+    assert (row["planner"], row["episodes"]) == ("rollout", 2)
+    assert row["mean_steps"] >= 1

@@ -230,7 +230,7 @@ def test_a_late_plan_is_abandoned_and_stopped(small: Problem, clock: Any) -> Non
 
 def test_the_native_search_stops_on_request(small: Problem, clock: Any) -> None:
     planner = RagePlanner()
-    node, bus = node_with(planner, small, clock, Budget(simulations=10**9), watchdog=0.2)
+    node, bus = node_with(planner, small, clock, Budget(simulations=1 << 24), watchdog=0.2)
     run_until_decided(node, clock)
     job = node.state.stopping
     assert job is not None and job.done.wait(0.5)  # ended after its current simulation
@@ -326,3 +326,19 @@ def test_a_planner_without_a_belief_falls_back_once_and_goes_on(small: Problem, 
     report(current_task())
     run_until_decided(node, clock)
     assert node.state.updates == 2 and len(node.state.fallbacks) == 2  # None again
+
+
+class BadUpdate(RagePlanner):
+    def _update(self, action: int, observation: int) -> None:
+        raise KeyError("no such particle")
+
+
+def test_a_failing_update_is_a_fallback_with_its_traceback(small: Problem, clock: Any) -> None:
+    node, bus = node_with(BadUpdate(), small, clock)
+    run_until_decided(node, clock)
+    report(current_task())
+    run_until_decided(node, clock)
+    assert current_task().id == 2 and current_task().action.id == _native.PERCEIVE
+    assert node.state.updates == 0 and "failed to update its belief" in warnings_of(bus)[0]
+    logged = next(e for e in bus.history if e.kind == events.LOG and "traceback" in e.data)
+    assert "KeyError" in logged.data["traceback"]

@@ -30,7 +30,12 @@ MINIMAL = {
     "failure": "failure: {}",
     "running": "running: {}",
     "agr_decision": "agr_decision: {planner: pomcp, simulations: 64}",
-    "task_switch": "task_switch: {bring: {success: {}}}",
+    "task_switch": "task_switch: {"
+    + ", ".join(
+        f"{t}: {{report_outcome: {{result: observation}}}}"
+        for t in ("observe_workspace", "observe_inventory", "inspect_type", "bring")
+    )
+    + "}",
     "perceive": "perceive: {observe: inventory}",
     "report_outcome": "report_outcome: {result: delivered}",
     "navigate": "navigate: {to: storage, part: '{task.part}'}",
@@ -38,6 +43,9 @@ MINIMAL = {
     "find_box": "find_box: {part: red}",
     "pick_box": "pick_box: {part: red}",
     "place_box": "place_box: {part: red}",
+    "locate_box": "locate_box: {part: red}",
+    "holding": "holding: {part: red}",
+    "box_lost": "box_lost: {part: red}",
 }
 
 
