@@ -279,17 +279,23 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
     const double w = (part < 0 && weigh) ? p * likelihood(h, action, observation, robust_) : p;
     if (w > 0.0) cur[key] += w;
   }
+  const double lost = m_.description().bring_lost;
   auto delivered = [&](const Distribution& d) {
+    // AgrModel::bring: the box lost on the way (kBringLost, nothing changes in the
+    // world), else delivered with probability bring_success, else failed.
     if (part < 0) return d;
     Distribution out;
     out.reserve(d.size() * 2);
+    const double kept = 1.0 - lost;
     for (const auto& [key, p] : d) {
       const HiddenWorld h = unpack(key);
       HiddenWorld got = h;
       got.available |= bit(part);
       got.needed &= ~bit(part);
-      if (success > 0.0 && (!weigh || observation == 1)) out[pack(got)] += p * success;
-      if (success < 1.0 && (!weigh || observation == 0)) out[pack(h)] += p * (1.0 - success);
+      if (kept * success > 0.0 && (!weigh || observation == kBringDelivered)) out[pack(got)] += p * kept * success;
+      if (kept * (1.0 - success) > 0.0 && (!weigh || observation == kBringFailed))
+        out[pack(h)] += p * kept * (1.0 - success);
+      if (lost > 0.0 && (!weigh || observation == kBringLost)) out[pack(h)] += p * lost;
     }
     return out;
   };
@@ -381,7 +387,8 @@ bool ExactBelief::update(int action, uint64_t observation) {
   if (action == kPerceive) m_.update_assembled(base_, observation);
   if (action == kInspectInventory) m_.update_inventory(base_, observation);
   if (action == kInspectType) m_.update_type(base_, observation);
-  if (part >= 0 && observation == 1) m_.deliver(base_, part);
+  if (part >= 0 && observation == kBringDelivered) m_.deliver(base_, part);
+  if (part >= 0 && observation == kBringLost) base_.stocked &= ~bit(part);  // out of stock
   if (!(total > 0.0)) return false;  // only terminal worlds: keep the last belief
   std::vector<std::pair<uint64_t, double>> entries;
   entries.reserve(next.size());
