@@ -32,6 +32,21 @@ struct SearchParams {
   bool ire = false;            // RAGE option: relevance estimation of parts
   int transforms = -1;         // reinvigoration per update; -1: max(1, S/16)
   int transform_attempts = 1000;  // attempts per transform
+  // Root rule (beyond the paper): sequential halving over the root actions instead of
+  // UCB1 when the budget is a simulation count. Every legal root action gets the same
+  // share in the first round, the better half goes on, and so on; the last one left is
+  // the decision. UCB1 lets the first-explored action grow a deep subtree whose value
+  // outruns the others', which come from weaker rollouts.
+  bool root_halving = false;
+  // Rollout policy (beyond the paper): the domain's guided_action, which acts on the
+  // rollout state's true world (see guided_rollout.cpp); overrides pgs_rollouts.
+  bool guided_rollouts = false;
+  // Backup (beyond the paper): > 0 returns, from a node below the root, the best value
+  // among its actions with at least this many visits instead of the sampled return.
+  // UCB1 tries every action of every new node, and with 2^N observations a look opens
+  // many new nodes: the mean return under a look is dragged down by the deliveries
+  // tried there, a delivery's (one observation) is not. 0: the published mean backup.
+  int max_backup = 0;
 };
 
 struct ActionStats {
@@ -110,7 +125,9 @@ class Pomcp {
     clear_tree();
     long done = 0;
     max_tree_depth_ = 0;
-    for (;;) {
+    if (p_.root_halving && simulations > 0) {
+      done = halving(simulations);
+    } else for (;;) {
       if (simulations > 0 && done >= simulations) break;
       if (stop_.load(std::memory_order_relaxed) && done > 0) {
         out.stopped = true;
@@ -126,7 +143,8 @@ class Pomcp {
     }
     stop_.store(false, std::memory_order_relaxed);
     last_simulations_ = done;
-    out.action = greedy(0);
+    out.action = halving_choice_ >= 0 ? halving_choice_ : greedy(0);
+    halving_choice_ = -1;
     out.simulations = done;
     out.seconds = seconds_since(start);
     out.tree_nodes = vnodes_.size();
@@ -179,6 +197,14 @@ class Pomcp {
     }
     clear_tree();
     return !particles_.empty();
+  }
+
+  // Replace the root belief with these particles (sampled from a belief kept outside
+  // the search, e.g. the exact one) and clear the tree.
+  void set_particles(std::vector<State> particles) {
+    particles_ = std::move(particles);
+    out_of_particles_ = particles_.empty();
+    clear_tree();
   }
 
   // Ask a running plan() (on another thread) to end after the simulation in progress;
@@ -288,6 +314,43 @@ class Pomcp {
     return choice;
   }
 
+  // Sequential halving at the root (SearchParams::root_halving); returns the
+  // simulations run and leaves the decision in halving_choice_.
+  long halving(long simulations) {
+    std::vector<int> alive;
+    for (int a = 0; a < num_actions_; ++a)
+      if (((vnodes_[0].legal >> a) & 1u) && allowed(a, true)) alive.push_back(a);
+    if (alive.empty()) alive.push_back(0);
+    int rounds = 0;
+    for (size_t n = alive.size(); n > 1; n = (n + 1) / 2) ++rounds;
+    long done = 0;
+    rounds = std::max(rounds, 1);
+    for (int round = 0; round < rounds; ++round) {
+      // This round's budget, split evenly (the first actions take the remainder); the
+      // last round spends everything left, so the search runs exactly `simulations`.
+      const long budget = round == rounds - 1 ? simulations - done : (simulations - done) / (rounds - round);
+      const auto n = static_cast<long>(alive.size());
+      for (long i = 0; i < n; ++i) {
+        const int a = alive[static_cast<size_t>(i)];
+        const long share = budget / n + (i < budget % n ? 1 : 0);
+        for (long k = 0; k < share && !stop_.load(std::memory_order_relaxed); ++k) {
+          State s = particles_[rng_.below(static_cast<uint32_t>(particles_.size()))];
+          double feature = 0.0;
+          simulate_q(s, 0, a, 0, feature);
+          ++vnodes_[0].visits;
+          ++done;
+        }
+      }
+      const uint32_t first = vnodes_[0].first_q;
+      std::stable_sort(alive.begin(), alive.end(), [&](int x, int y) {
+        return qnodes_[first + static_cast<uint32_t>(x)].value > qnodes_[first + static_cast<uint32_t>(y)].value;
+      });
+      if (alive.size() > 1) alive.resize((alive.size() + 1) / 2);
+    }
+    halving_choice_ = alive.front();
+    return done;
+  }
+
   // UCB1; an untried action scores +∞.
   int select_ucb(uint32_t v, bool at_root) {
     const uint32_t visits = vnodes_[v].visits;
@@ -325,6 +388,16 @@ class Pomcp {
     const int action = select_ucb(v, depth == 0);
     const double total = simulate_q(s, v, action, depth, feature);
     ++vnodes_[v].visits;
+    if (p_.max_backup > 0 && depth > 0) {
+      // The node's value is its best action's, not the mean of every explored return.
+      double best = -std::numeric_limits<double>::infinity();
+      const VNode& node = vnodes_[v];
+      for (int a = 0; a < num_actions_; ++a) {
+        const QNode& q = qnodes_[node.first_q + static_cast<uint32_t>(a)];
+        if (q.visits >= static_cast<uint32_t>(p_.max_backup)) best = std::max(best, q.value);
+      }
+      if (best > -std::numeric_limits<double>::infinity()) return best;
+    }
     return total;
   }
 
@@ -350,6 +423,7 @@ class Pomcp {
 
   int rollout_action(const State& s) {
     if constexpr (D::kHasShaping) {
+      if (p_.guided_rollouts) return d_.guided_action(s, rng_);
       if (p_.pgs_rollouts) return pgs_action(s);
     }
     int* out = buffer_.data();
@@ -451,6 +525,7 @@ class Pomcp {
   std::vector<std::vector<State>> depth1_;
   size_t depth1_used_ = 0;
   int max_tree_depth_ = 0;
+  int halving_choice_ = -1;
   std::vector<int> buffer_;
   std::vector<Feature> features_;
   std::vector<double> relevance_;
