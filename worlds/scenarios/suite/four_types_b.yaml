@@ -1,7 +1,7 @@
 # Four hotel types; the worker builds B (black + orange) with nothing missing: the
 # assistant should bring nothing at all.
 scenario: four_types_b
-world: ../../workshop_4types.yaml
+world: workshop_4types
 tree: assist
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}
 perception: {plugin: oracle}

@@ -2,7 +2,7 @@
 # black and yellow are missing. One mounted red leaves A and D; the assistant must
 # not bring dark green (A, C) or orange (B, C).
 scenario: four_types_d
-world: ../../workshop_4types.yaml
+world: workshop_4types
 tree: assist
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}
 perception: {plugin: oracle}

@@ -2,7 +2,7 @@
 # and black missing). Dark green is shared by A and C, so it may be brought as soon as
 # B is ruled out; red tells A from C.
 scenario: three_types_a
-world: ../../workshop_3types.yaml
+world: workshop_3types
 tree: assist
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}
 perception: {plugin: oracle}

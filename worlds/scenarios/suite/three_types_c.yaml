@@ -3,7 +3,7 @@
 # 'consistent' type rule can name C; a good assistant brings yellow and dark green,
 # and never red or black.
 scenario: three_types_c
-world: ../../workshop_3types.yaml
+world: workshop_3types
 tree: assist
 planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}
 perception: {plugin: oracle}
