@@ -34,6 +34,8 @@ endif()
 
 add_library(agr_core STATIC
   src/agr_model.cpp
+  src/exact_belief.cpp
+  src/guided_rollout.cpp
   src/rocksample.cpp
 )
 target_include_directories(agr_core PUBLIC include)

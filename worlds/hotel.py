@@ -185,6 +185,11 @@ class RulesSpec:
     finite_storage: bool | None = spec(
         "storage holds one box per part and a delivery takes it (assist)", default=None
     )
+    consistent_types: bool | None = spec(
+        "INSPECT_TYPE and informed deliveries for any number of types: the consistent types "
+        "and the still-likely ones (off in both presets: the published two-type rule)",
+        default=None,
+    )
 
     def overrides(self) -> dict[str, bool]:
         """The switches this file sets, by name."""
@@ -300,6 +305,7 @@ class HotelSpec:
             if key in sets:
                 raise doc.error(where, f"hotel type '{name}' has the same parts as '{sets[key]}'")
             sets[key] = name
+        self._check_type_rule(doc, path)
         if self.model.timing is not None and not self.model.timed_allowed():
             raise doc.error(
                 (*path, "model", "timing"),
@@ -313,6 +319,20 @@ class HotelSpec:
                 "set 'profile: assist' (or rules: {finite_storage: true}), or remove bring_lost",
             )
         self._indices.update(seen)
+
+    def _check_type_rule(self, doc: Document, path: Path_) -> None:
+        """Under the published rule a type needs a part no other type uses to be named."""
+        if self.model.rules.consistent_types or len(self.types) <= 2:
+            return
+        for name, members in self.types.items():
+            others = set().union(*(set(m) for n, m in self.types.items() if n != name))
+            if not set(members) - others:
+                raise doc.error(
+                    (*path, "types", name),
+                    f"hotel type '{name}' has no part of its own: with "
+                    f"{len(self.types)} types the published type rule can never name it",
+                    "set 'model.rules: {consistent_types: true}' (any number of types)",
+                )
 
     @property
     def part_names(self) -> list[str]:

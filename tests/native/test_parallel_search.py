@@ -113,3 +113,34 @@ def test_the_thread_count_may_change_between_decisions(small: Problem) -> None:
     assert planner.threads == _native.resolve_threads(0) >= 1
     with pytest.raises(ValueError, match="threads"):
         planner.set_threads(-1)
+
+
+def h7_options(threads: int) -> _native.SearchParams:
+    """RAGE with h7's root halving, guided rollouts and max backup."""
+    params = rage(threads)
+    params.root_halving = params.guided_rollouts = True
+    params.max_backup = 4
+    return params
+
+
+@pytest.mark.parametrize("threads", [1, 2, 3])
+def test_halving_guided_rollouts_and_max_backup_are_deterministic_per_thread_count(
+    small: Problem, threads: int
+) -> None:
+    first = episode(small, h7_options(threads), seed=7, sims=1500)
+    assert first == episode(small, h7_options(threads), seed=7, sims=1500)
+    assert len(first) >= 2
+
+
+@pytest.mark.parametrize("threads", [1, 3])
+def test_halving_spends_the_budget_on_the_merged_survivor(small: Problem, threads: int) -> None:
+    params = h7_options(threads)
+    params.reuse = False
+    planner = _native.AgrPlanner(small.model, params, 2)
+    planner.reset(1000)
+    d = planner.plan(1000)
+    assert d["simulations"] == 1000
+    assert sum(a["visits"] for a in d["actions"]) == 1000
+    # The last round's survivor took the most visits among the legal actions.
+    visits = {a["action"]: a["visits"] for a in d["actions"]}
+    assert visits[d["action"]] == max(visits.values())

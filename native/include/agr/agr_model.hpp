@@ -117,6 +117,16 @@ struct Rules {
   bool timed_steps = false;
   // A world may give storage one box per part (HotelDescription::storage_parts).
   bool finite_storage = false;
+  // --- Beyond both presets: any number of hotel types (the K = 2 preset keeps it off). ---
+  // INSPECT_TYPE is informative whenever the assembled parts rule out some type but not
+  // all (1 ≤ |consistent types| < K; for two types the published test, "exactly one
+  // type owns an assembled type-specific part", is the same), and a delivery of a
+  // type-specific part is informed when every still-likely type (running estimate
+  // ≥ 1 − p*, p* the entropy test's bound: 0.110 at ε = 0.5) uses it, instead of "the
+  // type is assumed (sticky) and the believed type uses it". A type with no part of
+  // its own can then be recognised, and a part every remaining candidate shares may be
+  // brought before the type is known.
+  bool consistent_types = false;
 };
 
 // Every rule with its name and a one-line description, for bindings and error messages.
@@ -145,6 +155,8 @@ inline constexpr RuleInfo kRuleTable[] = {
     {"timed_steps", &Rules::timed_steps, "the world may time the model with 'timing' (assist)"},
     {"finite_storage", &Rules::finite_storage,
      "storage holds one box per part and a delivery takes it (assist)"},
+    {"consistent_types", &Rules::consistent_types,
+     "INSPECT_TYPE and informed deliveries for any number of types (off in both presets)"},
 };
 
 // The preset rules of a profile.
@@ -230,6 +242,7 @@ struct AgrState {
   bool type_assumed = false;  // sticky: set once the type estimate passes the entropy test
   bool type_reliable = false; // cached: the type estimate passes the entropy test now
   uint8_t believed_type = 0;  // cached: the most probable type (ties to the later type)
+  uint8_t likely_types = 0;   // cached: types whose estimate is >= 1 − p* (rule consistent_types)
 };
 
 // The quantities of a state that RAGE's Δ reads before a step (spec §8), so that
@@ -311,6 +324,13 @@ class AgrModel {
   uint64_t observe_workspace(const State& s, Rng& rng) const;
   uint64_t observe_inventory(const State& s, Rng& rng) const;
   uint64_t observe_type(const State& s, Rng& rng) const;
+  // Types whose part set contains every assembled part (bit t = type t).
+  uint32_t consistent_types(uint32_t assembled) const;
+  // Whether INSPECT_TYPE gives an informative answer with these parts assembled.
+  bool type_informative(uint32_t assembled) const;
+  // P(obs | s) of a perception action, exactly as observe_* generate it: the exact
+  // belief weighs states with it.
+  double observation_likelihood(const State& s, int action, uint64_t obs) const;
   // MSB-first encoding of a part mask (spec §4) and back.
   uint64_t encode(uint32_t mask) const;
   uint32_t decode(uint64_t obs) const;
@@ -319,6 +339,8 @@ class AgrModel {
   void update_assembled(State& s, uint64_t obs) const;
   void update_inventory(State& s, uint64_t obs) const;
   void update_type(State& s, uint64_t obs) const;
+  // A successful delivery of `part`: restock it and reset its container's estimate.
+  void deliver(State& s, int part) const;
 
   // --- Rewards and shaping (spec §6, §8) ---
   double bring_reward(const State& s, int part) const;
@@ -346,6 +368,9 @@ class AgrModel {
     const double delta = shaping_delta(before, after, action);
     return d_.rules.reward_aware_rollouts ? reward + d_.shaping.weight * delta : delta;
   }
+  // The guided rollout policy (guided_rollout.cpp): what a robot that knew this
+  // sampled world would do next, given the running estimates the rewards read.
+  int guided_action(const State& s, Rng& rng) const;
   // RAGE rollout's legal set: PERCEIVE, INSPECT_TYPE while the type is not assumed,
   // INSPECT_INVENTORY, and BRING p for every active part.
   int pgs_actions(const State& s, uint32_t active_parts, int* out) const;
@@ -384,7 +409,8 @@ class AgrModel {
   void advance_worker(State& s, int action, Rng& rng, StepResult& out) const;
   void sense(State& s, int action, Rng& rng, StepResult& out) const;  // a perception action
   void bring(State& s, int part, Rng& rng, StepResult& out) const;     // a delivery
-  void deliver(State& s, int part) const;
+  // The type test of a delivery of a type-specific part (bit b): see consistent_types.
+  bool type_informed(const State& s, uint32_t b) const;
   // inv_reliable after a delivery of `part` (rule delivery_zeroes_empty).
   uint32_t delivered_reliable(uint32_t inv_reliable, int part) const;
   // inv_reliable after an INSPECT_INVENTORY that saw the parts of `seen`.
@@ -427,6 +453,7 @@ class AgrModel {
   bool finite_storage_ = false;  // a delivery takes the part's box
   // Reliability thresholds derived once from α and ε.
   int inv_threshold_ = 0;   // reliable iff |evidence| >= this (0: never reliable)
+  double likely_floor_ = 0.0;  // rule consistent_types: a type is still likely from here
   double log_alpha_ = 0, log_miss_ = 0, log_floor_ = 0, logit_threshold_ = 0;
 };
 

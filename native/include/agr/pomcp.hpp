@@ -11,6 +11,12 @@
 // deterministic for a seed and a thread count whenever it is budgeted in simulations.
 // Root parallelisation needs no locks in the hot loop and, unlike tree parallelisation
 // with virtual loss, keeps each tree's statistics those of plain POMCP.
+//
+// Sequential halving at the root (SearchParams::root_halving) runs on the merged root
+// statistics: each round's share of every surviving action is split over the trees
+// (the first trees take the remainder), the trees run it in parallel, and the merged
+// values decide which half goes on. It is deterministic for a seed and a thread count,
+// and with one tree it is the single-tree halving exactly.
 #pragma once
 
 #include <algorithm>
@@ -107,6 +113,14 @@ class Pomcp {
     clear_trees();
   }
 
+  // Replace the root belief with these particles (sampled from a belief kept outside
+  // the search, e.g. the exact one) and clear every tree.
+  void set_particles(std::vector<State> particles) {
+    particles_ = std::move(particles);
+    out_of_particles_ = particles_.empty();
+    clear_trees();
+  }
+
   // Search from the current belief and return the chosen action. Stops after
   // `simulations` simulations in all (<= 0: no limit), `time_limit` seconds (<= 0:
   // none) or a stop request, whichever comes first.
@@ -138,34 +152,20 @@ class Pomcp {
     std::vector<long> done(trees_.size(), 0);
     std::vector<char> stopped(trees_.size(), 0);
     for (auto& t : trees_) out.reused_visits += t.root_visits();
-    auto run = [&](size_t i) {
-      SearchLimits own = limits;
-      if (simulations > 0) {  // an equal share; the first trees take the remainder
-        own.simulations = simulations / count + (static_cast<long>(i) < simulations % count ? 1 : 0);
-        if (own.simulations == 0) return;
-      }
-      bool was_stopped = false;
-      done[i] = trees_[i].search(particles_, own, active_parts_, was_stopped);
-      stopped[i] = was_stopped;
-    };
-    if (trees_.size() == 1) {
-      run(0);
+    int halving_choice = -1;
+    if (p_.root_halving && simulations > 0) {
+      halving_choice = halving(simulations, limits, done, stopped);
     } else {
-      std::vector<std::exception_ptr> errors(trees_.size());
-      std::vector<std::thread> workers;
-      workers.reserve(trees_.size());
-      for (size_t i = 0; i < trees_.size(); ++i) {
-        workers.emplace_back([&, i] {
-          try {
-            run(i);
-          } catch (...) {
-            errors[i] = std::current_exception();
-          }
-        });
-      }
-      for (auto& w : workers) w.join();
-      for (auto& e : errors)
-        if (e) std::rethrow_exception(e);
+      for_each_tree([&](size_t i) {
+        SearchLimits own = limits;
+        if (simulations > 0) {  // an equal share; the first trees take the remainder
+          own.simulations = simulations / count + (static_cast<long>(i) < simulations % count ? 1 : 0);
+          if (own.simulations == 0) return;
+        }
+        bool was_stopped = false;
+        done[i] = trees_[i].search(particles_, own, active_parts_, was_stopped);
+        stopped[i] = was_stopped;
+      });
     }
     stop_.store(false, std::memory_order_relaxed);
     for (size_t i = 0; i < trees_.size(); ++i) {
@@ -177,7 +177,7 @@ class Pomcp {
     last_simulations_ = out.simulations;
     merge_features();
     out.actions = merged_root();
-    out.action = greedy(out.actions);
+    out.action = halving_choice >= 0 ? halving_choice : greedy(out.actions);
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - limits.start).count();
     out.relevance = relevance_;
     out.active_parts = active_parts_;
@@ -245,6 +245,85 @@ class Pomcp {
     trees_.clear();
     Rng seeds(seed_ ^ 0x5EA7C4E5u);
     for (int i = 0; i < p_.threads; ++i) trees_.emplace_back(d_, p_, seeds.fork());
+  }
+
+  // Run fn(i) for every tree i: on the calling thread with one tree, else one thread
+  // per tree; an exception of any tree is rethrown once all have ended.
+  template <class F>
+  void for_each_tree(F&& fn) {
+    if (trees_.size() == 1) {
+      fn(size_t{0});
+      return;
+    }
+    std::vector<std::exception_ptr> errors(trees_.size());
+    std::vector<std::thread> workers;
+    workers.reserve(trees_.size());
+    for (size_t i = 0; i < trees_.size(); ++i) {
+      workers.emplace_back([&, i] {
+        try {
+          fn(i);
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
+      });
+    }
+    for (auto& w : workers) w.join();
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+
+  // Sequential halving over the root's legal (IRE: active) actions on the merged root
+  // statistics; adds each tree's simulations to done[i] and returns the decision.
+  int halving(long simulations, const SearchLimits& limits, std::vector<long>& done,
+              std::vector<char>& stopped) {
+    const uint64_t legal = trees_.front().root_legal();
+    std::vector<int> alive;
+    for (int a = 0; a < num_actions_; ++a) {
+      if (!((legal >> a) & 1u)) continue;
+      if constexpr (D::kHasShaping) {
+        if (p_.ire) {
+          const int group = D::action_group(a);
+          if (group >= 0 && !((active_parts_ >> group) & 1u)) continue;
+        }
+      }
+      alive.push_back(a);
+    }
+    if (alive.empty()) alive.push_back(0);
+    int rounds = 0;
+    for (size_t n = alive.size(); n > 1; n = (n + 1) / 2) ++rounds;
+    rounds = std::max(rounds, 1);
+    const auto count = static_cast<long>(trees_.size());
+    for (auto& t : trees_) t.start_plan();
+    long total = 0;
+    for (int round = 0; round < rounds; ++round) {
+      // This round's budget, split evenly over the actions (the first take the
+      // remainder) and each action's share over the trees (likewise); the last round
+      // spends everything left, so the search runs exactly `simulations`.
+      const long budget = round == rounds - 1 ? simulations - total : (simulations - total) / (rounds - round);
+      const auto n = static_cast<long>(alive.size());
+      std::vector<long> ran(trees_.size(), 0);
+      for_each_tree([&](size_t t) {
+        for (long i = 0; i < n; ++i) {
+          const long share = budget / n + (i < budget % n ? 1 : 0);
+          const long own = share / count + (static_cast<long>(t) < share % count ? 1 : 0);
+          if (own == 0) continue;
+          bool was_stopped = false;
+          ran[t] += trees_[t].search_action(particles_, alive[static_cast<size_t>(i)], own, limits,
+                                            active_parts_, was_stopped);
+          if (was_stopped) stopped[t] = 1;
+        }
+      });
+      for (size_t t = 0; t < trees_.size(); ++t) {
+        done[t] += ran[t];
+        total += ran[t];
+      }
+      const std::vector<ActionStats> merged = merged_root();
+      std::stable_sort(alive.begin(), alive.end(), [&](int x, int y) {
+        return merged[static_cast<size_t>(x)].value > merged[static_cast<size_t>(y)].value;
+      });
+      if (alive.size() > 1) alive.resize((alive.size() + 1) / 2);
+    }
+    return alive.front();
   }
 
   void clear_trees() {

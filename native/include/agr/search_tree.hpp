@@ -37,6 +37,22 @@ struct SearchParams {
   int threads = 1;             // search trees run in parallel (root parallelisation); 0: all cores
   bool reuse = false;          // keep the subtree of h·a·o between decisions (the robot's
                                // planners do; the published experiment's did not)
+  // Root rule (beyond the paper): sequential halving over the root actions instead of
+  // UCB1 when the budget is a simulation count. Every legal root action gets the same
+  // share in the first round, the better half goes on, and so on; the last one left is
+  // the decision. UCB1 lets the first-explored action grow a deep subtree whose value
+  // outruns the others', which come from weaker rollouts. With several trees the
+  // halving runs on the merged root statistics (see Pomcp::halving).
+  bool root_halving = false;
+  // Rollout policy (beyond the paper): the domain's guided_action, which acts on the
+  // rollout state's true world (see guided_rollout.cpp); overrides pgs_rollouts.
+  bool guided_rollouts = false;
+  // Backup (beyond the paper): > 0 returns, from a node below the root, the best value
+  // among its actions with at least this many visits instead of the sampled return.
+  // UCB1 tries every action of every new node, and with 2^N observations a look opens
+  // many new nodes: the mean return under a look is dragged down by the deliveries
+  // tried there, a delivery's (one observation) is not. 0: the published mean backup.
+  int max_backup = 0;
 };
 
 // A running mean of IRE's feature values F = r + 0.5·F_child for one action group.
@@ -162,6 +178,34 @@ class SearchTree {
     }
     return done;
   }
+
+  // Run `count` simulations that take `action` at the root (sequential halving's
+  // rounds, Pomcp::halving), from particles drawn uniformly from `particles`, until
+  // the count or another limit is reached. Returns the simulations run.
+  long search_action(const std::vector<State>& particles, int action, long count,
+                     const SearchLimits& limits, uint32_t active_groups, bool& stopped) {
+    active_groups_ = active_groups;
+    stopped = false;
+    long done = 0;
+    const auto n = static_cast<uint32_t>(particles.size());
+    for (; done < count; ++done) {
+      if (limits.stop && limits.stop->load(std::memory_order_relaxed)) {
+        stopped = true;
+        break;
+      }
+      if (limits.time_limit > 0 && (done & 15) == 0 && done > 0 &&
+          seconds_since(limits.start) >= limits.time_limit)
+        break;
+      State s = particles[rng_.below(n)];
+      double feature = 0.0;
+      simulate_q(s, 0, action, 0, feature);
+      ++vnodes_[0].visits;
+    }
+    return done;
+  }
+
+  // Reset the deepest depth seen (once per plan, before its first search call).
+  void start_plan() { max_depth_ = 0; }
 
   const QNode& root_action(int action) const { return qnodes_[vnodes_[0].first_q + static_cast<uint32_t>(action)]; }
   uint32_t root_visits() const { return vnodes_[0].visits; }
@@ -292,6 +336,16 @@ class SearchTree {
     const int action = select_ucb(v, depth == 0);
     const double total = simulate_q(s, v, action, depth, feature);
     ++vnodes_[v].visits;
+    if (p_->max_backup > 0 && depth > 0) {
+      // The node's value is its best action's, not the mean of every explored return.
+      double best = -std::numeric_limits<double>::infinity();
+      const VNode& node = vnodes_[v];
+      for (int a = 0; a < num_actions_; ++a) {
+        const QNode& q = qnodes_[node.first_q + static_cast<uint32_t>(a)];
+        if (q.visits >= static_cast<uint32_t>(p_->max_backup)) best = std::max(best, q.value);
+      }
+      if (best > -std::numeric_limits<double>::infinity()) return best;
+    }
     return total;
   }
 
@@ -321,6 +375,7 @@ class SearchTree {
 
   int rollout_action(const State& s) {
     if constexpr (D::kHasShaping) {
+      if (p_->guided_rollouts) return d_->guided_action(s, rng_);
       if (p_->pgs_rollouts) return d_->rollout_policy(s, p_->ire ? active_groups_ : d_->all_groups(), rng_);
     }
     int* out = buffer_.data();
