@@ -109,14 +109,17 @@ def sweep_options(args: argparse.Namespace) -> SweepOptions:
 
 
 def parse_list(text: str, kind: type, flag: str) -> list[Any]:
-    """A comma-separated flag value as a list of ``kind``."""
+    """A comma-separated flag value as a list of ``kind``, by the command line's one rule
+    for lists (:func:`agr.app.commands.args.csv`: no empty item, every item read)."""
+    from agr.app.commands.args import csv
+
+    def item(value: str) -> Any:
+        try:
+            return kind(value)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a {kind.__name__}") from None
+
     try:
-        values = [kind(v.strip()) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise UsageError(
-            f"{flag}: cannot read '{text}' as a list of {kind.__name__}",
-            "give comma-separated values, e.g. 1024,4096",
-        ) from None
-    if not values:
-        raise UsageError(f"{flag}: give at least one value")
-    return values
+        return list(csv(item)(text))
+    except argparse.ArgumentTypeError as exc:
+        raise UsageError(f"{flag}: {exc}", "give comma-separated values, e.g. 1024,4096") from None
