@@ -126,14 +126,20 @@ class Task:
     reason: str | None = None
 
 
-def fill_in(text: str, task: ev.TaskRef | None) -> str:
-    """``text`` with ``{task.FIELD}`` replaced by the current task's field (kept without one)."""
-    if task is None or "{" not in text:
+def fill_in(text: str, task: ev.TaskRef | None, *earlier: ev.TaskRef | None) -> str:
+    """``text`` with ``{task.FIELD}`` replaced by the current task's field, or, where the
+    current task has no such field (a look has no part), by the last ``earlier`` task's
+    that had one: an idle ``bring`` branch shows the part it brought last. A field no
+    task had yet is kept as written."""
+    if "{" not in text:
         return text
 
     def field_of(match: re.Match[str]) -> str:
-        value = getattr(task, match.group(1), None)
-        return match.group(0) if value is None else str(value)
+        for candidate in (task, *earlier):
+            value = getattr(candidate, match.group(1), None) if candidate else None
+            if value is not None:
+                return str(value)
+        return match.group(0)
 
     return TASK_FIELD.sub(field_of, text)
 
@@ -156,6 +162,8 @@ class DashboardState:
         self.tick = 0
         self.tree_generation = 0
         self.current_task: ev.TaskRef | None = None
+        self.last_part_task: ev.TaskRef | None = None
+        """The last task that named a part (what an idle ``bring`` branch shows)."""
         self.task: Task | None = None
         self.skill: Task | None = None
         self.belief = BeliefSeries()
@@ -223,13 +231,14 @@ class DashboardState:
     def shown_nodes(self) -> list[TreeNode]:
         """The tree with ``{task.part}`` in names and parameters filled in from the current
         task (``bring dark_green``, not ``bring {task.part}``)."""
-        task = self.current_task
+        task, last = self.current_task, self.last_part_task
         return [
             replace(
                 n,
-                name=fill_in(n.name, task),
+                name=fill_in(n.name, task, last),
                 params={
-                    k: fill_in(v, task) if isinstance(v, str) else v for k, v in n.params.items()
+                    k: fill_in(v, task, last) if isinstance(v, str) else v
+                    for k, v in n.params.items()
                 },
             )
             for n in self.nodes
@@ -326,6 +335,8 @@ class DashboardState:
 
     def _task_started(self, e: ev.TaskStarted) -> set[str]:
         self.current_task = e.params
+        if e.params is not None and e.params.part is not None:
+            self.last_part_task = e.params
         self.task = Task(e.task, _plain_task(e.params), e.t)
         self.target = e.params.part
         self.observation_text = None  # the next observation is this task's

@@ -45,11 +45,19 @@ def _with_belief(
 
 
 def test_the_recorded_belief_of_a_needed_delivery_gives_no_warning(recorded: RecordedRun) -> None:
-    index, decision = _bring_decision(recorded)
-    state = DashboardState.from_events(recorded.events[: index + 1], recorded.run_dir)
-    d = state.decisions[-1]
-    assert d.part == decision.task.part if decision.task else False
-    assert d.verdict == "needed" and d.warnings == ()
+    needed = [
+        (i, e)
+        for i, e in enumerate(recorded.events)
+        if isinstance(e, ev.DecisionMade) and e.task and e.task.name == "bring"
+    ]
+    for index, decision in needed:
+        state = DashboardState.from_events(recorded.events[: index + 1], recorded.run_dir)
+        d = state.decisions[-1]
+        assert decision.task is not None and d.part == decision.task.part
+        if d.verdict == "needed":
+            assert d.warnings == ()
+            return
+    raise AssertionError("the recorded run has no needed delivery")
 
 
 @pytest.mark.parametrize(

@@ -122,7 +122,14 @@ def test_belief_bars_use_the_part_colours(recorded: RecordedRun) -> None:
 
 
 def test_timeline_svg_draws_both_lanes_grows_open_bars_and_seeks(recorded: RecordedRun) -> None:
-    state = _at(recorded, lambda e: isinstance(e, ev.TaskStarted) and e.task == "bring")
+    waited = False
+
+    def bring_after_waiting(e: object) -> bool:
+        nonlocal waited
+        waited = waited or (isinstance(e, ev.WorkerActivity) and e.event == "waiting_started")
+        return waited and isinstance(e, ev.TaskStarted) and e.task == "bring"
+
+    state = _at(recorded, bring_after_waiting)
     svg = panels.timeline_svg(state.timeline, state.t, state.part_colours)
     ET.fromstring(svg)
     kinds = set(re.findall(r'data-kind="(\w+)"', svg))

@@ -54,13 +54,7 @@ def test_the_simulated_worker_is_the_cores_worker() -> None:
         assert set(moves) == {"complete", "remove", "pause", "idle", "fetch"}, moves
 
 
-def test_three_types_too(tmp_path: Any) -> None:
-    from pathlib import Path
-
-    source = (Path(__file__).parents[2] / "worlds" / "small_hotel.yaml").read_text()
-    marker = "    B: [green, magenta, purple, red]\n"
-    assert marker in source
-    world = tmp_path / "three.yaml"
-    world.write_text(source.replace(marker, marker + "    C: [blue, magenta, red]\n"))
-    moves = cross_check(load_problem(world), 2000, seed=5)
+def test_three_types_too() -> None:
+    # The shipped three-type world (its types share parts; the K-type rule is on).
+    moves = cross_check(load_problem("workshop_3types"), 2000, seed=5)
     assert moves["fetch"] > 0
