@@ -133,58 +133,81 @@ class Scenario:
 
 
 def scenario_from_document(doc: Document, path: Path_ = ()) -> Scenario:
-    """Validate a parsed scenario file and load its world."""
+    """Validate a parsed scenario file and load its world.
+
+    Every check that does not depend on another failing one runs, so a user fixing a
+    scenario sees all of its errors at once: the world's, the tree's, the plugin names
+    and the hotel type and inventory against the world (when the world loaded).
+    """
     s = build(ScenarioSpec, doc, path)
     file = Path(doc.file)
     folders = tuple((file.parent / p).resolve() for p in s.paths)
     for i, folder in enumerate(folders):
         if not folder.is_dir():
             raise doc.error((*path, "paths", i), f"'{s.paths[i]}' is not a folder")
-    found = paths.resolve_reference(s.world, file, [paths.worlds_root()], folders)
-    if isinstance(found, paths.Refusal):
-        raise doc.error((*path, "world"), f"world {found.message}", found.hint)
-    world_path = found
-    try:
-        text = read_text(world_path)
-    except ConfigError as exc:  # too big, binary, unreadable: say so at the reference
-        raise doc.error((*path, "world"), f"world '{s.world}': {exc.message}", exc.hint) from None
-    world_doc = parse_yaml(text, str(world_path))
-    world = world_from_document(world_doc)
-    check_world(world, world_doc)
-    found = paths.resolve_reference(s.tree, file, [trees_root()], folders)
-    if isinstance(found, paths.Refusal):
-        raise doc.error((*path, "tree"), f"tree {found.message}", found.hint)
-    tree_path = found
     problems = Collector()
+    loaded: tuple[World, Path] | None = None
+    with problems.check():
+        loaded = _load_world(doc, path, s, file, folders)
+    tree_path: Path | None = None
+    with problems.check():
+        found = paths.resolve_reference(s.tree, file, [trees_root()], folders)
+        if isinstance(found, paths.Refusal):
+            raise doc.error((*path, "tree"), f"tree {found.message}", found.hint)
+        tree_path = found
     if s.planner.name is not None:
         with problems.check():
             check_plugin_name(doc, (*path, "planner", "name"), PLANNER_GROUP, s.planner.name)
     with problems.check():
         where = (*path, "perception", "plugin") if "perception" in _mapping(doc, path) else path
         check_plugin_name(doc, where, PERCEPTION_GROUP, s.perception.plugin)
-    with problems.check():
-        load_tree(tree_path, folders=folders)  # every check a run's tree load makes
-    problems.raise_any()
-    hotel = world.hotel
-    if s.hotel_type not in hotel.types:
-        raise doc.error(
-            (*path, "hotel_type"),
-            f"unknown hotel type '{s.hotel_type}'",
-            did_you_mean(s.hotel_type, hotel.types)
-            or f"types of {world_path.name}: {', '.join(hotel.types)}",
-        )
-    if s.inventory is not None:
-        for i, part in enumerate(s.inventory):
-            if part not in hotel.part_names:
+    if tree_path is not None:
+        with problems.check():
+            load_tree(tree_path, folders=folders)  # every check a run's tree load makes
+    if loaded is not None:
+        hotel, world_name = loaded[0].hotel, loaded[1].name
+        if s.hotel_type not in hotel.types:
+            with problems.check():
                 raise doc.error(
-                    (*path, "inventory", i),
-                    f"unknown part '{part}'",
-                    did_you_mean(part, hotel.part_names) or f"parts: {', '.join(hotel.part_names)}",
+                    (*path, "hotel_type"),
+                    f"unknown hotel type '{s.hotel_type}'",
+                    did_you_mean(s.hotel_type, hotel.types)
+                    or f"types of {world_name}: {', '.join(hotel.types)}",
                 )
+        for i, part in enumerate(s.inventory or ()):
+            if part not in hotel.part_names:
+                with problems.check():
+                    raise doc.error(
+                        (*path, "inventory", i),
+                        f"unknown part '{part}'",
+                        did_you_mean(part, hotel.part_names)
+                        or f"parts: {', '.join(hotel.part_names)}",
+                    )
+    problems.raise_any()
+    assert loaded is not None and tree_path is not None  # else raise_any raised
+    world, world_path = loaded
+    if s.inventory is not None:
         world = dataclasses.replace(
             world, inventory=dataclasses.replace(world.inventory, parts=list(s.inventory))
         )
     return Scenario(s, world, world_path, tree_path, file, folders)
+
+
+def _load_world(
+    doc: Document, path: Path_, s: ScenarioSpec, file: Path, folders: tuple[Path, ...]
+) -> tuple[World, Path]:
+    """The scenario's world, read and checked, and where it was found."""
+    found = paths.resolve_reference(s.world, file, [paths.worlds_root()], folders)
+    if isinstance(found, paths.Refusal):
+        raise doc.error((*path, "world"), f"world {found.message}", found.hint)
+    try:
+        text = read_text(found)
+    except ConfigError as exc:  # too big, binary, unreadable: say so at the reference
+        raise doc.error((*path, "world"), f"world '{s.world}': {exc.message}", exc.hint) from None
+    world_doc = parse_yaml(text, str(found))
+    world = world_from_document(world_doc)
+    check_world(world, world_doc)
+    return world, found
 
 
 def _mapping(doc: Document, path: Path_) -> dict[str, object]:
