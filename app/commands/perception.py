@@ -37,13 +37,13 @@ def register(sub: Any) -> None:
     t.add_argument("--threads", type=arg.positive_int, default=d.threads, help="torch threads")
     t.add_argument(
         "--out",
-        type=Path,
+        type=arg.existing_dir_for_output,
         default=None,
         help="weights file (default: the shipped perception/weights/cnn-WORLD.pt)",
     )
     t.add_argument(
         "--cache",
-        type=Path,
+        type=arg.existing_dir_for_output,
         default=None,
         help="an .npz file to keep the rendered data set in and reuse",
     )
@@ -72,7 +72,9 @@ def register(sub: Any) -> None:
         help="scenes of each stress condition (nominal, dim, coloured, clutter)",
     )
     e.add_argument("--seed", type=arg.seed, default=EVAL_SEED)
-    e.add_argument("--weights", type=Path, default=None, help="cnn weights file to evaluate")
+    e.add_argument(
+        "--weights", type=arg.existing_file, default=None, help="cnn weights file to evaluate"
+    )
     e.add_argument("--no-write", action="store_true", help="do not record the calibrated α")
     e.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     e.set_defaults(handler=_eval)
