@@ -104,7 +104,9 @@ def prepared(params: Mapping[str, Any], files: Path) -> Any:
     scenario = load_scenario(locate(params["scenario"], files))
     planner = scenario.spec.planner
     changes = {
-        k: params[k] for k in ("simulations", "time_limit", "charge") if params.get(k) is not None
+        k: params[k]
+        for k in ("simulations", "time_limit", "charge", "threads")
+        if params.get(k) is not None
     }
     if params.get("planner") is not None:
         changes["name"] = params["planner"]

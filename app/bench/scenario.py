@@ -128,6 +128,10 @@ def scenario_path(name: str) -> Path:
     return path
 
 
+SWEEP_THREADS = 1
+"""Search threads per decision in a sweep's scenario runs (the sweep runs items in parallel)."""
+
+
 def scenario_items(
     path: Path,
     seeds: list[int],
@@ -137,14 +141,25 @@ def scenario_items(
     charge: float | None,
     extra: dict[str, Any] | None = None,
     key_prefix: str = "",
+    threads: int = SWEEP_THREADS,
 ) -> list[WorkItem]:
-    """One item per seed, planner and budget of the scenario file ``path``."""
+    """One item per seed, planner and budget of the scenario file ``path``.
+
+    Every run searches with ``threads`` trees whatever the scenario or the machine says
+    (root-parallel search gives another result for another thread count), so a sweep
+    gives the same table on any backend and any node.
+    """
     ref, _ = runs.scenario_ref(path)
     items = []
     for planner in planners:
         for sims in budgets:
             for seed in seeds:
-                params: dict[str, Any] = {"scenario": ref, "seed": seed, "planner": planner}
+                params: dict[str, Any] = {
+                    "scenario": ref,
+                    "seed": seed,
+                    "planner": planner,
+                    "threads": threads,
+                }
                 if sims is not None:
                     params.update(simulations=sims, time_limit=0.0)
                 if charge is not None:
