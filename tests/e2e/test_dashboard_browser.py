@@ -21,13 +21,15 @@ import pytest
 
 from agr.app import events as ev
 from agr.app.commands.dashboard import resolve_world
-from agr.app.control import AS_FAST_AS_POSSIBLE, RunControl
+from agr.app.control import RunControl
 from agr.app.dashboard.live import LiveRuns
 from agr.app.dashboard.replay import load_replay
 from agr.app.dashboard.server import Dashboard
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
+LIVE_SPEED = 4.0
+"""Simulated seconds per wall second of the live run the browser follows."""
 QUICK = Path(__file__).resolve().parents[2] / "worlds" / "scenarios" / "quick.yaml"
 CHROMIUM = Path("/usr/bin/chromium")
 ARTIFACTS = Path(__file__).resolve().parent / "artifacts"
@@ -130,7 +132,9 @@ def _deliveries(bus: ev.EventBus) -> int:
 def test_a_real_run_live_in_a_browser_then_replayed(
     browser: Any, tmp_path: Path, capfd: pytest.CaptureFixture[str]
 ) -> None:
-    bus, control = ev.EventBus(), RunControl(AS_FAST_AS_POSSIBLE)
+    # At a finite speed the short run is still going when the page pauses it, however
+    # fast the machine (as fast as possible, it sometimes finished first).
+    bus, control = ev.EventBus(), RunControl(LIVE_SPEED)
     runs = LiveRuns(QUICK, "quick", bus, control, out=tmp_path / "run")
     runs.start()
     try:
