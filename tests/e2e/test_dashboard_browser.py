@@ -61,11 +61,17 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def _until(check: Callable[[], bool], timeout: float = 60.0, what: str = "condition") -> None:
+def _until(
+    check: Callable[[], bool],
+    timeout: float = 60.0,
+    what: str = "condition",
+    why: Callable[[], str] | None = None,
+) -> None:
     deadline = time.monotonic() + timeout
     while not check():
         if time.monotonic() > deadline:
-            raise AssertionError(f"timed out waiting for {what}")
+            state = f" ({why()})" if why is not None else ""
+            raise AssertionError(f"timed out waiting for {what}{state}")
         time.sleep(0.05)
 
 
@@ -103,6 +109,15 @@ def _settled(dash: Dashboard) -> bool:
 
 def _sim_time(page: Any) -> float:
     return float(page.locator(".agr-sim-time").first.inner_text())
+
+
+def _diagnosis(runs: LiveRuns, bus: ev.EventBus) -> str:
+    """What the runner was doing, for a timeout's message."""
+    last = [type(e).__name__ for e in list(bus.history)[-5:]]
+    return (
+        f"runner alive {runs.alive}, runs finished {runs.finished}, failures {runs.failures}, "
+        f"last events {last}"
+    )
 
 
 def _click_button(page: Any, name: str) -> None:
@@ -190,10 +205,21 @@ def test_a_real_run_live_in_a_browser_then_replayed(
             page.screenshot(path=str(SCREENSHOT))
             assert SCREENSHOT.stat().st_size > 10_000
 
-            # Restart mid-run: a second folder; the first run's log is intact.
+            # Restart mid-run (paused, so the short run cannot end first): a second
+            # folder; the first run's log is intact and says it was stopped.
+            _click_button(page, "Pause")
+            _until(lambda: control.paused, what="pause before the restart")
+            assert _count(bus, ev.RunFinished) == 0, "the run ended before the restart"
             page.get_by_text("Next run", exact=True).first.click()
             _click_button(page, "Restart with these settings")
-            _until(lambda: len(runs.folders) == 2, what="the second run")
+            assert dash.controls is not None
+            _until(lambda: dash.controls.restarts == 1, 30, "the restart to reach the server")
+            _until(
+                lambda: len(runs.folders) == 2,
+                120,
+                "the second run",
+                lambda: _diagnosis(runs, bus),
+            )
             _until(lambda: _count(bus, ev.DecisionMade, 0) > 0 and dash._live.decisions, 60)
             page.close()
     finally:
