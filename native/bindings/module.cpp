@@ -429,6 +429,20 @@ PYBIND11_MODULE(_native, m) {
           py::arg("state"), py::arg("rng"),
           "RAGE's rollout trials from this state: [(action, score)], every part active.")
       .def(
+          "rollout_action",
+          [](const AgrModel& self, const AgrState& s, Rng& rng) {
+            return self.rollout_policy(s, self.part_mask(), rng);
+          },
+          py::arg("state"), py::arg("rng"),
+          "The action RAGE's rollout policy takes from this state (every part active): "
+          "the best rollout trial, ties at random.")
+      .def(
+          "delivery_bound",
+          [](const AgrModel& self, const AgrState& s) { return self.delivery_bound(s, self.part_mask()); },
+          py::arg("state"),
+          "An upper bound on every delivery trial's score from this state, known before "
+          "the trip is sampled (inf: none, -inf: no delivery).")
+      .def(
           "worker_choice",
           [](const AgrModel& self, const AgrState& s, Rng& rng) {
             static const char* names[] = {"complete", "remove", "pause", "idle", "fetch"};

@@ -4,6 +4,9 @@
 #include "agr/limits.hpp"
 
 #include <algorithm>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <cmath>
 #include <new>
 #include <type_traits>
@@ -137,7 +140,7 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
   for (int t = 0; t < k_; ++t) {
     const double size = type_size_[static_cast<size_t>(t)];
     for (int u = 0; u <= type_size_[static_cast<size_t>(t)]; ++u)
-      draw_miss_[static_cast<size_t>(t)][static_cast<size_t>(u)] = std::pow((size - u) / size, size + 1.0);
+      draw_miss_[static_cast<size_t>(t)][static_cast<size_t>(u)] = Rng::threshold(std::pow((size - u) / size, size + 1.0));
   }
   for (int t = 0; t < k_; ++t)
     unique_evidence_[static_cast<size_t>(t)] = type_mask_[static_cast<size_t>(t)] & specific_;
@@ -181,8 +184,32 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
       decisions_whole_[i] = static_cast<int>(std::floor(x));
       decisions_frac_[i] = x - std::floor(x);
       discount_[i] = std::pow(d_.discount, x);
+      t_decisions_frac_[i] = Rng::threshold(decisions_frac_[i]);
     }
   }
+  t_accuracy_ = Rng::threshold(d_.accuracy);
+  t_mistake_ = Rng::threshold(1.0 - d_.expertise);
+  t_expertise_ = Rng::threshold(d_.expertise);
+  t_pause_ = Rng::threshold(d_.pause);
+  t_bring_lost_ = Rng::threshold(d_.bring_lost);
+  t_bring_success_ = Rng::threshold(d_.bring_success);
+
+  // Φ by its four inputs, each entry computed as potential_of computes it (the same
+  // operations in the same order, so the table gives the same doubles).
+  phi_.assign(static_cast<size_t>(4 * (n_ + 1) * (n_ + 1)), 0.0);
+  for (int complete = 0; complete < 2; ++complete)
+    for (int reliable = 0; reliable < 2; ++reliable)
+      for (int needed = 0; needed <= n_; ++needed)
+        for (int unreliable = 0; unreliable <= n_; ++unreliable)
+          phi_[phi_index(complete != 0, reliable != 0, needed, unreliable)] =
+              potential_of(complete != 0, reliable != 0, needed, unreliable);
+  // Reliability of the PERCEIVE estimates by their evidence counts, for small counts.
+  for (int yes = 0; yes < kSmallCounts; ++yes)
+    for (int no = 0; no < kSmallCounts; ++no) {
+      double la, lna;
+      assembled_log_likelihoods(yes, no, la, lna);
+      assembled_reliable_[static_cast<size_t>(yes * kSmallCounts + no)] = std::fabs(la - lna) >= logit_threshold_;
+    }
 }
 
 bool AgrModel::entropy_reliable(double p) const {
@@ -209,7 +236,7 @@ void AgrModel::sample_initial(State& s, Rng& rng) const {
 }
 
 uint64_t AgrModel::noisy_bits(uint32_t mask, Rng& rng) const {
-  if (!rng.bernoulli(d_.accuracy)) mask ^= bit(static_cast<int>(rng.below(static_cast<uint32_t>(n_))));
+  if (!rng.chance(t_accuracy_)) mask ^= bit(static_cast<int>(rng.below(static_cast<uint32_t>(n_))));
   return encode(mask);
 }
 
@@ -243,7 +270,7 @@ bool AgrModel::type_informative(uint32_t assembled) const {
 uint64_t AgrModel::observe_type(const State& s, Rng& rng) const {
   if (!type_informative(s.assembled)) return 0;
   int t = s.type;
-  if (!rng.bernoulli(d_.accuracy)) {
+  if (!rng.chance(t_accuracy_)) {
     const auto r = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
     t = r >= t ? r + 1 : r;
   }
@@ -267,7 +294,10 @@ double AgrModel::observation_likelihood(const State& s, int action, uint64_t obs
 
 void AgrModel::assembled_log_likelihoods(const State& s, int p, double& la, double& lna) const {
   const auto i = static_cast<size_t>(p);
-  const int yes = s.asm_present[i], no = s.asm_absent[i];
+  assembled_log_likelihoods(s.asm_present[i], s.asm_absent[i], la, lna);
+}
+
+void AgrModel::assembled_log_likelihoods(int yes, int no, double& la, double& lna) const {
   la = evidence_term(yes, log_alpha_) + evidence_term(no, log_miss_);
   lna = evidence_term(no, log_alpha_) + evidence_term(yes, log_miss_);
   // Rule clamp_assembled (quirk, spec §4): both likelihoods are clamped at the floor
@@ -279,8 +309,12 @@ void AgrModel::assembled_log_likelihoods(const State& s, int p, double& la, doub
 }
 
 bool AgrModel::assembled_reliable(const State& s, int p) const {
+  const auto i = static_cast<size_t>(p);
+  const int yes = s.asm_present[i], no = s.asm_absent[i];
+  if (yes < kSmallCounts && no < kSmallCounts)
+    return assembled_reliable_[static_cast<size_t>(yes * kSmallCounts + no)];
   double la, lna;
-  assembled_log_likelihoods(s, p, la, lna);
+  assembled_log_likelihoods(yes, no, la, lna);
   return std::fabs(la - lna) >= logit_threshold_;
 }
 
@@ -298,29 +332,61 @@ void AgrModel::update_assembled(State& s, uint64_t obs) const {
 
 namespace {
 // One inventory answer's change of a container's net "present" count, saturating.
-int16_t counted(int16_t e, bool present) {
-  if (present) return e < std::numeric_limits<int16_t>::max() ? static_cast<int16_t>(e + 1) : e;
-  return e > std::numeric_limits<int16_t>::min() ? static_cast<int16_t>(e - 1) : e;
+[[maybe_unused]] int16_t counted(int16_t e, uint32_t present) {
+  const int next = static_cast<int>(e) + (present ? 1 : -1);
+  return static_cast<int16_t>(std::clamp(next, static_cast<int>(std::numeric_limits<int16_t>::min()),
+                                         static_cast<int>(std::numeric_limits<int16_t>::max())));
 }
 }  // namespace
 
+uint32_t AgrModel::counted_inventory(const std::array<int16_t, kMaxParts>& evidence, uint32_t seen,
+                                     int16_t* out) const {
+  // Every container's net count after one answer (+1 "present", −1 "absent",
+  // saturating) and which of them then pass the entropy test (|count| ≥ threshold).
+  const int threshold = inv_threshold_ <= 0 ? std::numeric_limits<int>::max() : inv_threshold_;
+  uint32_t reliable = 0;
+#if defined(__SSE2__)
+  // Eight containers at a time; the array holds kMaxParts counts, so the last block
+  // never reads past it (lanes beyond the hotel's parts are masked off at the end).
+  const __m128i lane_bits = _mm_setr_epi16(1, 2, 4, 8, 16, 32, 64, 128);
+  const __m128i one = _mm_set1_epi16(1);
+  const int capped = std::min(threshold, 32767);
+  const __m128i high = _mm_set1_epi16(static_cast<int16_t>(capped - 1));   // e > thr − 1
+  const __m128i low = _mm_set1_epi16(static_cast<int16_t>(1 - capped));    // e < 1 − thr
+  for (int base = 0; base < n_; base += 8) {
+    const __m128i e = _mm_loadu_si128(reinterpret_cast<const __m128i*>(evidence.data() + base));
+    const __m128i bits = _mm_set1_epi16(static_cast<int16_t>((seen >> base) & 0xFFu));
+    const __m128i present = _mm_cmpeq_epi16(_mm_and_si128(bits, lane_bits), lane_bits);
+    const __m128i next = _mm_or_si128(_mm_and_si128(present, _mm_adds_epi16(e, one)),
+                                      _mm_andnot_si128(present, _mm_subs_epi16(e, one)));
+    if (out) _mm_storeu_si128(reinterpret_cast<__m128i*>(out + base), next);
+    const __m128i ok = _mm_or_si128(_mm_cmpgt_epi16(next, high), _mm_cmplt_epi16(next, low));
+    const auto lanes = static_cast<uint32_t>(_mm_movemask_epi8(_mm_packs_epi16(ok, _mm_setzero_si128())));
+    reliable |= (lanes & 0xFFu) << base;
+  }
+  if (threshold > 32767) reliable = 0;  // a count never reaches it
+#else
+  for (int p = 0; p < n_; ++p) {
+    const int16_t e = counted(evidence[static_cast<size_t>(p)], (seen >> p) & 1u);
+    if (out) out[p] = e;
+    reliable |= static_cast<uint32_t>(std::abs(static_cast<int>(e)) >= threshold) << p;
+  }
+#endif
+  return reliable & all_;
+}
+
 uint32_t AgrModel::inventory_reliable_after(const State& s, uint32_t seen) const {
   if (inv_threshold_ <= 0) return 0;
-  uint32_t reliable = 0;
-  for (int p = 0; p < n_; ++p) {
-    const int e = counted(s.inv_evidence[static_cast<size_t>(p)], (seen & bit(p)) != 0);
-    if (std::abs(e) >= inv_threshold_) reliable |= bit(p);
-  }
-  return reliable;
+  return counted_inventory(s.inv_evidence, seen, nullptr);
 }
 
 void AgrModel::update_inventory(State& s, uint64_t obs) const {
   const uint32_t seen = decode(obs);
-  s.inv_reliable = inventory_reliable_after(s, seen);
-  for (int p = 0; p < n_; ++p) {
-    auto& e = s.inv_evidence[static_cast<size_t>(p)];
-    e = counted(e, (seen & bit(p)) != 0);
-  }
+  std::array<int16_t, kMaxParts> next = s.inv_evidence;
+  const uint32_t reliable = counted_inventory(s.inv_evidence, seen, next.data());
+  // Only the hotel's containers: the block's lanes beyond them keep their (zero) counts.
+  std::copy_n(next.begin(), n_, s.inv_evidence.begin());
+  s.inv_reliable = inv_threshold_ <= 0 ? 0u : reliable;
   s.inv_delivered = 0;  // P(empty) is recomputed from the likelihoods again
   s.inv_flipped = 0;
 }
@@ -404,15 +470,31 @@ void AgrModel::update_type(State& s, uint64_t obs) const {
   if (!s.type_assumed && s.type_reliable) s.type_assumed = true;
 }
 
-double AgrModel::bring_reward(const State& s, int part) const {
-  const uint32_t b = bit(part);
+BringRewards AgrModel::bring_rewards(const State& s) const {
   const auto& r = d_.rewards;
-  const bool informed = (s.inv_reliable & s.asm_reliable & b) != 0;
-  const double unused = (type_mask_[s.type] & b) ? 0.0 : r.bring_unused;
-  if (!informed || (s.assembled & b) || (s.available & b)) return r.bring_uninformed + unused;
-  if ((specific_ & b) && !type_informed(s, b)) return r.bring_uninformed + unused;
-  return ((s.needed & b) ? r.bring_needed : r.bring_anticipated) + unused;
+  BringRewards out;
+  // Informed: both estimates reliable, the part neither mounted nor at hand, and for a
+  // type-specific part the type test (type_informed) passed.
+  uint32_t informed = s.inv_reliable & s.asm_reliable & ~s.assembled & ~s.available & all_;
+  uint32_t type_ok = 0;
+  if (!d_.rules.consistent_types) {
+    if (s.type_assumed) type_ok = type_mask_[s.believed_type];
+  } else if (s.likely_types != 0) {
+    type_ok = all_;
+    for (uint32_t m = s.likely_types; m; m &= m - 1) type_ok &= type_mask_[static_cast<size_t>(__builtin_ctz(m))];
+  }
+  informed &= ~specific_ | type_ok;
+  out.needed = informed & s.needed;
+  out.anticipated = informed & ~s.needed;
+  out.unused = ~type_mask_[s.type] & all_;
+  out.bring_needed = r.bring_needed;
+  out.bring_anticipated = r.bring_anticipated;
+  out.bring_uninformed = r.bring_uninformed;
+  out.bring_unused = r.bring_unused;
+  return out;
 }
+
+double AgrModel::bring_reward(const State& s, int part) const { return bring_rewards(s).of(part); }
 
 bool AgrModel::type_informed(const State& s, uint32_t b) const {
   if (!d_.rules.consistent_types)
@@ -449,7 +531,7 @@ uint32_t AgrModel::delivered_reliable(uint32_t inv_reliable, int part) const {
 
 int AgrModel::draw_part(const State& s, Rng& rng) const {
   int t = s.type;
-  if (rng.bernoulli(1.0 - d_.expertise)) {  // a mistake: work from another type's parts
+  if (rng.chance(t_mistake_)) {  // a mistake: work from another type's parts
     const auto o = static_cast<int>(rng.below(static_cast<uint32_t>(k_ - 1)));
     t = o >= t ? o + 1 : o;
   }
@@ -461,7 +543,7 @@ int AgrModel::draw_part(const State& s, Rng& rng) const {
   const uint32_t open = type_mask_[ti] & ~s.assembled;
   const int u = __builtin_popcount(open);
   if (u == 0) return -1;
-  if (rng.uniform() < draw_miss_[ti][static_cast<size_t>(u)]) return -1;
+  if (rng.chance(draw_miss_[ti][static_cast<size_t>(u)])) return -1;
   return nth_bit(open, rng.below(static_cast<uint32_t>(u)));
 }
 
@@ -469,9 +551,9 @@ WorkerChoice AgrModel::worker_choice(const State& s, Rng& rng) const {
   const uint32_t required = type_mask_[s.type];
   const uint32_t wrong = s.assembled & ~required;
   if ((s.assembled & required) == required && wrong == 0) return {WorkerMove::Complete, -1};
-  if (wrong && rng.bernoulli(d_.expertise))  // lowest index first
+  if (wrong && rng.chance(t_expertise_))  // lowest index first
     return {WorkerMove::Remove, __builtin_ctz(wrong)};
-  if (rng.bernoulli(d_.pause)) return {WorkerMove::Pause, -1};
+  if (rng.chance(t_pause_)) return {WorkerMove::Pause, -1};
   const int p = draw_part(s, rng);
   return p < 0 ? WorkerChoice{WorkerMove::Idle, -1} : WorkerChoice{WorkerMove::Fetch, p};
 }
@@ -550,13 +632,13 @@ void AgrModel::sense(State& s, int action, Rng& rng, StepResult& out) const {
 void AgrModel::bring(State& s, int part, Rng& rng, StepResult& out) const {
   // Beyond the published model (no draw when bring_lost is 0, so runs without it repeat):
   // the box is lost on the way, the part is out of stock and was not delivered.
-  if (d_.bring_lost > 0.0 && rng.bernoulli(d_.bring_lost)) {
+  if (d_.bring_lost > 0.0 && rng.chance(t_bring_lost_)) {
     out.observation = kBringLost;
     out.reward += d_.rewards.bring_failed;
     s.stocked &= ~bit(part);
     return;
   }
-  if (rng.bernoulli(d_.bring_success)) {
+  if (rng.chance(t_bring_success_)) {
     out.observation = 1;
     out.reward += bring_reward(s, part);  // evaluated before the restock
     deliver(s, part);
@@ -593,7 +675,7 @@ StepResult AgrModel::timed_step(State& s, int action, Rng& rng) const {
 
 int AgrModel::worker_decisions(int action, Rng& rng) const {
   const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
-  return decisions_whole_[kind] + (rng.bernoulli(decisions_frac_[kind]) ? 1 : 0);
+  return decisions_whole_[kind] + (rng.chance(t_decisions_frac_[kind]) ? 1 : 0);
 }
 
 void AgrModel::advance_worker(State& s, int action, Rng& rng, StepResult& out) const {
@@ -748,12 +830,12 @@ bool AgrModel::perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) c
   }
 }
 
-double AgrModel::potential(const Outcome& s) const {
+double AgrModel::potential_of(bool complete, bool type_reliable, int needed, int unreliable) const {
   const auto& sh = d_.shaping;
-  double phi = s.complete ? sh.goal : sh.uncertain;
-  phi += sh.not_goal * __builtin_popcount(s.needed & all_);
-  phi += s.type_reliable ? 0.0 : sh.uncertain;
-  phi += sh.uncertain * unreliable_containers(s.inv_reliable);
+  double phi = complete ? sh.goal : sh.uncertain;
+  phi += sh.not_goal * needed;
+  phi += type_reliable ? 0.0 : sh.uncertain;
+  phi += sh.uncertain * unreliable;
   return phi;
 }
 
@@ -791,27 +873,34 @@ int AgrModel::pgs_actions(const State& s, uint32_t active_parts, int* out) const
 
 int AgrModel::rollout_policy(const State& s, uint32_t active_parts, Rng& rng) const {
   std::array<RolloutTrial, kMaxParts + kFirstBring> trials;  // filled up to `count`
-  const int count = rollout_trials(s, active_parts, rng, trials.data());
+  std::array<int, kMaxParts + kFirstBring> actions;  // filled up to `candidates`
+  const int candidates = pgs_actions(s, active_parts, actions.data());
+  const int count = timed_ ? timed_trials(s, actions.data(), candidates, rng, trials.data(), true)
+                           : rollout_trials(s, active_parts, rng, trials.data());
+  // The maximiser, ties uniformly at random: the best score and how many trials reach
+  // it, then one draw among those (one random number per step instead of one per tie).
   double best = -std::numeric_limits<double>::infinity();
-  int choice = trials[0].action;
   uint32_t ties = 0;
   for (int i = 0; i < count; ++i) {
-    const RolloutTrial& t = trials[static_cast<size_t>(i)];
-    if (t.score > best) {
-      best = t.score;
-      choice = t.action;
+    const double score = trials[static_cast<size_t>(i)].score;
+    if (score > best) {
+      best = score;
       ties = 1;
-    } else if (t.score == best && rng.below(++ties) == 0) {
-      choice = t.action;
+    } else if (score == best) {
+      ++ties;
     }
   }
-  return choice;
+  if (ties == 0) return trials[0].action;  // every score NaN: the first candidate
+  uint32_t pick = ties == 1 ? 0 : rng.below(ties);
+  for (int i = 0; i < count; ++i)
+    if (trials[static_cast<size_t>(i)].score == best && pick-- == 0) return trials[static_cast<size_t>(i)].action;
+  return trials[0].action;
 }
 
 int AgrModel::rollout_trials(const State& s, uint32_t active_parts, Rng& rng, RolloutTrial* out) const {
   std::array<int, kMaxParts + kFirstBring> actions;  // filled up to `count`
   const int count = pgs_actions(s, active_parts, actions.data());
-  if (timed_) return timed_trials(s, actions.data(), count, rng, out);
+  if (timed_) return timed_trials(s, actions.data(), count, rng, out, false);
   // The published chain: the worker moves after the robot, so a delivery changes what
   // the worker does in the same step; every trial is a step of a copy of its own.
   const Probe before = probe(s);
@@ -825,7 +914,7 @@ int AgrModel::rollout_trials(const State& s, uint32_t active_parts, Rng& rng, Ro
 }
 
 int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& rng,
-                           RolloutTrial* out) const {
+                           RolloutTrial* out, bool prune) const {
   // In the timed model a look observes the state before the worker moves and changes
   // only the estimates, which the worker never reads; a delivery arrives after the
   // worker's decisions during the trip. So the worker's decisions do not depend on
@@ -837,14 +926,17 @@ int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& r
   const Probe before = probe(s);
   const auto& rw = d_.rewards;
   struct WorkerSample {
-    int decisions = -1;  // -1: not drawn yet
+    int decisions;  // -1: not drawn yet
     Outcome outcome;
-    double reward = 0.0;
+    double reward;
   };
-  std::array<WorkerSample, 4> samples{};  // by action kind: perceive, type, inventory, bring
+  // By action kind: perceive, type, inventory, bring; only `decisions` is read before
+  // a sample is drawn, so the rest stays uninitialised (this runs at every rollout step).
+  std::array<WorkerSample, 4> samples;
+  for (auto& w : samples) w.decisions = -1;
   // The state at the delivery's arrival, in raw storage: a default State would be
-  // zeroed on every call (a State is ~250 bytes, and this runs at every rollout step).
-  alignas(State) unsigned char trip_storage[sizeof(State)];
+  // zeroed on every call (a State is ~250 bytes).
+  alignas(State) unsigned char trip_storage[sizeof(State)], look_storage[sizeof(State)];
   const State* trip = &s;
   auto sample_for = [&](int action) -> const WorkerSample& {
     const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
@@ -857,20 +949,38 @@ int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& r
     WorkerSample& w = samples[kind];
     if (w.decisions >= 0) return w;
     w.decisions = s.complete ? 0 : worker_decisions(action, rng);
+    w.reward = 0.0;
     if (w.decisions == 0 && !s.complete) {
       w.outcome = outcome(s);
       return w;
     }
-    State moved = s;
+    // The worker moves on a copy: for a delivery the copy is the state at its arrival.
+    State* moved = new (kind == kFirstBring ? trip_storage : look_storage) State(s);  // trivially copyable
     StepResult r;
-    advance_worker_by(moved, w.decisions, r, rng);
-    w.outcome = outcome(moved);
+    advance_worker_by(*moved, w.decisions, r, rng);
+    w.outcome = outcome(*moved);
     w.reward = r.reward;
-    if (kind == kFirstBring) trip = new (trip_storage) State(moved);  // trivially copyable
+    if (kind == kFirstBring) trip = moved;
     return w;
   };
+  // Every delivery trial shares the trip; what a delivery is worth at its arrival is
+  // read from bit masks of that state (BringRewards), set up with the first one.
+  BringRewards arrival_rewards{};
+  bool arrival_known = false;
+  const bool always_arrives = d_.bring_success >= 1.0;  // no draw for a sure success
+  double best_look = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < count; ++i) {
     const int a = actions[i];
+    if (a >= kFirstBring && !arrival_known) {
+      // The looks come first (pgs_actions order) and have been scored. When no delivery
+      // can beat the best of them whatever the trip brings (delivery_bound), the policy
+      // cannot choose one: the trip is not sampled and the deliveries are left out.
+      if (prune && delivery_bound(s, actions + i, count - i) < best_look) return i;
+
+      sample_for(a);
+      arrival_rewards = bring_rewards(*trip);  // s itself when the trip had no decisions
+      arrival_known = true;
+    }
     const WorkerSample& w = sample_for(a);
     Outcome o = w.outcome;
     double reward = w.reward;
@@ -895,11 +1005,10 @@ int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& r
       }
     } else {
       const int part = a - kFirstBring;
-      const State& arrival = *trip;  // s itself when the trip had no decisions
-      if (d_.bring_lost > 0.0 && rng.bernoulli(d_.bring_lost)) {
+      if (d_.bring_lost > 0.0 && rng.chance(t_bring_lost_)) {
         reward += rw.bring_failed;  // the box was lost: nothing delivered (see bring)
-      } else if (rng.bernoulli(d_.bring_success)) {
-        reward += bring_reward(arrival, part);
+      } else if (always_arrives || rng.chance(t_bring_success_)) {
+        reward += arrival_rewards.of(part);
         o.needed &= ~bit(part);
         o.inv_reliable = delivered_reliable(o.inv_reliable, part);
       } else {
@@ -907,8 +1016,77 @@ int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& r
       }
     }
     out[i] = {a, pgs_score(before, o, a, reward)};
+    if (a < kFirstBring) best_look = std::max(best_look, out[i].score);
   }
   return count;
+}
+
+double AgrModel::delivery_bound(const State& s, uint32_t active_parts) const {
+  if (!timed_) return std::numeric_limits<double>::infinity();
+  std::array<int, kMaxParts + kFirstBring> actions;  // filled up to `count`
+  const int count = pgs_actions(s, active_parts, actions.data());
+  int first = 0;
+  while (first < count && actions[static_cast<size_t>(first)] < kFirstBring) ++first;
+  if (first == count) return -std::numeric_limits<double>::infinity();
+  return delivery_bound(s, actions.data() + first, count - first);
+}
+
+double AgrModel::delivery_bound(const State& s, const int* brings, int count) const {
+  constexpr double kNoBound = std::numeric_limits<double>::infinity();
+  const auto& rw = d_.rewards;
+  const auto& sh = d_.shaping;
+  // The bound below holds for the exact Δ of reward-aware rollouts with the usual signs
+  // (a failure costs, a needed part lowers Φ, shaping adds); otherwise no pruning.
+  if (d_.rules.published_delta || !d_.rules.reward_aware_rollouts || s.complete ||
+      rw.assemble_failed > 0.0 || sh.not_goal > 0.0 || sh.weight < 0.0)
+    return kNoBound;
+  // The worker during the trip: at most `decisions` decisions (whole part, plus one
+  // with the fractional part). Each assembly takes a part at hand, and parts come to
+  // hand during a trip only by removing a mounted one (a decision of its own), so at
+  // most min(d, (A + d) / 2) assemblies with A parts at hand (none without parts at
+  // hand or wrong parts to remove). Completion needs every part of the true type
+  // mounted or at hand already (no delivery arrives during the trip).
+  const int decisions = decisions_whole_[kFirstBring] + (decisions_frac_[kFirstBring] > 0.0 ? 1 : 0);
+  const uint32_t required = type_mask_[s.type];
+  const uint32_t wrong = s.assembled & ~required;
+  const int at_hand = __builtin_popcount(s.available & all_);
+  int assemblies = 0;
+  if (at_hand > 0 || wrong != 0) assemblies = at_hand >= decisions ? decisions : (at_hand + decisions) / 2;
+  const bool can_complete = (required & ~(s.assembled | s.available)) == 0;
+  const double worker = assemblies * std::max(rw.assemble_ok, 0.0) + (can_complete ? std::max(rw.complete, 0.0) : 0.0);
+  // Φ after the trip: `needed` only grows and the reliabilities do not change, so Φ
+  // rises only by completing.
+  const double trip_phi = can_complete ? std::max(0.0, sh.goal - sh.uncertain) : 0.0;
+  // A part at hand or mounted before the trip never becomes needed during it (a
+  // mounted part leaves the hotel only for the hand).
+  const uint32_t may_be_needed = s.needed | (~s.available & ~s.assembled);
+  uint32_t informable = s.inv_reliable & s.asm_reliable & all_;
+  {
+    uint32_t type_ok = 0;
+    if (!d_.rules.consistent_types) {
+      if (s.type_assumed) type_ok = type_mask_[s.believed_type];
+    } else if (s.likely_types != 0) {
+      type_ok = all_;
+      for (uint32_t m = s.likely_types; m; m &= m - 1) type_ok &= type_mask_[static_cast<size_t>(__builtin_ctz(m))];
+    }
+    informable &= ~specific_ | type_ok;
+  }
+  const double informed_best = std::max({rw.bring_needed, rw.bring_anticipated, rw.bring_uninformed});
+  double best = -std::numeric_limits<double>::infinity();
+  if (d_.bring_lost > 0.0 || d_.bring_success < 1.0) best = rw.bring_failed;  // nothing delivered
+  const int unreliable = unreliable_containers(s.inv_reliable);
+  for (int i = 0; i < count; ++i) {
+    const int part = brings[i] - kFirstBring;
+    const uint32_t b = bit(part);
+    double reward = (informable & b) ? informed_best : rw.bring_uninformed;
+    if (!(required & b)) reward += rw.bring_unused;
+    const int unreliable_after = unreliable_containers(delivered_reliable(s.inv_reliable, part));
+    const double phi = ((may_be_needed & b) ? -sh.not_goal : 0.0) + sh.uncertain * (unreliable_after - unreliable);
+    best = std::max(best, reward + sh.weight * phi);
+  }
+  const double bound = worker + sh.weight * trip_phi + best;
+  // A margin for rounding: the scores are sums of the same terms in another order.
+  return bound + 1e-9 * (1.0 + std::fabs(bound));
 }
 
 double AgrModel::p_type(const State& s, int t) const {

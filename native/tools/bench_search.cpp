@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <ctime>
 
 #include "agr/agr_model.hpp"
 #include "agr/pomcp.hpp"
@@ -47,12 +48,22 @@ int main(int argc, char** argv) {
   AgrState truth;
   model.sample_initial(truth, env);
   search.reset(sims);
-  double seconds = 0.0;
+  // Wall seconds and CPU seconds of the process (all search threads) spent in plan():
+  // the per-core rate is simulations per CPU second, which a shared machine does not
+  // halve the way it halves the wall-clock rate.
+  auto cpu_now = [] {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  };
+  double seconds = 0.0, cpu = 0.0;
   long total = 0;
   for (int t = 0; t < decisions; ++t) {
     Diagnostics d;
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = cpu_now();
     const int action = search.plan(sims, 0.0, &d);
+    cpu += cpu_now() - cpu_start;
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     total += d.simulations;
     std::printf("decision %d: action %d, %ld simulations (%ld root visits reused), %zu nodes, %.3f s\n",
@@ -60,6 +71,7 @@ int main(int argc, char** argv) {
     const StepResult r = model.step(truth, action, env);
     if (r.terminal || !search.update(action, r.observation)) break;
   }
-  std::printf("%s %s: %.0f simulations/s\n", world.c_str(), planner.c_str(), total / seconds);
+  std::printf("%s %s: %.0f simulations/s, %.0f simulations per CPU second\n", world.c_str(),
+              planner.c_str(), total / seconds, total / cpu);
   return 0;
 }

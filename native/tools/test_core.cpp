@@ -3,7 +3,10 @@
 // threads, with subtree reuse, IRE and the stop request, and every model entry point
 // the search uses. The behaviour is tested in tests/native (Python); here the point is
 // that the same paths run clean under the sanitizers.
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <string>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
@@ -115,9 +118,62 @@ void test_model_entry_points() {
   check(stats.episodes == 2000, "fixed policy evaluation runs");
 }
 
+// The fast paths of the rollouts against the plain loops they replace: the k-th set bit
+// (a binary search on popcounts) and the containers' counts after an inventory answer
+// (eight at a time with SSE2, saturating at the int16 range).
+void test_fast_paths() {
+  Rng rng(21);
+  for (int i = 0; i < 20000; ++i) {
+    const auto m = static_cast<uint32_t>(rng.next()) | 1u;
+    const auto k = rng.below(static_cast<uint32_t>(__builtin_popcount(m)));
+    uint32_t plain = m;
+    for (uint32_t j = 0; j < k; ++j) plain &= plain - 1;
+    check(nth_bit(m, k) == __builtin_ctz(plain), "nth_bit: the k-th set bit");
+  }
+  for (int parts : {5, 8, 9, 16, 17, 32}) {
+    HotelDescription d = tools::workshop_description();
+    d.part_names.resize(static_cast<size_t>(parts));
+    for (int p = 8; p < parts; ++p) d.part_names[static_cast<size_t>(p)] = "extra" + std::to_string(p);
+    if (parts < 8) {
+      d.types = {{0, 1}, {0, 2}};
+      d.storage_parts = {0, 1, 2};
+    }
+    const AgrModel model(d);
+    const int threshold = [&] {
+      // The smallest net count that passes the entropy test (as the model derives it).
+      for (int k = 1; k < 4096; ++k) {
+        const double le = std::pow(1.0 - d.accuracy, k), lne = std::pow(d.accuracy, k);
+        if (model.entropy_reliable(le / (le + lne))) return k;
+      }
+      return 0;
+    }();
+    const int16_t extremes[] = {-32768, -32767, -3, -2, -1, 0, 1, 2, 3, 32766, 32767};
+    for (int trial = 0; trial < 3000; ++trial) {
+      AgrState s;
+      model.sample_initial(s, rng);
+      for (int p = 0; p < parts; ++p)
+        s.inv_evidence[static_cast<size_t>(p)] =
+            trial % 3 == 0 ? extremes[rng.below(11)] : static_cast<int16_t>(static_cast<int>(rng.below(9)) - 4);
+      const auto seen = static_cast<uint32_t>(rng.next()) & model.part_mask();
+      AgrState expected = s;
+      uint32_t reliable = 0;
+      for (int p = 0; p < parts; ++p) {
+        auto& e = expected.inv_evidence[static_cast<size_t>(p)];
+        const int next = std::clamp(e + (((seen >> p) & 1u) ? 1 : -1), -32768, 32767);
+        e = static_cast<int16_t>(next);
+        if (threshold > 0 && std::abs(next) >= threshold) reliable |= 1u << p;
+      }
+      model.update_inventory(s, model.encode(seen));
+      check(s.inv_evidence == expected.inv_evidence, "inventory answer: every container's count");
+      check(s.inv_reliable == reliable, "inventory answer: the reliable containers");
+    }
+  }
+}
+
 }  // namespace
 
 int main() {
+  test_fast_paths();
   test_models_and_threads();
   test_stop_request();
   test_model_entry_points();

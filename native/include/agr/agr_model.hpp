@@ -46,8 +46,18 @@ struct WorkerChoice {
 
 // The index of the k-th set bit of m (k < popcount(m)), counting from bit 0.
 inline int nth_bit(uint32_t m, uint32_t k) {
-  for (; k > 0; --k) m &= m - 1;
-  return __builtin_ctz(m);
+  // A binary search on popcounts: no loop whose length depends on k (a random draw,
+  // so the branches of a loop would be mispredicted).
+  int pos = 0;
+  for (int width = 16; width > 0; width /= 2) {
+    const uint32_t low = m & ((1u << width) - 1u);
+    const auto count = static_cast<uint32_t>(__builtin_popcount(low));
+    const bool up = k >= count;
+    k = up ? k - count : k;
+    m = up ? m >> width : low;
+    pos += up ? width : 0;
+  }
+  return pos;
 }
 
 struct Rewards {
@@ -265,6 +275,20 @@ struct Outcome {
   WorkerResult result = WorkerResult::Ok;
 };
 
+// What a delivery of each part earns in one state (spec §6, AgrModel::bring_reward),
+// as bit masks: the rollout trials read every candidate delivery from one of these.
+struct BringRewards {
+  uint32_t needed = 0;       // informed and needed: bring_needed
+  uint32_t anticipated = 0;  // informed, not needed yet: bring_anticipated
+  uint32_t unused = 0;       // the true type does not use it: bring_unused on top
+  double bring_needed = 0.0, bring_anticipated = 0.0, bring_uninformed = 0.0, bring_unused = 0.0;
+  double of(int part) const {
+    const uint32_t b = 1u << part;
+    const double base = (needed & b) ? bring_needed : ((anticipated & b) ? bring_anticipated : bring_uninformed);
+    return (unused & b) ? base + bring_unused : base;
+  }
+};
+
 // One candidate of RAGE's rollout policy and the score of its one-step trial.
 struct RolloutTrial {
   int action = 0;
@@ -344,10 +368,14 @@ class AgrModel {
 
   // --- Rewards and shaping (spec §6, §8) ---
   double bring_reward(const State& s, int part) const;
+  BringRewards bring_rewards(const State& s) const;
   static Outcome outcome(const State& s) {
     return {s.needed, s.inv_reliable, s.complete, s.type_reliable, s.activity, s.result};
   }
-  double potential(const Outcome& o) const;
+  double potential(const Outcome& o) const {
+    return phi_[phi_index(o.complete, o.type_reliable, __builtin_popcount(o.needed & all_),
+                          unreliable_containers(o.inv_reliable))];
+  }
   double potential(const State& s) const { return potential(outcome(s)); }
   Probe probe(const State& s) const {
     const double phi = d_.rules.published_delta ? 0.0 : potential(s);
@@ -381,6 +409,12 @@ class AgrModel {
   // The one-step trials of the rollout policy: one per candidate, in pgs_actions order
   // (`out` holds kFirstBring + kMaxParts); returns their count.
   int rollout_trials(const State& s, uint32_t active_parts, Rng& rng, RolloutTrial* out) const;
+  // An upper bound on the score of every delivery trial of rollout_trials from s (the
+  // deliveries of active, stocked parts), taken before the trip is sampled: +∞ where
+  // the model's rules or rewards give none (untimed, published Δ, unusual signs), −∞
+  // when there is no delivery. When it is below the best look's score the rollout
+  // policy cannot choose a delivery, so it neither samples the trip nor scores them.
+  double delivery_bound(const State& s, uint32_t active_parts) const;
 
   // --- Reading the estimates ---
   double p_type(const State& s, int t) const;
@@ -415,13 +449,28 @@ class AgrModel {
   uint32_t delivered_reliable(uint32_t inv_reliable, int part) const;
   // inv_reliable after an INSPECT_INVENTORY that saw the parts of `seen`.
   uint32_t inventory_reliable_after(const State& s, uint32_t seen) const;
+  // The containers' counts after an answer `seen` (into `out` when given, which may be
+  // the counts themselves) and which of them are then reliable.
+  uint32_t counted_inventory(const std::array<int16_t, kMaxParts>& evidence, uint32_t seen, int16_t* out) const;
   // The timed trials of rollout_trials (timing on): looks share one sample of the
   // worker's decisions per duration, deliveries one sample of the trip.
-  int timed_trials(const State& s, const int* actions, int count, Rng& rng, RolloutTrial* out) const;
+  // With `prune` (the rollout policy, not rollout_trials) the deliveries are left out
+  // when delivery_bound says none can beat the best look; returns the trials written.
+  int timed_trials(const State& s, const int* actions, int count, Rng& rng, RolloutTrial* out,
+                   bool prune) const;
+  double delivery_bound(const State& s, const int* brings, int count) const;
   int worker_decisions(int action, Rng& rng) const;
   void advance_worker_by(State& s, int decisions, StepResult& out, Rng& rng) const;
   bool assembled_reliable(const State& s, int p) const;
   void assembled_log_likelihoods(const State& s, int p, double& la, double& lna) const;
+  void assembled_log_likelihoods(int yes, int no, double& la, double& lna) const;
+  // Φ from its inputs: the goal, the parts needed, the type's and the containers' reliability.
+  double potential_of(bool complete, bool type_reliable, int needed, int unreliable) const;
+  size_t phi_index(bool complete, bool type_reliable, int needed, int unreliable) const {
+    const auto side = static_cast<size_t>(n_ + 1);
+    return ((static_cast<size_t>(complete) * 2 + static_cast<size_t>(type_reliable)) * side +
+            static_cast<size_t>(needed)) * side + static_cast<size_t>(unreliable);
+  }
   void refresh_type(State& s) const;
   // The type estimate's reliability and believed type from evidence counts.
   void type_estimate(const std::array<uint16_t, kMaxTypes>& hits, int answers, bool& reliable,
@@ -443,7 +492,8 @@ class AgrModel {
   std::array<std::array<uint8_t, kMaxParts>, kMaxTypes> type_parts_{};
   std::array<uint8_t, kMaxTypes> type_size_{};
   // P(all len + 1 draws of the worker hit a mounted part) by type and open parts.
-  std::array<std::array<double, kMaxParts + 1>, kMaxTypes> draw_miss_{};
+  // (As Rng::threshold of that probability.)
+  std::array<std::array<uint64_t, kMaxParts + 1>, kMaxTypes> draw_miss_{};
   // Timing: worker decisions per action kind (perceive, type, inventory, bring).
   bool timed_ = false;
   std::array<int, 4> decisions_whole_{};
@@ -451,6 +501,15 @@ class AgrModel {
   std::array<double, 4> discount_{};
   uint32_t storage_ = 0;         // parts with a box in storage at the start
   bool finite_storage_ = false;  // a delivery takes the part's box
+  // Bernoulli thresholds of the fixed probabilities (Rng::threshold): the same draws
+  // and answers as Rng::bernoulli with these probabilities.
+  uint64_t t_accuracy_ = 0, t_mistake_ = 0, t_expertise_ = 0, t_pause_ = 0;
+  uint64_t t_bring_lost_ = 0, t_bring_success_ = 0;
+  std::array<uint64_t, 4> t_decisions_frac_{};
+  std::vector<double> phi_;  // Φ by phi_index
+  // Reliability of the PERCEIVE estimate of a part by its counts (yes, no), both < kSmallCounts.
+  static constexpr int kSmallCounts = 64;
+  std::array<bool, kSmallCounts * kSmallCounts> assembled_reliable_{};
   // Reliability thresholds derived once from α and ε.
   int inv_threshold_ = 0;   // reliable iff |evidence| >= this (0: never reliable)
   double likely_floor_ = 0.0;  // rule consistent_types: a type is still likely from here

@@ -4,6 +4,7 @@
 // seed produce the same stream, so seeded runs are reproducible across platforms.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace agr {
@@ -37,6 +38,16 @@ class Rng {
 
   // True with probability p (p <= 0 never, p >= 1 always).
   bool bernoulli(double p) { return uniform() < p; }
+
+  // bernoulli(p) for a p fixed in advance, on integers: chance(threshold(p)) draws the
+  // same number and gives the same answer as bernoulli(p) (uniform() < p holds exactly
+  // when the top 53 bits are below ceil(p·2^53)), without the conversion to double.
+  static uint64_t threshold(double p) {
+    if (!(p > 0.0)) return 0;  // NaN too: bernoulli(NaN) is never true
+    if (p >= 1.0) return 1ull << 53;
+    return static_cast<uint64_t>(std::ceil(p * 0x1.0p53));
+  }
+  bool chance(uint64_t threshold) { return (next() >> 11) < threshold; }
 
   // Uniform integer in [0, n), unbiased (Lemire's method); n > 0.
   uint32_t below(uint32_t n) {
