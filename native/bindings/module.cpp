@@ -150,6 +150,19 @@ HiddenWorld world_from(const py::tuple& t) {
   return h;
 }
 
+/// The exact belief's bookkeeping (states held, mass pruned, memory), as Python sees it.
+py::dict exact_stats(const ExactBelief& b) {
+  const auto& st = b.stats();
+  py::dict d;
+  d["states"] = st.states;
+  d["peak_states"] = st.peak_states;
+  d["pruned_mass"] = st.pruned_mass;
+  d["unexplained"] = st.unexplained;
+  d["updates"] = st.updates;
+  d["bytes"] = b.bytes();
+  return d;
+}
+
 py::dict exact_summary(const AgrModel& model, const ExactBelief& b) {
   py::dict out;
   out["particles"] = b.size();
@@ -164,15 +177,7 @@ py::dict exact_summary(const AgrModel& model, const ExactBelief& b) {
   e["p_empty"] = est.p_empty;
   e["type_assumed"] = est.type_assumed;
   out["estimates"] = e;
-  const auto& st = b.stats();
-  py::dict stats;
-  stats["states"] = st.states;
-  stats["peak_states"] = st.peak_states;
-  stats["pruned_mass"] = st.pruned_mass;
-  stats["unexplained"] = st.unexplained;
-  stats["updates"] = st.updates;
-  stats["bytes"] = b.bytes();
-  out["exact"] = stats;
+  out["exact"] = exact_stats(b);
   return out;
 }
 
@@ -563,17 +568,7 @@ PYBIND11_MODULE(_native, m) {
            },
            py::arg("world"), py::arg("action"), py::arg("observation") = 0, py::arg("weigh") = false,
            "The enumerated step of one hidden world: [(world, probability)].")
-      .def_property_readonly("stats", [](const ExactBelief& self) {
-        const auto& st = self.stats();
-        py::dict d;
-        d["states"] = st.states;
-        d["peak_states"] = st.peak_states;
-        d["pruned_mass"] = st.pruned_mass;
-        d["unexplained"] = st.unexplained;
-        d["updates"] = st.updates;
-        d["bytes"] = self.bytes();
-        return d;
-      });
+      .def_property_readonly("stats", &exact_stats);
 
   py::class_<BeliefPlanner>(m, "BeliefPlanner", "RAGE's search from the exact belief.")
       .def(py::init<const AgrModel&, SearchParams, uint64_t, bool>(), py::arg("model"),
