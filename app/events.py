@@ -10,11 +10,11 @@ traceback), and the log's JSON Schema (:func:`events_schema`, ``agr validate --s
 events``). The summary, the timeline and the dashboard's live state and replay all
 read these types.
 
-The runner publishes events on an :class:`EventBus`, either as an event
-(``bus.publish(TaskFinished(t, ...))``) or by kind and fields
-(``bus.publish("task_finished", t, task=..., ...)``), which builds and checks the
-declared dataclass of that kind: a field that is not declared, or of the wrong type,
-is a :class:`EventError` at the publisher, so the stream cannot drift from its
+Publishers build the declared dataclass and put it on an :class:`EventBus`
+(``bus.publish(TaskFinished(t, task=..., ...))``): a field that is not declared fails
+where the event is built, and the bus checks every value against the declaration
+(:func:`check`: a goal of two numbers where three are declared, a status that is not
+one of the four) before anyone sees it, so the stream cannot drift from its
 declaration. Subscribers (the JSONL log, the live dashboard) each get every event.
 Publishing never blocks on a subscriber: a slow dashboard does not slow the
 simulation (its queue drops the oldest pose updates first; everything else is kept).
@@ -35,9 +35,10 @@ import threading
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, ClassVar, Final, Literal, TypeVar
+from typing import Any, ClassVar, Final, Literal, TypeVar, cast
 
 from agr.worlds.schema import build, json_schema
+from agr.worlds.worker_events import WorkerEvent
 from agr.worlds.yamlio import ConfigError, Document, Location, did_you_mean
 
 NodeStatusName = Literal["RUNNING", "SUCCESS", "FAILURE", "INVALID"]
@@ -434,24 +435,43 @@ def _build(kind: str, doc: Document) -> Event:
     return build(cls, doc)
 
 
-def make(kind: str, t: float, **fields: Any) -> Event:
-    """The declared event of ``kind`` at ``t`` with ``fields``, checked against its type.
+def check(event: E) -> E:
+    """``event`` itself, once its values fit its declaration (:class:`EventError` if not).
 
-    Pose updates (:data:`HIGH_RATE`, dozens a second, published by the runner alone) are
-    checked for their field names only; their values are checked when a log is read.
+    The bus checks every event it publishes: a dataclass does not check the values it
+    is given (a goal of two numbers, a status string that is not declared, a numpy
+    array). Pose updates (:data:`HIGH_RATE`, dozens a second, built by the runner alone
+    from pybullet's tuples) are checked when a log is read instead.
     """
-    data = {"t": _plain(t), **{k: _plain(v) for k, v in fields.items()}}
-    if kind in HIGH_RATE:
-        try:
-            return EVENT_TYPES[kind](**data)
-        except TypeError as exc:
-            raise EventError(f"event '{kind}': {exc}") from None
+    if event.kind in HIGH_RATE:
+        return event
+    if EVENT_TYPES.get(event.kind) is not type(event):
+        raise EventError(f"{type(event).__name__}: not a declared event type")
+    data = {"t": _plain(event.t), **event.data}
     try:
-        return _build(kind, Document(data, f"event '{kind}'"))
+        _build(event.kind, Document(data, f"event '{event.kind}'"))
     except ConfigError as exc:
         raise EventError(
-            f"event '{kind}': {exc} (the event types are declared in agr/app/events.py)"
+            f"event '{event.kind}': {exc} (the event types are declared in agr/app/events.py)"
         ) from None
+    return event
+
+
+def worker_activity(event: WorkerEvent) -> WorkerActivity:
+    """The ``worker`` event of something the simulated worker reported."""
+    record = event.as_dict()
+
+    def text(name: str) -> str | None:
+        value = record.get(name)
+        return None if value is None else str(value)
+
+    return WorkerActivity(
+        event.time,
+        event=cast(WorkerEventName, event.kind),
+        part=text("part"),
+        action=text("action"),
+        reason=text("reason"),
+    )
 
 
 def decode(line: str, file: str = "events.jsonl", line_number: int = 1) -> Event:
@@ -578,14 +598,10 @@ class EventBus:
                 self._subscriptions.remove(sub)
         sub.close()
 
-    def publish(self, kind: str | Event, t: float | None = None, **data: Any) -> Event:
-        """Publish an event, or build the declared event of ``kind`` from ``t`` and fields."""
-        if isinstance(kind, Event):
-            event = kind
-        else:
-            if t is None:
-                raise EventError(f"event '{kind}': no time given")
-            event = make(kind, t, **data)
+    def publish(self, event: E) -> E:
+        """Check ``event`` against its declaration (:func:`check`) and hand it to every
+        listener and subscriber; :class:`EventError` at the publisher if it does not fit."""
+        check(event)
         with self._lock:
             if event.kind in HIGH_RATE:
                 self.last_poses = event

@@ -83,7 +83,8 @@ def _mtimes(files: list[Path]) -> dict[Path, int]:
     return out
 
 
-def _statuses(root: py_trees.behaviour.Behaviour) -> dict[int, str]:
+def _statuses(root: py_trees.behaviour.Behaviour) -> dict[int, events.NodeStatusName]:
+    """Every node's status by id (py_trees' status values are the declared names)."""
     return {getattr(b, "agr_id", -1): b.status.value for b in root.iterate()}
 
 
@@ -296,9 +297,7 @@ class ScenarioRun:
         image.imsave(path, frame.rgb)
         # Relative to the run folder: a replay reads images inside its folder only.
         relative = path.relative_to(self.out_dir).as_posix()
-        self.bus.publish(
-            events.CAMERA, self.clock.now, name=camera, path=relative, detections=detections
-        )
+        self.bus.publish(events.CameraImage(self.clock.now, camera, relative, detections))
 
     def _accuracy(self) -> float | None:
         s = self.scenario.spec
@@ -311,12 +310,10 @@ class ScenarioRun:
         return load_alpha(self.plugin_name, self.scenario.world_path.stem)
 
     def _worker_event(self, event: Any) -> None:
-        data = event.as_dict()
-        data.pop("t", None)
-        self.bus.publish(events.WORKER, event.time, **data)
-        if data.get("event") in ("assembled", "failed", "removed", "hotel_complete"):
-            part = data.get("part") or ""
-            self.progress(f"[{event.time:7.1f} s] worker {data['event']} {part}")
+        activity = self.bus.publish(events.worker_activity(event))
+        if activity.event in ("assembled", "failed", "removed", "hotel_complete"):
+            part = activity.part or ""
+            self.progress(f"[{event.time:7.1f} s] worker {activity.event} {part}")
 
     # --- the tree ----------------------------------------------------------------
     def _load(self) -> _Tree:
@@ -327,10 +324,11 @@ class ScenarioRun:
 
     def _publish_tree(self, tree: _Tree) -> None:
         self.bus.publish(
-            events.TREE,
-            self.clock.now,
-            nodes=describe_nodes(tree.loaded.root),
-            files=[str(f) for f in tree.loaded.files],
+            events.TreeLoaded(
+                self.clock.now,
+                nodes=[events.TreeNodeInfo(**node) for node in describe_nodes(tree.loaded.root)],
+                files=[str(f) for f in tree.loaded.files],
+            )
         )
 
     def _safe_point(self, tree: _Tree) -> bool:
@@ -355,11 +353,9 @@ class ScenarioRun:
             # is reported the same way, with its type, and the old tree keeps running.
             error = str(exc) if isinstance(exc, ConfigError) else f"{type(exc).__name__}: {exc}"
             self.bus.publish(
-                events.RELOAD,
-                self.clock.now,
-                file=str(self.scenario.tree_path),
-                accepted=False,
-                error=error,
+                events.TreeReloaded(
+                    self.clock.now, str(self.scenario.tree_path), accepted=False, error=error
+                )
             )
             self.progress(f"[{self.clock.now:7.1f} s] tree edit rejected: {error}")
             return
@@ -394,23 +390,24 @@ class ScenarioRun:
             self._setup()
             hotel = self.scenario.world.hotel
             self.bus.publish(
-                events.RUN_STARTED,
-                0.0,
-                scenario=s.scenario,
-                world=str(self.scenario.world_path),
-                tree=str(self.scenario.tree_path),
-                seed=s.seed,
-                hotel_type=s.hotel_type,
-                planner=self.planner_override or s.planner.name,
-                simulations=s.planner.simulations,
-                charge=s.planner.charge,
-                faults=s.faults,
-                perception=self.plugin_name,
-                accuracy=self.accuracy,
-                inventory=list(self.scenario.world.inventory.parts),
-                parts=[{"name": p.name, "colour": list(p.colour)} for p in hotel.parts],
-                types={k: list(v) for k, v in hotel.types.items()},
-                run_dir=str(self.out_dir),
+                events.RunStarted(
+                    0.0,
+                    scenario=s.scenario,
+                    world=str(self.scenario.world_path),
+                    tree=str(self.scenario.tree_path),
+                    seed=s.seed,
+                    hotel_type=s.hotel_type,
+                    planner=self.planner_override or s.planner.name,
+                    simulations=s.planner.simulations,
+                    charge=s.planner.charge,
+                    faults=s.faults,
+                    perception=self.plugin_name,
+                    accuracy=self.accuracy,
+                    inventory=list(self.scenario.world.inventory.parts),
+                    parts=[events.PartInfo(p.name, p.colour) for p in hotel.parts],
+                    types={k: list(v) for k, v in hotel.types.items()},
+                    run_dir=str(self.out_dir),
+                )
             )
             tree = self._load()
             self._publish_tree(tree)
@@ -419,20 +416,16 @@ class ScenarioRun:
             # The run log keeps the reason, whatever went wrong; the caller still sees it.
             self._ended = "error"
             self.bus.publish(
-                events.LOG,
-                self._now(),
-                level="error",
-                message=f"the run failed: {exc}",
-                source="runner",
+                events.LogMessage(self._now(), "error", f"the run failed: {exc}", source="runner")
             )
             raise
         finally:
             if self._interrupted is not None:
                 message = f"interrupted at t = {self._now():.1f} s ({self._interrupted})"
-                self.bus.publish(events.LOG, self._now(), level="warning", message=message)
+                self.bus.publish(events.LogMessage(self._now(), "warning", message, "runner"))
                 self.progress(f"[{self._now():7.1f} s] {message}")
             summary = self._summary(self._ended)
-            self.bus.publish(events.RUN_FINISHED, self._now(), summary=summary)
+            self.bus.publish(events.RunFinished(self._now(), summary))
             # The folder is complete before anything is shut down: closing may meet a
             # plugin thread that never returns, and is never waited for.
             result = self._write(summary)
@@ -475,7 +468,7 @@ class ScenarioRun:
         tick_every = max(1, round(1.0 / (s.tick_hz * dt)))
         pose_every = max(1, round(1.0 / (s.pose_hz * dt)))
         watch_every = max(1, round(1.0 / dt))
-        last_status: dict[int, str] = {}
+        last_status: dict[int, events.NodeStatusName] = {}
         pending: list[_Tree] = []
         step = 0
         while self.clock.now < s.limits.sim_seconds:
@@ -483,7 +476,7 @@ class ScenarioRun:
                 if self._interrupted is None:
                     self._ended = "stopped"
                     self.bus.publish(
-                        events.LOG, self.clock.now, level="info", message="run stopped"
+                        events.LogMessage(self.clock.now, "info", "run stopped", "runner")
                     )
                 break
             if step % tick_every == 0:
@@ -496,11 +489,12 @@ class ScenarioRun:
                 if changes:
                     running = [k for k, v in statuses.items() if v == Status.RUNNING.value]
                     self.bus.publish(
-                        events.NODE_STATUS,
-                        self.clock.now,
-                        changes=changes,
-                        running=running,
-                        tick=step // tick_every,
+                        events.NodeStatus(
+                            self.clock.now,
+                            changes={str(k): v for k, v in changes.items()},
+                            running=running,
+                            tick=step // tick_every,
+                        )
                     )
                 last_status = statuses
                 if self.worker.complete:
@@ -520,12 +514,12 @@ class ScenarioRun:
                 tree = pending.pop()
                 last_status = {}
                 self.bus.publish(
-                    events.RELOAD,
-                    self.clock.now,
-                    file=str(self.scenario.tree_path),
-                    accepted=True,
-                    error=None,
-                    warning=self._reload_warning,
+                    events.TreeReloaded(
+                        self.clock.now,
+                        str(self.scenario.tree_path),
+                        accepted=True,
+                        warning=self._reload_warning,
+                    )
                 )
                 self._publish_tree(tree)
                 self.progress(f"[{self.clock.now:7.1f} s] tree reloaded")
@@ -557,7 +551,7 @@ class ScenarioRun:
             info = p.getJointInfo(model.body, j, physicsClientId=client)
             if info[2] != p.JOINT_FIXED:
                 joints[info[1].decode()] = p.getJointState(model.body, j, physicsClientId=client)[0]
-        self.bus.publish(events.POSES, self.clock.now, bodies=bodies, joints=joints)
+        self.bus.publish(events.Poses(self.clock.now, bodies, joints))
 
     def _close(self) -> None:
         gc.unfreeze()  # the run's objects may be collected again (see FREEZE)

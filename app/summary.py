@@ -98,41 +98,31 @@ def summarise(
     wanted = set(hotel.types[s.hotel_type])
     initial = set(scenario.world.inventory.parts)
     end = max((e.t for e in history), default=0.0)
-    completed_at = next(
-        (
-            e.t
-            for e in history
-            if e.kind == events.WORKER and e.data.get("event") == "hotel_complete"
-        ),
-        None,
-    )
+    worker = [e for e in history if isinstance(e, events.WorkerActivity)]
+    completed_at = next((e.t for e in worker if e.event == "hotel_complete"), None)
     waiting, since = 0.0, None
-    for e in history:
-        if e.kind != events.WORKER:
-            continue
-        if e.data.get("event") == "waiting_started" and since is None:
-            since = e.t
-        elif e.data.get("event") == "waiting_ended" and since is not None:
-            waiting += e.t - since
+    for w in worker:
+        if w.event == "waiting_started" and since is None:
+            since = w.t
+        elif w.event == "waiting_ended" and since is not None:
+            waiting += w.t - since
             since = None
     if since is not None:
         waiting += end - since
     busy = {"perception": 0.0, "bring": 0.0}
     failed_deliveries = 0
     for e in history:
-        if e.kind != events.TASK_FINISHED:
+        if not isinstance(e, events.TaskFinished):
             continue
-        kind = "bring" if e.data.get("task") == "bring" else "perception"
-        busy[kind] += float(e.data.get("duration") or 0.0)
-        if kind == "bring" and e.data.get("outcome") != "succeeded":
+        kind = "bring" if e.task == "bring" else "perception"
+        busy[kind] += e.duration
+        if kind == "bring" and e.outcome != "succeeded":
             failed_deliveries += 1
     deliveries = classify_deliveries(history, wanted, initial)
-    decisions = [e for e in history if e.kind == events.DECISION]
-    latencies = [float(e.data.get("seconds") or 0.0) for e in decisions]
+    decisions = [e for e in history if isinstance(e, events.DecisionMade)]
+    latencies = [e.seconds for e in decisions]
     fallbacks = sum(
-        1
-        for e in history
-        if e.kind == events.LOG and "falling back" in str(e.data.get("message", ""))
+        1 for e in history if isinstance(e, events.LogMessage) and "falling back" in e.message
     )
     sim_seconds = completed_at if completed_at is not None else end
     return {

@@ -42,26 +42,24 @@ def segments(history: Sequence[events.Event]) -> dict[str, list[tuple[float, flo
     task_start: tuple[float, str, str] | None = None
     picked_at: float | None = None
     for e in history:
-        d = e.data
-        if e.kind == events.WORKER:
-            event, part = d.get("event"), str(d.get("part") or "")
-            if event == "step_started" and d.get("action") == "assemble":
+        if isinstance(e, events.WorkerActivity):
+            part = e.part or ""
+            if e.event == "step_started" and e.action == "assemble":
                 started[part] = e.t
-            elif event == "assembled" and part in started:
+            elif e.event == "assembled" and part in started:
                 worker.append((started.pop(part), e.t, "assemble", part))
-            elif event == "waiting_started":
+            elif e.event == "waiting_started":
                 waiting = (e.t, part)
-            elif event == "waiting_ended" and waiting is not None:
+            elif e.event == "waiting_ended" and waiting is not None:
                 worker.append((waiting[0], e.t, "wait", waiting[1]))
                 waiting = None
-        elif e.kind == events.TASK_STARTED:
-            params = d.get("params") or {}
-            task_start = (e.t, str(d.get("task")), str(params.get("part") or ""))
+        elif isinstance(e, events.TaskStarted):
+            task_start = (e.t, e.task, e.params.part or "")
             picked_at = None
-        elif e.kind == events.SKILL_FINISHED and d.get("skill") == "pick_box":
-            if d.get("outcome") == "succeeded":
+        elif isinstance(e, events.SkillFinished) and e.skill == "pick_box":
+            if e.outcome == "succeeded":
                 picked_at = e.t
-        elif e.kind == events.TASK_FINISHED and task_start is not None:
+        elif isinstance(e, events.TaskFinished) and task_start is not None:
             t0, task, part = task_start
             if task == "bring":
                 split = picked_at if picked_at is not None else e.t
@@ -104,7 +102,7 @@ def title(history: Sequence[events.Event], found: Sequence[Delivery]) -> str:
         (
             e.t
             for e in history
-            if e.kind == events.WORKER and e.data.get("event") == "hotel_complete"
+            if isinstance(e, events.WorkerActivity) and e.event == "hotel_complete"
         ),
         None,
     )
@@ -137,8 +135,8 @@ def timeline_figure(history: Sequence[events.Event]) -> Figure:
 
     colours: dict[str, tuple[float, ...]] = {}
     for e in history:
-        if e.kind == events.RUN_STARTED:
-            colours = {p["name"]: tuple(p["colour"]) for p in e.data.get("parts", [])}
+        if isinstance(e, events.RunStarted):
+            colours = {p.name: p.colour for p in e.parts}
     lanes = segments(history)
     found = deliveries(history)
     # a delivery's search segment ends where its bring segment starts

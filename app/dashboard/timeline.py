@@ -3,16 +3,17 @@
 The worker lane shows what the worker does (assemble a part, pause, remove a wrong
 part, wait for a missing one); the robot lane shows the tasks the planner chose
 (recognise intentions, search the inventory, bring a part). :class:`Timeline` folds
-``worker``, ``task_started`` and ``task_finished`` events into :class:`Segment`\\ s; a
-segment still going on has ``end`` None and is drawn up to the current time.
+the typed ``worker``, ``task_started`` and ``task_finished`` events into
+:class:`Segment`\\ s; a segment still going on has ``end`` None and is drawn up to the
+current time.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Any, Final
+from typing import Final
 
-from agr.app.events import TASK_FINISHED, TASK_STARTED, WORKER, Event
+from agr.app.events import Event, TaskFinished, TaskStarted, WorkerActivity
 
 WORKER_LANE: Final = "worker"
 ROBOT_LANE: Final = "robot"
@@ -55,10 +56,9 @@ def task_kind(task: str) -> str:
     return "task"
 
 
-def task_label(task: str, params: dict[str, Any]) -> str:
+def task_label(task: str, part: str | None = None) -> str:
     """How the figure names a task: 'recognise intentions', 'search', 'bring red'."""
     kind = task_kind(task)
-    part = params.get("part")
     if kind == "bring":
         return f"bring {part}" if part else task
     if kind == "search":
@@ -78,23 +78,21 @@ class Timeline:
 
     def apply(self, event: Event) -> bool:
         """Fold one event in; True when the lanes changed."""
-        if event.kind == WORKER:
+        if isinstance(event, WorkerActivity):
             return self._worker(event)
-        if event.kind == TASK_STARTED:
-            task = str(event.data.get("task", "task"))
-            params = dict(event.data.get("params") or {})
+        if isinstance(event, TaskStarted):
             self._open_segment(
                 Segment(
                     ROBOT_LANE,
-                    task_kind(task),
-                    task_label(task, params),
+                    task_kind(event.task),
+                    task_label(event.task, event.params.part),
                     event.t,
-                    part=_str_or_none(params.get("part")),
+                    part=event.params.part,
                 )
             )
             return True
-        if event.kind == TASK_FINISHED:
-            return self._close(ROBOT_LANE, event.t, _str_or_none(event.data.get("outcome")))
+        if isinstance(event, TaskFinished):
+            return self._close(ROBOT_LANE, event.t, event.outcome)
         return False
 
     def mark(self, lane: str, kind: str, label: str, t: float) -> None:
@@ -109,12 +107,10 @@ class Timeline:
 
     # -- the worker lane ----------------------------------------------------------------
 
-    def _worker(self, event: Event) -> bool:
-        what = str(event.data.get("event", ""))
-        part = _str_or_none(event.data.get("part"))
-        t = event.t
+    def _worker(self, event: WorkerActivity) -> bool:
+        what, part, t = event.event, event.part, event.t
         if what == "step_started":
-            action = str(event.data.get("action", ""))
+            action = event.action
             self._close(WORKER_LANE, t, None)
             if action == "assemble":
                 self._open_segment(
@@ -146,7 +142,7 @@ class Timeline:
             )
             return True
         if what == "waiting_ended":
-            return self._close(WORKER_LANE, t, _str_or_none(event.data.get("reason")))
+            return self._close(WORKER_LANE, t, event.reason)
         if what == "hotel_complete":
             self._close(WORKER_LANE, t, None)
             self.mark(WORKER_LANE, "complete", "hotel complete", t)
@@ -175,7 +171,3 @@ class Timeline:
     def _lane_end(self, lane: str) -> float:
         ends = [s.end for s in self.segments if s.lane == lane and s.end is not None]
         return max(ends, default=0.0)
-
-
-def _str_or_none(value: object) -> str | None:
-    return None if value is None else str(value)

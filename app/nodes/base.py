@@ -61,14 +61,8 @@ class AgrLeaf(py_trees.behaviour.Behaviour):
 
         return PLACEHOLDER.sub(lookup, value)
 
-    def publish(self, kind: str, **data: Any) -> None:
-        """Publish the declared event of ``kind`` now (checked against its type)."""
-        bus: events.EventBus | None = self.ctx.services.get("bus")
-        if bus is not None:
-            bus.publish(kind, self.ctx.now(), **data)
-
     def emit(self, event: events.Event) -> None:
-        """Publish a typed event (built with :meth:`now`)."""
+        """Publish a typed event (built with :meth:`now`; the bus checks its values)."""
         bus: events.EventBus | None = self.ctx.services.get("bus")
         if bus is not None:
             bus.publish(event)

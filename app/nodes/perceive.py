@@ -65,15 +65,17 @@ class Perceive(AgrLeaf):
             )
         self.write("observation", self.result)
         r = self.result
-        self.publish(
-            events.OBSERVATION,
-            action=self.spec.params.observe,
-            value=r.value,
-            bits=list(r.bits),
-            ok=r.ok,
-            reason=r.reason,
-            detections=[dataclasses.asdict(d) for d in r.detections],
-            camera=r.camera,
+        self.emit(
+            events.ObservationMade(
+                self.now(),
+                action=self.spec.params.observe,
+                value=r.value,
+                bits=list(r.bits),
+                ok=r.ok,
+                reason=r.reason,
+                detections=[dataclasses.asdict(d) for d in r.detections],
+                camera=r.camera,
+            )
         )
         sink = self.ctx.services.get("camera_sink")
         if sink is not None:

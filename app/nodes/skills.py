@@ -327,11 +327,10 @@ class LocateBox(AgrLeaf):
                 self.spots.append((base.x + r * math.cos(a), base.y + r * math.sin(a), 0.05))
         self.looks = 0
         self.look = None
-        self.publish(
-            events.SKILL_STARTED,
-            skill="locate_box",
-            node=self.name,
-            params={"part": self.param("part")},
+        self.emit(
+            events.SkillStarted(
+                self.now(), "locate_box", node=self.name, params={"part": self.param("part")}
+            )
         )
 
     def update(self) -> Status:
@@ -370,14 +369,16 @@ class LocateBox(AgrLeaf):
         pos, orn = robot.model.camera_pose()
         frame = render(robot.client, mounted_camera("robot", pos, orn), segmentation=True)
         sighting = locate_body(frame, robot.scene.box_body(part))
-        self.publish(
-            events.OBSERVATION,
-            action="locate_box",
-            part=part,
-            ok=sighting is not None,
-            camera="robot",
-            position=list(sighting.position) if sighting else None,
-            pixels=sighting.pixels if sighting else 0,
+        self.emit(
+            events.ObservationMade(
+                self.now(),
+                action="locate_box",
+                part=part,
+                ok=sighting is not None,
+                camera="robot",
+                position=list(sighting.position) if sighting else None,
+                pixels=sighting.pixels if sighting else 0,
+            )
         )
         if sighting is None:
             return None
@@ -393,15 +394,17 @@ class LocateBox(AgrLeaf):
         if not ok:
             self.write("failure", "target_missing")
         self.feedback_message = detail
-        self.publish(
-            events.SKILL_FINISHED,
-            skill="locate_box",
-            node=self.name,
-            outcome="succeeded" if ok else "failed",
-            reason=None if ok else "target_missing",
-            detail=detail,
-            duration=0.0,
-            params={"part": self.param("part")},
+        self.emit(
+            events.SkillFinished(
+                self.now(),
+                "locate_box",
+                node=self.name,
+                outcome="succeeded" if ok else "failed",
+                reason=None if ok else "target_missing",
+                detail=detail,
+                duration=0.0,
+                params={"part": self.param("part")},
+            )
         )
         return Status.SUCCESS if ok else Status.FAILURE
 

@@ -77,15 +77,16 @@ class TaskSwitch(py_trees.composites.Composite):
         if bus is not None:
             now = self.ctx.now()
             bus.publish(
-                events.TASK_FINISHED,
-                now,
-                task=task.kind,
-                id=task.id,
-                label=task.label,
-                outcome=outcome.status,
-                reason=outcome.reason,
-                observation=outcome.observation,
-                duration=now - self.started,
+                events.TaskFinished(
+                    now,
+                    task=task.kind,
+                    id=task.id,
+                    label=task.label,
+                    outcome=outcome.status,
+                    reason=outcome.reason,
+                    observation=outcome.observation,
+                    duration=now - self.started,
+                )
             )
 
 

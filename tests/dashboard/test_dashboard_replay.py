@@ -10,7 +10,7 @@ import shutil
 from pathlib import Path
 
 import pytest
-from conftest import RecordedRun
+from recorded_run import RecordedRun
 
 from agr.app import events as ev
 from agr.app.cli import main

@@ -77,7 +77,7 @@ def test_every_kind_round_trips_fits_the_schema_and_is_handled(
     line = event.to_json()
     jsonschema.validate(json.loads(line), schema)
     assert ev.decode(line) == event
-    assert ev.make(kind, event.t, **event.data) == event
+    assert ev.check(event) is event
     assert cls in _HANDLERS, f"the dashboard state has no handler for '{kind}'"
     state = DashboardState()
     state.apply(example(ev.RunStarted))
@@ -107,12 +107,21 @@ def test_every_line_of_a_real_run_fits_the_schema(
 
 def test_a_publisher_cannot_drift_from_the_declaration() -> None:
     bus = ev.EventBus()
-    with pytest.raises(ev.EventError, match="unknown key 'colour'"):
-        bus.publish("plan_path", 1.0, points=[], colour="red")
+    with pytest.raises(TypeError, match="colour"):
+        ev.PlanPath(1.0, points=[], colour="red")  # type: ignore[call-arg]
+    bad_goal = ev.PlanPath(1.0, points=[(1.0, 2.0)], goal=(1.0, 2.0))  # type: ignore[arg-type]
     with pytest.raises(ev.EventError, match="expected a list of 3 items"):
-        bus.publish("plan_path", 1.0, points=[[1.0, 2.0]], goal=[1.0, 2.0])
-    with pytest.raises(ev.EventError, match="unknown event kind"):
-        bus.publish("plan_pth", 1.0)
+        bus.publish(bad_goal)
+    bad_status = ev.NodeStatus(1.0, changes={"3": "DONE"})  # type: ignore[dict-item]
+    with pytest.raises(ev.EventError, match="node_status"):
+        bus.publish(bad_status)
+
+    @dataclasses.dataclass(frozen=True)
+    class Undeclared(ev.Event):
+        kind: typing.ClassVar[str] = "plan_pth"
+
+    with pytest.raises(ev.EventError, match="not a declared event type"):
+        bus.publish(Undeclared(1.0))
     assert bus.history == []
     event = bus.publish(ev.LogMessage(2.0, "info", "typed"))
     assert bus.history == [event]
