@@ -168,6 +168,8 @@ def _live(args: argparse.Namespace) -> int:
         resolve_world(world_name), host=args.host, port=args.port, control=control, light=args.light
     )
     dashboard.attach(bus)
+    if not dashboard.wait_ready(WORLD_WAIT_S):  # the page says "starting…" until then
+        print("warning: the page is still being built; it fills in when ready", file=sys.stderr)
     _announce(dashboard, args.host, f"live run of {scenario}")
     try:
         return _serve(dashboard)

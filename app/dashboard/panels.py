@@ -289,10 +289,20 @@ def belief_html(belief: BeliefSeries, colours: Mapping[str, Colour]) -> str:
     )
 
 
-def timeline_svg(timeline: Timeline, now: float, colours: Mapping[str, Colour]) -> str:
-    """Worker and robot lanes over simulation time, like the paper's scenario figure."""
-    end = max(now, timeline.end_time(), 1.0)
-    left, width, lane_h, top = 44, 390, 30, 18
+TIMELINE_LEFT: Final = 44
+"""Where the time axis starts in the timeline and the belief plots (SVG units)."""
+TIMELINE_WIDTH: Final = 390
+
+
+def timeline_svg(
+    timeline: Timeline, now: float, colours: Mapping[str, Colour], end: float | None = None
+) -> str:
+    """Worker and robot lanes over simulation time, like the paper's scenario figure.
+
+    Bars are drawn up to ``now``; the axis runs to ``end`` (a replay's whole run) or
+    ``now``, whichever is later."""
+    end = max(now, end or 0.0, timeline.end_time(), 1.0)
+    left, width, lane_h, top = TIMELINE_LEFT, TIMELINE_WIDTH, 30, 18
     scale = width / end
     lanes = {WORKER_LANE: top, ROBOT_LANE: top + lane_h + 10}
     height = top + 2 * lane_h + 34
@@ -344,7 +354,7 @@ def timeline_svg(timeline: Timeline, now: float, colours: Mapping[str, Colour]) 
             f"</title></line>"
         )
     axis_y = top + 2 * lane_h + 14
-    step = _tick_step(end)
+    step = tick_step(end)
     tick = 0.0
     while tick <= end + 1e-9:
         x = left + tick * scale
@@ -361,7 +371,8 @@ def timeline_svg(timeline: Timeline, now: float, colours: Mapping[str, Colour]) 
     return "".join(out)
 
 
-def _tick_step(end: float) -> float:
+def tick_step(end: float) -> float:
+    """The spacing of an axis's ticks over ``[0, end]`` seconds (at most ten ticks)."""
     for step in (1, 2, 5, 10, 20, 30, 60, 120, 300, 600, 1200, 3600):
         if end / step <= 10:
             return float(step)

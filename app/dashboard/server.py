@@ -13,9 +13,9 @@ reports it (a red banner on the page, one line on the console, a ``log`` event o
 level ``error`` in the run's log) and carries on with the next event.
 
 One time cursor serves the whole page: in a replay the slider, the "Time cursor"
-field and a click on the timeline all seek (:meth:`Dashboard.seek`, from the nearest
-snapshot of the replay); in a live run they show that past moment until "Back to
-live".
+field and a click on the timeline or a belief plot all seek (:meth:`Dashboard.seek`,
+from the nearest snapshot of the replay); in a live run they show that past moment
+until ``live`` is typed into the cursor again.
 
 On an address other than loopback anyone on the network can open the page, so the
 controls then need the token printed at start-up (viewing stays open):
@@ -35,7 +35,6 @@ from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Any, Final
 
-import numpy as np
 import viser
 
 from agr.app.commands.args import is_loopback
@@ -43,7 +42,7 @@ from agr.app.control import RunControl
 from agr.app.events import Event, EventBus, LogMessage, Poses, RunStarted, Subscription
 from agr.worlds.world import World
 
-from . import panels
+from . import panels, plots
 from .controls import SPEEDS, Controls, Settings, pending_note, speed_label
 from .replay import Replay, replay_of
 from .scene import SceneView
@@ -62,13 +61,15 @@ RECORD_POSE_S: Final = 0.5
 """Simulated seconds between the pose updates kept for looking back in a live run."""
 TIMELINE_REDRAW_S: Final = 0.5
 """Wall seconds between redraws of growing timeline bars (when nothing else changed)."""
-TYPE_COLOURS: Final = ("#1e3799", "#e55039", "#38ada9", "#f6b93b", "#8e44ad", "#2d3436")
 DEFAULT_URDF: Final = (
     Path(__file__).resolve().parents[2] / "worlds" / "assets" / "mobile_panda" / "mobile_panda.urdf"
 )
+STARTING: Final = (
+    '<div class="agr-starting" style="font:14px sans-serif;color:#1e3799;padding:4px 0">'
+    "starting… the page is being built</div>"
+)
+"""The page's first element until it shows the run (:meth:`Dashboard.wait_ready`)."""
 NO_FRAMES: Final = '<div style="font:12px sans-serif;color:#888">no camera frames yet</div>'
-
-UplotData = tuple[tuple[np.ndarray, ...], tuple[viser.uplot.Series, ...]]
 
 
 def plugin_names(group: str) -> list[str]:
@@ -149,8 +150,13 @@ class Dashboard:
         self._allowed: set[int] = set()
         self.speed = SpeedMeter()
         self.failures = 0
+        self.ready = threading.Event()
+        """Set once the page is built and shows the run (see :meth:`wait_ready`)."""
+        if robot is None:  # the slow part of the set-up, before the page can be opened
+            robot = load_default_robot(collision=light)
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.server.gui.configure_theme(show_share_button=False, control_width="large")
+        self._starting = self.server.gui.add_html(STARTING)  # what a browser sees first
         self.server.initial_camera.position = (-1.0, -8.0, 6.5)
         self.server.initial_camera.look_at = (-0.6, -0.6, 0.4)
         self.state = DashboardState(base_dir or (replay.run_dir if replay else None))
@@ -173,18 +179,17 @@ class Dashboard:
         self._next_widgets: dict[str, Any] = {}
         self._selected: str = LATEST
         self.controls = Controls(control) if control is not None else None
-        self._build_gui()  # first: a page opened now says "starting…"
+        self._build_gui()
         if light:
             self.server.scene.configure_default_lights(cast_shadow=False)
-        if robot is None:
-            robot = load_default_robot(collision=light)
         self.scene = SceneView(self.server, world, robot)
         if self.token is not None:
             self.server.on_client_connect(self._ask_token)
         if self.replay is not None:
             self.seek(self.replay.end_time)  # a replay opens at the end of the run
+            self._mark_ready()
         else:
-            self.render()
+            self.render()  # ready once attached to a run and caught up with it
 
     # -- addresses and life cycle ---------------------------------------------------------
 
@@ -199,6 +204,17 @@ class Dashboard:
         thread = threading.Thread(target=self._follow, name="agr-dashboard", daemon=True)
         self._threads.append(thread)
         thread.start()
+
+    def wait_ready(self, timeout: float | None = None) -> bool:
+        """Wait until the page shows the run: a replay once built, a live run once
+        :meth:`attach` has caught up with what already happened. Until then the page
+        says "starting…". False when ``timeout`` passed first."""
+        return self.ready.wait(timeout)
+
+    def _mark_ready(self) -> None:
+        if not self.ready.is_set():
+            self._starting.remove()
+            self.ready.set()
 
     def close(self) -> None:
         """Stop the threads and the server (idempotent)."""
@@ -224,6 +240,7 @@ class Dashboard:
         starts again with the next event: the update thread never stays dead.
         """
         already = self._guarded(self._catch_up) or set()
+        self._mark_ready()  # a failed catch-up is on the page's banner, not hidden
         while not self._stop.is_set():
             self._guarded(lambda: self._consume(already))
 
@@ -332,18 +349,9 @@ class Dashboard:
             self._tree = gui.add_html(render_tree_svg([], {}))
         side = gui.add_panel()
         with side.add_tab("Belief", viser.Icon.CHART_LINE):
-            self._belief_plot = gui.add_uplot(
-                *self._p_type_data(),
-                title="P(type)",
-                scales={"x": {"time": False}, "y": {"auto": False, "range": (0.0, 1.0)}},
-                aspect=1.6,
-            )
-            self._entropy_plot = gui.add_uplot(
-                *self._entropy_data(),
-                title="belief entropy (bits)",
-                scales={"x": {"time": False}},
-                aspect=2.2,
-            )
+            types = self.world.hotel.type_names
+            self._belief_plot = gui.add_html(plots.belief_plot_svg(self.state.belief, types, 0.0))
+            self._entropy_plot = gui.add_html(plots.entropy_plot_svg(self.state.belief, 0.0))
             self._belief = gui.add_html(panels.belief_html(self.state.belief, {}))
         with side.add_tab("Inspector", viser.Icon.BRAIN):
             self._choice = gui.add_dropdown("Decision", (LATEST,), initial_value=LATEST)
@@ -607,18 +615,24 @@ class Dashboard:
                         s.shown_nodes(), s.statuses, s.active_branch()
                     )
                     self._task.content = panels.task_html(s)
-                if self._changed("belief"):
-                    # Data only: the series are fixed when the plots are made.
-                    self._belief_plot.data = self._p_type_data()[0]
-                    self._entropy_plot.data = self._entropy_data()[0]
+                belief = self._changed("belief")
+                if belief:
                     self._belief.content = panels.belief_html(s.belief, colours)
                 if self._changed("planner"):
                     self._render_inspector()
                 now = time.monotonic()
                 grown = s.t > self._timeline_t and now - self._timeline_wall >= TIMELINE_REDRAW_S
-                if self._changed("timeline") or grown:
+                timeline = self._changed("timeline")
+                end = self._horizon()
+                if timeline or belief or grown:
+                    # The time axes of the timeline and the plots grow with the run.
                     self._timeline_t, self._timeline_wall = s.t, now
-                    self._timeline.content = panels.timeline_svg(s.timeline, s.t, colours)
+                if timeline or grown:
+                    self._timeline.content = panels.timeline_svg(s.timeline, s.t, colours, end)
+                if belief or grown:
+                    types = self.world.hotel.type_names
+                    self._belief_plot.content = plots.belief_plot_svg(s.belief, types, s.t, end)
+                    self._entropy_plot.content = plots.entropy_plot_svg(s.belief, s.t, end)
                 if self._changed("cameras"):
                     self._render_cameras()
                 if self._changed("log"):
@@ -714,25 +728,7 @@ class Dashboard:
             else:
                 handle.content = html
 
-    def _p_type_data(self) -> UplotData:
-        b = self.state.belief
-        times = b.t or [0.0]
-        data = [np.asarray(times, dtype=np.float64)]
-        series: list[viser.uplot.Series] = [{"label": "t (s)"}]
-        # A fixed set of series (the world's types): the client's chart keeps its series.
-        for i, name in enumerate(self.world.hotel.type_names):
-            values = b.p_type.get(name) or [0.0] * len(times)
-            data.append(np.nan_to_num(np.asarray(values, dtype=np.float64)))
-            colour = TYPE_COLOURS[i % len(TYPE_COLOURS)]
-            series.append({"label": f"P({name})", "stroke": colour, "width": 2})
-        assumed_at = b.assumed_t
-        flags = [1.0 if assumed_at is not None and t >= assumed_at else 0.0 for t in times]
-        data.append(np.asarray(flags, dtype=np.float64))
-        series.append({"label": "type assumed", "stroke": "#999", "dash": (4.0, 4.0), "width": 1})
-        return tuple(data), tuple(series)
-
-    def _entropy_data(self) -> UplotData:
-        b = self.state.belief
-        x = np.asarray(b.t or [0.0], dtype=np.float64)
-        y = np.nan_to_num(np.asarray(b.entropy or [0.0], dtype=np.float64))
-        return (x, y), ({"label": "t (s)"}, {"label": "entropy", "stroke": "#38ada9", "width": 2})
+    def _horizon(self) -> float:
+        """Where the time axes end: a replay's last moment, or the live run's now (also
+        while the page shows a past moment of it)."""
+        return self.replay.end_time if self.replay is not None else self._live.t

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import math
 import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import pytest
 from recorded_run import RecordedRun
 
 from agr.app import events as ev
-from agr.app.dashboard import panels
+from agr.app.dashboard import panels, plots
 from agr.app.dashboard.state import CameraFrame, DashboardState, TreeNode
 from agr.app.dashboard.tree_svg import STATUS_FILL, glyph, ordered, render_tree_svg
 
@@ -202,3 +204,64 @@ def test_the_task_line_says_how_a_tree_edit_went(recorded: RecordedRun) -> None:
     state.apply(ev.TreeReloaded(10.0, "assist.yaml", accepted=True))
     assert "tree reloaded at 10.0 s" in panels.task_html(state)
     assert "reload assist.yaml: rejected (line 3: bad)" in panels.log_html(state.log)
+
+
+def _seek_time(svg: str, fraction: float) -> float:
+    """The time a click at ``fraction`` of the element's width seeks to (its onclick's sum)."""
+    view = float(re.search(r'viewBox="0 0 ([\d.]+) ', svg).group(1))  # type: ignore[union-attr]
+    found = re.search(r"\*([\d.]+)-(\d+)\)/([\d.]+)\)", svg.replace("&#x27;", "'"))
+    assert found is not None, "no seek script"
+    view_js, left, scale = (float(g) for g in found.groups())
+    assert view_js == view
+    return max(0.0, (fraction * view - left) / scale)
+
+
+def test_belief_plots_are_drawn_over_time_and_a_click_seeks(recorded: RecordedRun) -> None:
+    state = DashboardState.from_events(recorded.events, recorded.run_dir)
+    types = list(state.types)
+    end = state.t
+    halfway = DashboardState.from_events([e for e in recorded.events if e.t <= end / 2])
+    for svg in (
+        plots.belief_plot_svg(halfway.belief, types, halfway.t, end),
+        plots.entropy_plot_svg(halfway.belief, halfway.t, end),
+    ):
+        root = ET.fromstring(svg)
+        assert root.get("class") == "agr-plot" and panels.CURSOR_PREFIX in svg
+        lines = root.findall(f"{SVG}polyline")
+        assert lines, "no series drawn"
+        xs = [float(p.split(",")[0]) for line in lines for p in line.get("points", "").split()]
+        cursor = root.find(f"{SVG}line[@class='agr-plot-cursor']")
+        assert cursor is not None
+        # Drawn up to the shown moment, on an axis that runs to the run's end.
+        assert max(xs) == pytest.approx(float(cursor.get("x1", "nan")), abs=0.2)
+        assert float(cursor.get("x1", "nan")) < panels.TIMELINE_LEFT + panels.TIMELINE_WIDTH * 0.6
+        # A click a quarter of the way along seeks to a quarter of the run (the same
+        # x as on the timeline, so the three line up).
+        timeline = panels.timeline_svg(halfway.timeline, halfway.t, {}, end)
+        clicked = _seek_time(svg, 0.25)
+        assert clicked == pytest.approx(_seek_time(timeline, 0.25))
+        assert 0.1 * end < clicked < 0.4 * end
+    p_type = plots.belief_plot_svg(state.belief, types, state.t)
+    for name in types:
+        assert f'data-series="P({name})"' in p_type and f">P({name})</text>" in p_type
+    assert state.belief.assumed_type is not None and "assumed at" in p_type
+
+
+def _belief_plot(samples: int, missing_at: int | None = None) -> ET.Element:
+    state = DashboardState()
+    state.apply(ev.RunStarted(0.0, "s", "w", types={"A": ["red"], "B": ["blue"]}))
+    for k in range(samples):
+        p_a = math.nan if k == missing_at else 0.5
+        state.apply(ev.BeliefUpdated(0.1 * (k + 1), {"A": p_a, "B": 0.5}, entropy=1.0))
+    return ET.fromstring(plots.belief_plot_svg(state.belief, ["A", "B"], state.t))
+
+
+def test_a_long_belief_is_thinned_and_a_missing_value_breaks_the_line() -> None:
+    def series(root: ET.Element, name: str) -> list[list[str]]:
+        found = root.findall(f"{SVG}polyline[@data-series='{name}']")
+        return [line.get("points", "").split() for line in found]
+
+    short = _belief_plot(20, missing_at=10)
+    assert len(series(short, "P(A)")) == 2 and len(series(short, "P(B)")) == 1
+    (long,) = series(_belief_plot(3 * plots.MAX_POINTS), "P(B)")
+    assert plots.MAX_POINTS <= len(long) <= 2 * plots.MAX_POINTS

@@ -13,6 +13,7 @@ from recorded_run import RecordedRun
 
 from agr.app import events as ev
 from agr.app.control import RunControl
+from agr.app.dashboard import plots
 from agr.app.dashboard.replay import load_replay
 from agr.app.dashboard.server import Dashboard, SpeedMeter
 from agr.app.dashboard.state import DashboardState
@@ -66,7 +67,10 @@ def test_the_page_follows_a_real_runs_events_from_a_late_start(
         s = dash.state
         assert s.statuses == expected.statuses and len(s.decisions) == len(expected.decisions)
         assert s.belief.t == expected.belief.t  # nothing twice, nothing lost
-        assert len(dash._belief_plot.data[0]) == len(s.belief.t)
+        types = world.hotel.type_names
+        _until(
+            lambda: dash._belief_plot.content == plots.belief_plot_svg(s.belief, types, s.t, s.t)
+        )
         assert s.bodies == expected.bodies
         last = recorded.all(ev.Poses)[-1].bodies
         assert np.allclose(dash.scene.bodies["robot"].position, last["robot"][:3])
@@ -85,6 +89,29 @@ def test_the_page_follows_a_real_runs_events_from_a_late_start(
         checked = {p for p, box in dash._inventory_boxes.items() if box.value}
         assert checked == set(run.inventory)
         assert "the tree's" not in dash._run.content and "rage" in dash._run.content
+
+
+def test_the_page_says_starting_until_it_shows_the_run(
+    world: World, free_port: int, recorded: RecordedRun
+) -> None:
+    bus = ev.EventBus()
+    half = recorded.events[: len(recorded.events) // 2]
+    _publish_all(bus, half)
+    with Dashboard(world, port=free_port, control=RunControl(), light=True) as dash:
+        # Served, not yet following the run: the page's first element says so.
+        assert not dash.wait_ready(0.3)
+        assert "starting…" in dash._starting.content and not dash._starting._impl.removed
+        dash.attach(bus)
+        assert dash.wait_ready(20.0)
+        # Ready means caught up: what happened before the page opened is on it.
+        assert dash._starting._impl.removed
+        decisions = sum(1 for e in half if isinstance(e, ev.DecisionMade))
+        assert len(dash._live.decisions) == decisions > 0
+        assert "starting" not in dash._run.content and "rage" in dash._run.content
+    with Dashboard(
+        world, port=free_port + 1, replay=load_replay(recorded.run_dir), light=True
+    ) as replayed:
+        assert replayed.ready.is_set() and replayed.state.finished is not None
 
 
 def test_replay_seeks_the_scene_and_the_inspector(

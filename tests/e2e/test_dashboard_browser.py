@@ -1,11 +1,12 @@
 """The dashboard in a real browser (Debian Chromium driven by Python playwright), following
 the real runner on the short ``worlds/scenarios/quick.yaml`` live.
 
-The page follows the run past two navigations and a delivery (tree status, belief plot,
+A page opened before the dashboard has caught up with the run says "starting…" until
+it has. The page follows the run past two navigations and a delivery (tree status, belief plot,
 path drawn); Pause, Resume and Next decision act on the simulation; a restart mid-run
 writes a second run folder and both logs stay intact; the first folder replayed moves
-the scene and the inspector to the moment a click on the timeline (or the slider)
-chose; nothing the server prints is a traceback. A screenshot is saved to
+the scene and the inspector to the moment a click on the timeline, the slider or a
+click on a belief plot chose; nothing the server prints is a traceback. A screenshot is saved to
 ``tests/e2e/artifacts/dashboard.png``.
 """
 
@@ -156,9 +157,13 @@ def test_a_real_run_live_in_a_browser_then_replayed(
         _until(lambda: _count(bus, ev.RunStarted) > 0, what="the run to start")
         world = resolve_world(next(e for e in bus.history if isinstance(e, ev.RunStarted)).world)
         with Dashboard(world, port=_free_port(), control=control, light=True) as dash:
-            dash.attach(bus)
+            # Opened before the page has caught up with the run, it says so.
             page = browser.new_page()
             page.goto(dash.url)
+            page.wait_for_selector(".agr-starting", timeout=60_000)
+            assert "starting…" in page.locator(".agr-starting").inner_text()
+            dash.attach(bus)
+            page.wait_for_selector(".agr-starting", state="detached", timeout=60_000)
             page.wait_for_selector("canvas", timeout=60_000)
             _until(lambda: len(dash.server.get_clients()) == 1, what="the page to connect")
 
@@ -175,7 +180,8 @@ def test_a_real_run_live_in_a_browser_then_replayed(
             page.get_by_role("tab", name="Log").click()
             page.wait_for_selector("text=/bring:\\w+ succeeded in/", timeout=30_000)
             page.get_by_role("tab", name="Belief").click()
-            assert page.locator("canvas").count() >= 2  # the scene and the belief plots
+            plot = page.locator('svg.agr-plot[data-plot="p_type"]').first
+            _until(lambda: plot.locator("polyline").count() > 0, 30, "the belief plot")
             assert "P(A)" in page.locator("body").inner_text()
 
             # Pause stops the simulation clock and the page's; Next decision runs to the
@@ -229,35 +235,55 @@ def test_a_real_run_live_in_a_browser_then_replayed(
         log = ev.read_log(folder / "events.jsonl")
         assert log.problems == [] and isinstance(log.events[-1], ev.RunFinished), folder
 
-    # The first folder replayed: a click on the timeline and the slider both move the
-    # scene and the inspector to that moment.
+    # The first folder replayed: a click on the timeline, the slider and a click on a
+    # belief plot each move the scene and the inspector to that moment.
     replay = load_replay(first)
     with Dashboard(world, port=_free_port(), replay=replay, light=True) as dash:
         page = browser.new_page()
         page.goto(dash.url)
         page.wait_for_selector("canvas", timeout=60_000)
         page.get_by_role("tab", name="Timeline").click()
-        timeline = page.locator("svg.agr-timeline").first
-        timeline.wait_for(timeout=30_000)
-        box = timeline.bounding_box()
-        assert box is not None
         end = dash.state.t
-        timeline.click(position={"x": box["width"] * 0.5, "y": box["height"] / 2})
-        _until(lambda: dash.state.t < end - 1.0, 30, "the click on the timeline to seek")
-        _until(lambda: _settled(dash), 30, "the seek to settle")
-        with dash._lock:
-            clicked, shown = dash.state.t, tuple(dash.scene.bodies["robot"].position)
-            decision = dash.state.decision
+        clicked = _click_at(page, dash, "svg.agr-timeline", 0.5, lambda t: t < end - 1.0)
         assert 0.0 < clicked < end
-        robot = replay.state_at(clicked).bodies["robot"]
-        assert abs(shown[0] - robot[0]) < 1e-6 and abs(shown[1] - robot[1]) < 1e-6
-        assert decision is not None and decision.t <= clicked
-        assert f"#{decision.index}</b>" in dash._planner.content
-        assert abs(float(dash.slider.value) - clicked) < 0.11  # the slider followed
+        _shows_the_moment(dash, replay, clicked)
         slider = page.get_by_role("slider").first
         slider.focus()
         page.keyboard.press("Home")
         _until(lambda: dash.state.t <= replay.start_time + 0.2, 30, "the slider to seek")
+        page.get_by_role("tab", name="Belief").click()
+        plot = 'svg.agr-plot[data-plot="p_type"]'
+        clicked = _click_at(page, dash, plot, 0.8, lambda t: t > end / 2)
+        assert end / 2 < clicked <= end
+        _shows_the_moment(dash, replay, clicked)
         page.close()
     out, err = capfd.readouterr()
     assert "Traceback" not in out + err
+
+
+def _click_at(
+    page: Any, dash: Dashboard, selector: str, fraction: float, moved: Callable[[float], bool]
+) -> float:
+    """Click ``selector`` at ``fraction`` of its width; the time it settled on."""
+    element = page.locator(selector).first
+    element.wait_for(timeout=30_000)
+    box = element.bounding_box()
+    assert box is not None
+    element.click(position={"x": box["width"] * fraction, "y": box["height"] / 2})
+    _until(lambda: moved(dash.state.t), 30, f"the click on {selector} to seek")
+    _until(lambda: _settled(dash), 30, "the seek to settle")
+    return dash.state.t
+
+
+def _shows_the_moment(dash: Dashboard, replay: Any, t: float) -> None:
+    """The scene, the inspector and the slider all show the replay at ``t``."""
+    with dash._lock:
+        shown = tuple(dash.scene.bodies["robot"].position)
+        decision = dash.state.decision
+        inspector = dash._planner.content
+    robot = replay.state_at(t).bodies["robot"]
+    assert abs(shown[0] - robot[0]) < 1e-6 and abs(shown[1] - robot[1]) < 1e-6
+    assert decision is not None and decision.t <= t
+    assert decision == replay.state_at(t).decision
+    assert f"#{decision.index}</b>" in inspector
+    assert abs(float(dash.slider.value) - t) < 0.11  # the slider followed
