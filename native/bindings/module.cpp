@@ -413,6 +413,15 @@ PYBIND11_MODULE(_native, m) {
       .def("decode", &AgrModel::decode, py::arg("observation"))
       .def("bring_reward", &AgrModel::bring_reward, py::arg("state"), py::arg("part"))
       .def(
+          "set_type_posterior",
+          [](const AgrModel& self, AgrState& s, const std::vector<double>& p_type) {
+            if (p_type.size() != static_cast<size_t>(self.num_types()))
+              throw py::value_error("p_type: expected " + std::to_string(self.num_types()) + " probabilities");
+            self.set_type_posterior(s, p_type);
+          },
+          py::arg("state"), py::arg("p_type"),
+          "Make the state's running type estimate this posterior (then the INSPECT_TYPE answers to come).")
+      .def(
           "potential", [](const AgrModel& self, const AgrState& s) { return self.potential(s); },
           py::arg("state"), "RAGE's potential Φ(s) (spec §8).")
       .def(
@@ -576,8 +585,9 @@ PYBIND11_MODULE(_native, m) {
       });
 
   py::class_<BeliefPlanner>(m, "BeliefPlanner", "RAGE's search from the exact belief.")
-      .def(py::init<const AgrModel&, SearchParams, uint64_t, bool>(), py::arg("model"),
-           py::arg("params"), py::arg("seed"), py::arg("exact") = true, py::keep_alive<1, 2>())
+      .def(py::init<const AgrModel&, SearchParams, uint64_t, bool, bool>(), py::arg("model"),
+           py::arg("params"), py::arg("seed"), py::arg("exact") = true, py::arg("posterior_type") = false,
+           py::keep_alive<1, 2>())
       .def("reset", &BeliefPlanner::reset, py::arg("particles"))
       .def(
           "plan",
@@ -618,12 +628,14 @@ PYBIND11_MODULE(_native, m) {
   m.def(
       "run_quality_episodes",
       [](const AgrModel& model, const SearchParams& params, bool exact, long simulations,
-         const std::vector<uint64_t>& seeds, int max_steps, int type, long long available) {
+         const std::vector<uint64_t>& seeds, int max_steps, int type, long long available, bool omniscient,
+         bool posterior_type) {
         std::vector<QualityEpisode> results(seeds.size());
         {
           py::gil_scoped_release release;
           for (size_t i = 0; i < seeds.size(); ++i)
-            results[i] = run_quality_episode(model, params, exact, simulations, seeds[i], max_steps, type, available);
+            results[i] = run_quality_episode(model, params, exact, simulations, seeds[i], max_steps, type, available,
+                                             omniscient, posterior_type);
         }
         py::list out;
         for (const auto& r : results) {
@@ -633,13 +645,17 @@ PYBIND11_MODULE(_native, m) {
           d["wrong_type"] = r.wrong_type;
           d["wrong_when_sure"] = r.wrong_when_sure;
           d["min_true_type"] = r.min_true_type;
+          d["waiting_seconds"] = r.waiting_seconds;
+          d["seconds_to_complete"] = r.seconds_to_complete;
           out.append(d);
         }
         return out;
       },
       py::arg("model"), py::arg("params"), py::arg("exact"), py::arg("simulations"), py::arg("seeds"),
-      py::arg("max_steps"), py::arg("type") = -1, py::arg("available") = -1,
-      "Episodes of the belief planner (exact=False: RAGE's particles) with delivery counts.");
+      py::arg("max_steps"), py::arg("type") = -1, py::arg("available") = -1, py::arg("omniscient") = false,
+      py::arg("posterior_type") = false,
+      "Episodes of the belief planner (exact=False: RAGE's particles; omniscient=True: the omniscient robot, "
+      "no search) with delivery counts, model seconds of worker waiting and to completion.");
 
   py::class_<RockState>(m, "RockState", "A RockSample state.")
       .def(py::init<>())

@@ -326,10 +326,11 @@ void AgrModel::update_inventory(State& s, uint64_t obs) const {
 }
 
 double AgrModel::type_log_likelihoods(const State& s, std::array<double, kMaxTypes>& logl) const {
-  return type_log_likelihoods(s.type_hits, s.type_answers, logl);
+  return type_log_likelihoods(s.type_hits, s.type_answers, s.type_prior, logl);
 }
 
 double AgrModel::type_log_likelihoods(const std::array<uint16_t, kMaxTypes>& type_hits, int answers,
+                                      const std::array<float, kMaxTypes>& prior,
                                       std::array<double, kMaxTypes>& logl) const {
   // L_t = α^hits_t · ((1−α)/(K−1))^(answers − hits_t); for two types this is the
   // published (L_T, L_NT) pair. Returns the largest log-likelihood (−∞: all are 0).
@@ -338,18 +339,19 @@ double AgrModel::type_log_likelihoods(const std::array<uint16_t, kMaxTypes>& typ
   double top = -std::numeric_limits<double>::infinity();
   for (int t = 0; t < k_; ++t) {
     const int hits = type_hits[static_cast<size_t>(t)];
-    logl[static_cast<size_t>(t)] = evidence_term(hits, log_alpha_) + evidence_term(answers - hits, log_other);
+    logl[static_cast<size_t>(t)] = evidence_term(hits, log_alpha_) + evidence_term(answers - hits, log_other) +
+                                   static_cast<double>(prior[static_cast<size_t>(t)]);
     top = std::max(top, logl[static_cast<size_t>(t)]);
   }
   return top;
 }
 
 void AgrModel::refresh_type(State& s) const {
-  type_estimate(s.type_hits, s.type_answers, s.type_reliable, s.believed_type);
+  type_estimate(s.type_hits, s.type_answers, s.type_prior, s.type_reliable, s.believed_type);
   if (!d_.rules.consistent_types) return;
   // Rule consistent_types: the types still likely, for informed deliveries.
   std::array<double, kMaxTypes> logl{};
-  const double top = type_log_likelihoods(s.type_hits, s.type_answers, logl);
+  const double top = type_log_likelihoods(s, logl);
   uint8_t likely = 0;
   if (!std::isfinite(top)) {
     likely = static_cast<uint8_t>(bit(k_) - 1u);  // undefined estimate: every type
@@ -363,9 +365,10 @@ void AgrModel::refresh_type(State& s) const {
 }
 
 void AgrModel::type_estimate(const std::array<uint16_t, kMaxTypes>& hits, int answers,
-                             bool& reliable, uint8_t& believed_type) const {
+                             const std::array<float, kMaxTypes>& prior, bool& reliable,
+                             uint8_t& believed_type) const {
   std::array<double, kMaxTypes> logl{};
-  const double top = type_log_likelihoods(hits, answers, logl);
+  const double top = type_log_likelihoods(hits, answers, prior, logl);
   if (!std::isfinite(top)) {
     // Rule: contradictory answers under a perfect sensor leave every likelihood at 0;
     // the estimate is undefined, hence unreliable, and the believed type is the last
@@ -393,6 +396,30 @@ void AgrModel::type_estimate(const std::array<uint16_t, kMaxTypes>& hits, int an
   // Rule certain_unreliable (quirk, spec §4): a probability of exactly 1 is not reliable.
   reliable = certain ? !d_.rules.certain_unreliable : entropy <= d_.entropy_threshold;
   believed_type = static_cast<uint8_t>(believed);
+}
+
+void AgrModel::set_type_posterior(State& s, const std::vector<double>& p_type) const {
+  // The answers' own log-likelihoods (no prior), then prior = log p − that, shifted so
+  // that the largest is 0 (float keeps the state small; the shift changes nothing).
+  std::array<double, kMaxTypes> answers{};
+  type_log_likelihoods(s.type_hits, s.type_answers, std::array<float, kMaxTypes>{}, answers);
+  constexpr double kLogFloor = -60.0;  // log of a probability below e^-60 counts as that
+  std::array<double, kMaxTypes> prior{};
+  double top = -std::numeric_limits<double>::infinity();
+  for (int t = 0; t < k_; ++t) {
+    const auto i = static_cast<size_t>(t);
+    const double p = i < p_type.size() ? p_type[i] : 0.0;
+    const double lp = p > 0.0 ? std::max(kLogFloor, std::log(p)) : kLogFloor;
+    // A type the answers rule out (perfect sensor) stays ruled out whatever the prior.
+    prior[i] = std::isfinite(answers[i]) ? lp - answers[i] : 0.0;
+    top = std::max(top, prior[i]);
+  }
+  for (int t = 0; t < kMaxTypes; ++t) {
+    const auto i = static_cast<size_t>(t);
+    s.type_prior[i] = t < k_ && std::isfinite(top) ? static_cast<float>(prior[i] - top) : 0.0f;
+  }
+  refresh_type(s);
+  if (!s.type_assumed && s.type_reliable) s.type_assumed = true;
 }
 
 void AgrModel::update_type(State& s, uint64_t obs) const {
@@ -891,7 +918,7 @@ int AgrModel::timed_trials(const State& s, const int* actions, int count, Rng& r
         if (hits[t] < std::numeric_limits<uint16_t>::max()) ++hits[t];
         const int answers = std::min<int>(s.type_answers + 1, std::numeric_limits<uint16_t>::max());
         uint8_t believed = 0;
-        type_estimate(hits, answers, o.type_reliable, believed);
+        type_estimate(hits, answers, s.type_prior, o.type_reliable, believed);
       }
     } else {
       const int part = a - kFirstBring;

@@ -19,6 +19,20 @@ changes aimed at the wasted deliveries (README, "Decision quality"):
   look opens many nodes, so a look's mean was dragged down by the deliveries tried
   below it; 0: RAGE's mean backup).
 
+Two more, after judging on the whole suite (README, "Decision quality"):
+
+- ``shaping=False``: no RAGE potential shaping in the search. A delivery resets its
+  container's P(empty) to an unreliable value (a published quirk), so the shaping term
+  charges every delivery until the next inventory look; with guided rollouts the
+  shaping is not needed to find deliveries, and with it bayes-rage kept looking while
+  the worker waited for a part it knew to be missing.
+- ``informed="posterior"``: the root states' running type estimate is the exact
+  posterior (``AgrModel.set_type_posterior``), so the rewards call a type-specific
+  delivery informed once the belief is sure of the type. With ``"answers"`` (the
+  published estimate) only INSPECT_TYPE answers count, and when every part that tells
+  the types apart is missing no answer can ever be informative: bayes-rage waited for
+  the worker to fail before bringing those parts.
+
 Where a world is too large for the exact belief (type × 2^N × 2^N above 2^20 states)
 the planner keeps RAGE's particle belief and says so in its diagnostics.
 """
@@ -36,6 +50,7 @@ from agr.plugins.pomdp import Problem
 from .native import NativePlanner
 
 RootRule = Literal["ucb", "halving"]
+TypeEvidence = Literal["answers", "posterior"]
 
 
 class BayesRagePlanner(NativePlanner):
@@ -52,17 +67,23 @@ class BayesRagePlanner(NativePlanner):
         exact: bool = True,
         guided: bool = True,
         max_backup: int = 1,
+        shaping: bool = False,
+        informed: TypeEvidence = "posterior",
     ) -> None:
         super().__init__(exploration=exploration)
         if root not in ("ucb", "halving"):
             raise ValueError(f"root: expected 'ucb' or 'halving', got {root!r}")
         if max_backup < 0:
             raise ValueError(f"max_backup: must be >= 0, got {max_backup}")
+        if informed not in ("answers", "posterior"):
+            raise ValueError(f"informed: expected 'answers' or 'posterior', got {informed!r}")
         self.params.root_halving = root == "halving"
         self.params.guided_rollouts = guided
         self.params.max_backup = max_backup
+        self.params.shaping = shaping
         self.root: RootRule = root
         self.exact = exact
+        self.informed: TypeEvidence = informed
         self._planner: _native.BeliefPlanner | None = None
 
     @property
@@ -72,7 +93,13 @@ class BayesRagePlanner(NativePlanner):
         return self._planner
 
     def _reset(self, problem: Problem, seed: int, particles: int) -> None:
-        self._planner = _native.BeliefPlanner(problem.model, self.params, seed, self.exact)
+        self._planner = _native.BeliefPlanner(
+            problem.model,
+            self.params,
+            seed,
+            self.exact,
+            posterior_type=self.informed == "posterior",
+        )
         self._planner.reset(particles)
 
     def _plan(self, budget: Budget) -> Decision:

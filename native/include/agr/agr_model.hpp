@@ -243,6 +243,11 @@ struct AgrState {
   bool type_reliable = false; // cached: the type estimate passes the entropy test now
   uint8_t believed_type = 0;  // cached: the most probable type (ties to the later type)
   uint8_t likely_types = 0;   // cached: types whose estimate is >= 1 − p* (rule consistent_types)
+  // A log prior weight per type under the INSPECT_TYPE answers' likelihoods: 0 in every
+  // state the model makes (the published estimate, uniform prior). A planner that
+  // tracks the exact posterior sets it on its root states (set_type_posterior), so the
+  // rewards' "informed" test reads everything observed, not only the answers.
+  std::array<float, kMaxTypes> type_prior{};
 };
 
 // The quantities of a state that RAGE's Δ reads before a step (spec §8), so that
@@ -382,6 +387,14 @@ class AgrModel {
   // (`out` holds kFirstBring + kMaxParts); returns their count.
   int rollout_trials(const State& s, uint32_t active_parts, Rng& rng, RolloutTrial* out) const;
 
+  // Make the running type estimate of s the posterior `p_type` (one per type) combined
+  // with the INSPECT_TYPE answers still to come: type_prior = log p_type − the answers'
+  // log-likelihood so far, then the cached estimate is refreshed (and the type assumed,
+  // sticky, once it passes the entropy test). Why: when every part that tells the
+  // types apart is missing, no answer can ever be informative, and a delivery of those
+  // parts would stay "uninformed" however sure the belief is (README, "Decision quality").
+  void set_type_posterior(State& s, const std::vector<double>& p_type) const;
+
   // --- Reading the estimates ---
   double p_type(const State& s, int t) const;
   double p_assembled(const State& s, int p) const;
@@ -424,13 +437,13 @@ class AgrModel {
   void assembled_log_likelihoods(const State& s, int p, double& la, double& lna) const;
   void refresh_type(State& s) const;
   // The type estimate's reliability and believed type from evidence counts.
-  void type_estimate(const std::array<uint16_t, kMaxTypes>& hits, int answers, bool& reliable,
-                     uint8_t& believed) const;
+  void type_estimate(const std::array<uint16_t, kMaxTypes>& hits, int answers,
+                     const std::array<float, kMaxTypes>& prior, bool& reliable, uint8_t& believed) const;
   bool perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) const;  // spec §7 moves
   bool assist_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
   double type_log_likelihoods(const State& s, std::array<double, kMaxTypes>& logl) const;
   double type_log_likelihoods(const std::array<uint16_t, kMaxTypes>& hits, int answers,
-                              std::array<double, kMaxTypes>& logl) const;
+                              const std::array<float, kMaxTypes>& prior, std::array<double, kMaxTypes>& logl) const;
   uint64_t noisy_bits(uint32_t mask, Rng& rng) const;
 
   HotelDescription d_;

@@ -30,8 +30,14 @@ namespace agr {
 class BeliefPlanner {
  public:
   // exact: use the exact belief where the model allows it (else RAGE's particles).
-  BeliefPlanner(const AgrModel& model, SearchParams params, uint64_t seed, bool exact = true)
-      : m_(model), search_(model, params, seed), rng_(seed ^ 0xB5AD4ECEDA1CE2A9ull) {
+  // posterior_type (exact belief only): the root states' running type estimate is the
+  // exact posterior over the type (AgrModel::set_type_posterior), so the rewards call a
+  // type-specific delivery informed once the belief, not only the INSPECT_TYPE answers,
+  // is sure of the type; false: the published estimate from the answers alone.
+  BeliefPlanner(const AgrModel& model, SearchParams params, uint64_t seed, bool exact = true,
+                bool posterior_type = false)
+      : m_(model), search_(model, params, seed), rng_(seed ^ 0xB5AD4ECEDA1CE2A9ull),
+        posterior_type_(posterior_type) {
     if (exact && ExactBelief::supported(model)) belief_ = std::make_unique<ExactBelief>(model);
   }
 
@@ -50,6 +56,7 @@ class BeliefPlanner {
       // As many root states as simulations (the particle count without a count),
       // at most 2^18: they are draws with replacement from the exact posterior.
       const long count = std::min(simulations > 0 ? simulations : particles_, kMaxRoots);
+      if (posterior_type_) belief_->type_estimate_from_posterior();
       belief_->sample(static_cast<size_t>(std::max(1L, count)), rng_, roots_);
       search_.set_particles(roots_);
     }
@@ -81,6 +88,7 @@ class BeliefPlanner {
   std::unique_ptr<ExactBelief> belief_;
   std::vector<AgrState> roots_;
   long particles_ = 1;
+  bool posterior_type_ = false;
   static constexpr long kMaxRoots = 1L << 18;
 };
 
@@ -91,28 +99,58 @@ struct QualityEpisode {
   int wrong_type = 0;         // the worker's true type does not use the part
   int wrong_when_sure = 0;    // ... while the belief gave the true type >= 0.9
   double min_true_type = 1.0; // the lowest P(true type) at a delivery
+  // Model seconds (Timing; one per step when untimed) with a part the worker found
+  // missing not yet delivered, counting half of a step in which that began or ended:
+  // the native stand-in for the real run's worker waiting.
+  double waiting_seconds = 0.0;
+  double seconds_to_complete = -1.0;  // model seconds until the hotel was complete (-1: never)
 };
+
+// How long one robot action lasts in the model (Timing), 1 when the model is untimed.
+inline double action_seconds(const AgrModel& model, int action) {
+  const Timing& t = model.description().timing;
+  if (!model.description().rules.timed_steps || t.pace <= 0.0) return 1.0;
+  if (action == kPerceive) return t.perceive;
+  if (action == kInspectType) return t.inspect_type;
+  if (action == kInspectInventory) return t.inspect_inventory;
+  return t.bring;
+}
+
+// The omniscient robot of the native episodes (the reference of the waiting figures):
+// it sees the true world and brings the true type's parts that are neither mounted
+// nor on the table (and still in storage), those the worker waits for first, in part
+// order; otherwise it watches. No belief and no search.
+inline int omniscient_action(const AgrModel& model, const AgrState& world) {
+  const uint32_t missing = model.type_mask(world.type) & ~world.assembled & ~world.available &
+                           world.stocked & model.part_mask();
+  if (world.complete || missing == 0) return kPerceive;
+  const uint32_t pool = (world.needed & missing) ? (world.needed & missing) : missing;
+  return kFirstBring + __builtin_ctz(pool);
+}
 
 // One episode of the belief planner (exact = false: RAGE's own particle belief) on the
 // model; the environment starts from `type` / `available` when they are >= 0 (a
 // scenario's hotel type and inventory), else from the model's initial distribution.
+// omniscient: the omniscient robot acts instead of the planner (no search).
 inline QualityEpisode run_quality_episode(const AgrModel& model, const SearchParams& params, bool exact,
                                           long simulations, uint64_t seed, int max_steps, int type,
-                                          long long available) {
+                                          long long available, bool omniscient = false,
+                                          bool posterior_type = false) {
   const auto start = std::chrono::steady_clock::now();
   Rng env_rng(environment_seed(seed));
   AgrState world;
   model.sample_initial(world, env_rng);
   if (type >= 0) world.type = static_cast<uint8_t>(type);
   if (available >= 0) world.available = static_cast<uint32_t>(available) & model.part_mask();
-  BeliefPlanner planner(model, params, agent_seed(seed), exact);
+  BeliefPlanner planner(model, params, agent_seed(seed), exact, posterior_type);
   planner.reset(simulations);
   QualityEpisode out;
   double discount = 1.0;
   Diagnostics diag;
+  double clock = 0.0;
   for (int t = 0; t < max_steps; ++t) {
-    const int action = planner.plan(simulations, 0.0, &diag);
-    out.episode.simulations += diag.simulations;
+    const int action = omniscient ? omniscient_action(model, world) : planner.plan(simulations, 0.0, &diag);
+    if (!omniscient) out.episode.simulations += diag.simulations;
     const int part = AgrModel::bring_part(action);
     if (part >= 0) {
       const uint32_t b = 1u << part;
@@ -125,7 +163,12 @@ inline QualityEpisode run_quality_episode(const AgrModel& model, const SearchPar
       }
       out.min_true_type = std::min(out.min_true_type, sure);
     }
+    const bool waiting_before = world.needed != 0;
     const StepResult r = model.step(world, action, env_rng);
+    const double seconds = action_seconds(model, action);
+    out.waiting_seconds += seconds * 0.5 * ((waiting_before ? 1 : 0) + (world.needed != 0 ? 1 : 0));
+    clock += seconds;
+    if (world.complete && out.seconds_to_complete < 0.0) out.seconds_to_complete = clock;
     out.episode.discounted_return += discount * r.reward;
     out.episode.undiscounted_return += r.reward;
     discount *= model.discount(action);
@@ -134,7 +177,7 @@ inline QualityEpisode run_quality_episode(const AgrModel& model, const SearchPar
       out.episode.terminated = true;
       break;
     }
-    if (!planner.update(action, r.observation)) out.episode.ran_out_of_particles = true;
+    if (!omniscient && !planner.update(action, r.observation)) out.episode.ran_out_of_particles = true;
   }
   out.episode.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -66,6 +66,10 @@ class ExactBelief {
   // terminal. Returns false when no state explained the observation.
   bool update(int action, uint64_t observation);
 
+  // Make the common running type estimate read this posterior (AgrModel::set_type_posterior):
+  // for a planner whose rewards should judge "informed" by everything observed.
+  void type_estimate_from_posterior() { m_.set_type_posterior(base_, p_type()); }
+
   // One root state: hidden facts drawn from the posterior, the common estimates.
   AgrState sample(Rng& rng) const;
   void sample(size_t count, Rng& rng, std::vector<AgrState>& out) const;
