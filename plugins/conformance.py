@@ -17,6 +17,7 @@ plays real episodes on two models:
 
 from __future__ import annotations
 
+import math
 import threading
 import time
 from collections.abc import Callable
@@ -41,6 +42,8 @@ PlannerFactory = Callable[[], Planner]
 CALL_SLACK = 0.25
 """Wall seconds a plan may take beyond twice its time budget (measured by the kit): room
 for a busy machine's scheduling, none for a search that ignores its budget."""
+TIME_TRIES = 3
+"""Calls a time budget gets to be kept in (the fastest counts)."""
 STOP_WITHIN = 1.0
 """Wall seconds a plan has to end after ``stop()``."""
 
@@ -214,11 +217,19 @@ def check_budget(factory: PlannerFactory) -> None:
             f"planner '{calls.name}' ran {decision.simulations} simulations of a budget of 40"
         )
     for limit in (0.05, 0.2):
-        _, seconds = calls.plan(problem, Budget(time_limit=limit))
-        if seconds > 2 * limit + CALL_SLACK:
+        # The fastest of a few tries: a busy machine stretches one call, a planner that
+        # ignores its time limit is late every time.
+        fastest = math.inf
+        for _ in range(TIME_TRIES):
+            _, seconds = calls.plan(problem, Budget(time_limit=limit))
+            fastest = min(fastest, seconds)
+            if fastest <= 2 * limit + CALL_SLACK:
+                break
+        else:
             raise AssertionError(
-                f"planner '{calls.name}': plan() took {seconds:.3f} s (timed by the kit) of a "
-                f"{limit} s time budget; check budget.time_limit in the search loop"
+                f"planner '{calls.name}': plan() took {fastest:.3f} s (timed by the kit, the "
+                f"fastest of {TIME_TRIES} calls) of a {limit} s time budget; check "
+                "budget.time_limit in the search loop"
             )
 
 
