@@ -84,6 +84,30 @@ def classify_deliveries(
     return out
 
 
+SURE = 0.9
+"""The belief in the true type from which a wrong delivery is a wrong decision, not a
+wrong guess (issue 15's target: none once P(true type) ≥ 0.9)."""
+
+
+def belief_when_decided(
+    history: Sequence[events.Event], deliveries: Sequence[Delivery], hotel_type: str
+) -> list[float | None]:
+    """P(true type) of the robot's belief in effect at each delivery's decision.
+
+    The last ``belief`` event at or before the decision (None: no belief yet).
+    """
+    beliefs = [
+        (e.t, float(e.p_type[hotel_type]))
+        for e in history
+        if isinstance(e, events.BeliefUpdated) and hotel_type in e.p_type
+    ]
+    out: list[float | None] = []
+    for d in deliveries:
+        before = [p for t, p in beliefs if t <= d.decided_at]
+        out.append(before[-1] if before else None)
+    return out
+
+
 def count_verdicts(deliveries: Sequence[Delivery]) -> dict[str, int]:
     """``{needed, redundant, wrong}`` counts (every key present, zero included)."""
     return {v: sum(1 for d in deliveries if d.verdict == v) for v in VERDICTS}
@@ -127,6 +151,12 @@ def summarise(
         if kind == "bring" and e.data.get("outcome") != "succeeded":
             failed_deliveries += 1
     deliveries = classify_deliveries(history, wanted, initial)
+    sure = belief_when_decided(history, deliveries, s.hotel_type)
+    wrong_when_sure = sum(
+        1
+        for d, p in zip(deliveries, sure, strict=True)
+        if d.verdict == "wrong" and p is not None and p >= SURE
+    )
     decisions = [e for e in history if e.kind == events.DECISION]
     latencies = [float(e.data.get("seconds") or 0.0) for e in decisions]
     fallbacks = sum(
@@ -153,6 +183,7 @@ def summarise(
         "failed_deliveries": failed_deliveries,
         "needed_parts": sorted(wanted - initial),
         "wrong_parts_brought": sorted({d.part for d in deliveries if d.verdict == "wrong"}),
+        "wrong_when_sure": wrong_when_sure,
         "decisions": len(decisions),
         "mean_decision_latency": sum(latencies) / len(latencies) if latencies else None,
         "fallbacks": fallbacks,

@@ -187,6 +187,8 @@ def aggregate(summaries: Sequence[Mapping[str, Any]], failed: int = 0) -> dict[s
         "mean_robot_bring_time": _mean(s["robot_bring_time"] for s in summaries),
         "wrong_deliveries": sum(c["wrong"] for c in counts),
         "runs_with_wrong": sum(1 for c in counts if c["wrong"]),
+        # wrong deliveries decided while P(true type) >= 0.9 (older summaries: not counted)
+        "wrong_when_sure": sum(int(s.get("wrong_when_sure") or 0) for s in summaries),
         "redundant_deliveries": sum(c["redundant"] for c in counts),
         "runs_with_redundant": sum(1 for c in counts if c["redundant"]),
         "needs_missed": sum(c["missed"] for c in counts),

@@ -10,7 +10,8 @@ the machine's load. ``--runs`` seeds per scenario (20, the benchmark), ``--quick
 
 Prints per scenario and in total: completion, worker waiting, the ``omniscient``
 robot's completion and waiting for reference (when that planner is installed),
-wrong-type deliveries, redundant deliveries and needs missed.
+wrong-type deliveries (and those decided while the robot's belief gave the true type
+≥ 0.9: "wrong sure", the issue's target is none), redundant deliveries and needs missed.
 """
 
 from __future__ import annotations
@@ -169,6 +170,7 @@ def render(result: dict[str, Any]) -> str:
             "omni done",
             "omni waiting s",
             "wrong",
+            "wrong sure",
             "redundant",
             "missed",
         ],
@@ -181,6 +183,7 @@ def render(result: dict[str, Any]) -> str:
                 fmt(r["mean_worker_waiting_time"]),
                 *omni(r),
                 f"{r['wrong_deliveries']} in {r['runs_with_wrong']}",
+                r.get("wrong_when_sure", "-"),
                 f"{r['redundant_deliveries']} in {r['runs_with_redundant']}",
                 r["needs_missed"],
             ]

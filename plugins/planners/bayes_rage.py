@@ -14,10 +14,12 @@ changes aimed at the wasted deliveries (README, "Decision quality"):
 - ``guided=True``: rollouts act as a robot that knows the sampled world would (bring
   the true type's missing parts after the looks that make a delivery informed),
   instead of RAGE's greedy one-step trials;
-- ``max_backup=1``: a node below the root passes up its best action's value, not the
-  mean of every explored return (UCB tries every action of every new node, and a
-  look opens many nodes, so a look's mean was dragged down by the deliveries tried
-  below it; 0: RAGE's mean backup).
+- ``max_backup=16``: a node below the root passes up its best value among the actions
+  tried at least 16 times, not the mean of every explored return (UCB tries every
+  action of every new node, and a look opens many nodes, so a look's mean was dragged
+  down by the deliveries tried below it; 0: RAGE's mean backup). At 1 (the first
+  version) the best of single-sample values was biased upward, most where a look had
+  opened many young nodes, and bayes-rage looked on while the worker waited.
 
 Two more, after judging on the whole suite (README, "Decision quality"):
 
@@ -66,7 +68,7 @@ class BayesRagePlanner(NativePlanner):
         root: RootRule = "halving",
         exact: bool = True,
         guided: bool = True,
-        max_backup: int = 1,
+        max_backup: int = 16,
         shaping: bool = False,
         informed: TypeEvidence = "posterior",
     ) -> None:
