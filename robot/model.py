@@ -43,6 +43,9 @@ TUCKED = (0.0, -1.2, 0.0, -2.75, 0.0, 1.75, 0.785)
 BASE_LENGTH = 0.64
 BASE_WIDTH = 0.48
 RECT_MARGIN = 0.03  # clearance of the base rectangle when docked at a table, metres
+DECK_TOP = 0.40  # height of the base's top (the deck), metres
+ARM_MOUNT_X = -0.04  # panda_link0 (and the riser under it) ahead of the base centre, metres
+RISER_FRONT = ARM_MOUNT_X + 0.11  # the riser's front face; the free deck runs from here
 
 
 @dataclass(frozen=True)

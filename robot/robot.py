@@ -17,11 +17,21 @@ from agr.worlds.layout import overlap
 
 from .arm_planner import ArmPlanner, Config
 from .base_planner import Bounds2D, FootprintMap
+from .carry import DECK_CENTRE_X
 from .collision import saved_state
 from .faults import FaultInjector
 from .gripper import Gripper
 from .interface import SceneLike
-from .model import BASE_LENGTH, BASE_WIDTH, READY, RECT_MARGIN, BaseLimits, MobileManipulator
+from .model import (
+    ARM_MOUNT_X,
+    BASE_LENGTH,
+    BASE_WIDTH,
+    DECK_TOP,
+    READY,
+    RECT_MARGIN,
+    BaseLimits,
+    MobileManipulator,
+)
 from .ompl_util import quiet_ompl
 from .skills import Bring, LookAt, NavigateTo, PickBox, PlaceBox
 
@@ -31,7 +41,8 @@ STOW_CANDIDATES = ((0.20, 1.10), (0.18, 1.15), (0.22, 1.05), (0.15, 1.20), (0.25
 # Stop-overs between reaching out and stowing, same convention.
 VIA_CANDIDATES = ((0.45, 1.0), (0.40, 1.1), (0.50, 0.95))
 MODEL_NAME = "mobile_panda"  # what world files name this robot (robot.model)
-ARM_MOUNT_X = 0.08  # panda_link0 ahead of the base centre, metres
+# How far from the arm mount the base stops to pick up a box from the floor (metres).
+FLOOR_REACH = (0.42, 0.5)
 
 
 def base_limits_of(world: Any) -> BaseLimits:
@@ -80,6 +91,13 @@ class Robot:
         self.gripper = Gripper(self.model)
         self.arm_planner = ArmPlanner(self.model)
         self.bounds = bounds
+        self.floor_reach = FLOOR_REACH
+        # where the camera looks for a box dropped on the deck (base frame, metres)
+        self.deck_spot = (DECK_CENTRE_X, 0.0, DECK_TOP + 0.05)
+        # the way from the stowed pose down into the carrying pose the last pick took:
+        # the arm leaves that low pose the same way back, before planning anything else
+        self.carry_line: tuple[Config, ...] = ()
+        self.carry_approach: tuple[Config, ...] = ()  # its planned part, reused
         self._temporary: dict[str, tuple[Obstacle2D, int]] = {}
         self.stow = self._hand_down_configs(STOW_CANDIDATES, first_only=True)[0]
         self.vias = tuple(self._hand_down_configs(VIA_CANDIDATES))
@@ -214,6 +232,20 @@ class Robot:
             local = p.multiplyTransforms(inv_pos, inv_orn, pos, orn)
             moved = p.multiplyTransforms(new_pos, new_orn, *local)
             p.resetBasePositionAndOrientation(body, *moved, physicsClientId=c)
+
+    def carry_exit(self) -> tuple[tuple[Config, ...], tuple[Config, ...]]:
+        """The way from the carrying pose back to the stowed pose, if the arm is in it.
+
+        Empty when the arm is elsewhere. From just above the deck the arm planner has
+        little room to find a way out (with a box in the hand it often times out); back
+        the way the arm came down, nothing needs planning. Two parts: the straight way
+        up off the deck (to be run slowly, as it came down) and the planned way on.
+        """
+        line, way = self.carry_line, self.carry_approach
+        here = self.model.arm_positions()
+        if not line or max(abs(a - b) for a, b in zip(here, line[-1], strict=True)) > 0.05:
+            return (), ()
+        return tuple(reversed(line)), tuple(reversed(way))
 
     def hold_still(self) -> None:
         """Hold the arm and the head where they are."""

@@ -72,7 +72,6 @@ class LocateParams:
 ALREADY_THERE = object()
 """What :meth:`SkillNode.make` returns when there is nothing to do (the node succeeds)."""
 
-FLOOR_REACH = (0.42, 0.5)  # metres from the arm mount at which a box on the floor is picked
 DECK_SEEN_Z = 0.35  # metres: a box seen above this, over the base, lies on the deck (top 0.4)
 
 
@@ -192,7 +191,7 @@ class Navigate(SkillNode):
             if seen.get("on_robot"):
                 self.feedback_message = "the box lies on the robot's deck, within reach"
                 return ALREADY_THERE
-            goal = robot.approach_pose((seen["x"], seen["y"]), FLOOR_REACH)
+            goal = robot.approach_pose((seen["x"], seen["y"]), robot.floor_reach)
         else:
             if part not in scene.box_parts():
                 self.feedback_message = f"no box of part '{part}'"
@@ -304,7 +303,6 @@ class LocateBox(AgrLeaf):
     it the node fails with ``target_missing``.
     """
 
-    DECK_SPOT = (0.25, 0.0, 0.45)  # base frame: the deck in front of the arm
     BEARINGS_DEG = (0, 35, -35, 70, -70, 110, -110, 150, -150, 180)
     RANGES = (0.75, 1.2)  # metres from the base centre, on the floor
 
@@ -319,7 +317,7 @@ class LocateBox(AgrLeaf):
         robot = self.ctx.service("robot", self.name)
         base = robot.model.base_pose()
         c, s = math.cos(base.yaw), math.sin(base.yaw)
-        dx, dy, z = self.DECK_SPOT
+        dx, dy, z = robot.deck_spot  # base frame: the deck in front of the arm
         self.spots = [(base.x + c * dx - s * dy, base.y + s * dx + c * dy, z)]
         for r in self.RANGES:
             for deg in self.BEARINGS_DEG:

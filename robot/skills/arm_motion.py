@@ -47,13 +47,20 @@ def execute(
     allowed: frozenset[int] = frozenset(),
     slow: bool = False,
     trace: list[tuple[float, tuple[float, ...]]] | None = None,
+    speed: float = 1.0,
 ) -> Generator[None, float, FailureReason | None]:
-    """Run the arm through ``waypoints``; fail on an unplanned contact or a lost box."""
+    """Run the arm through ``waypoints``; fail on an unplanned contact or a lost box.
+
+    ``slow`` moves at ``SLOW`` of the arm's limits (in contact range); ``speed`` at any
+    other fraction of them.
+    """
     r = skill.robot
     m = r.model
     limits: JointLimits = m.arm_limits
     if slow:
-        limits = limits.scaled(SLOW, SLOW, SLOW)
+        speed = min(speed, SLOW)
+    if speed < 1.0:
+        limits = limits.scaled(speed, speed, speed)
     traj = JointTrajectory(waypoints, limits)
     t0 = skill.now
     holding = r.gripper.held is not None

@@ -2,13 +2,15 @@
 
 The base must already stand within reach (``bring`` drives to
 :meth:`Robot.approach_pose` first). The hand goes above the handle (OMPL), straight
-down around it, closes until both fingers touch it, and only then is the box attached
-(a fixed constraint). The box is lifted off its support, checked to move with the
-hand, and carried to the stowed pose above the deck.
+down around it in a straight line, closes until both fingers touch it, and only then
+is the box attached (a fixed constraint). The box is lifted off its support, checked
+to move with the hand, and brought to the carrying pose just above the deck
+(:mod:`agr.robot.carry`), so that a box slipping from the hand lands flat on the deck.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import random
 from typing import TYPE_CHECKING
@@ -16,7 +18,8 @@ from typing import TYPE_CHECKING
 import pybullet as p
 
 from ..arm_planner import Config
-from ..collision import saved_state
+from ..carry import carry_configs, straight_line
+from ..collision import HeldObject, saved_state
 from ..grasp import (
     MAX_TILT_COS,
     UPRIGHT,
@@ -36,11 +39,10 @@ if TYPE_CHECKING:
     from ..robot import Robot
 
 PRE_GRASP = 0.12  # metres above the handle
-LIFT = PRE_GRASP  # the lift goes back up to the pre-grasp pose
 GRASP_DEPTH = 0.004  # how far below the handle's centre the finger centre goes
 CLOSE_TIMEOUT = 2.0  # seconds for the fingers to reach the handle
 CLEARANCE_Z = 0.85  # metres: a held box whose pre-grasp is lower is raised here to clear the deck
-MAX_DESCENT_STEP = 0.6  # rad: the most any joint may turn on the straight way down
+MIN_RISE = 0.06  # metres: the shortest straight way down to a handle (the fingers' length)
 IK_RESTARTS = 40  # joint configurations IK restarts from when the arm's own finds nothing
 IK_RESTART_SEED = 1  # fixed: the same restarts every time, so picks repeat exactly
 
@@ -88,15 +90,17 @@ class PickBox(Skill):
         grasp = self._grasp_configs(pre_pos, grasp_pos, aligned_grasp_orientations(axis, up), body)
         if grasp is None:
             return self.fail(FailureReason.NO_PATH, "the handle is out of the arm's reach")
-        found, found_orn = grasp
-        pre, at = found
+        descent, found_orn, rise = grasp
+        pre = descent[0]
         clear_up = None
-        if pre_pos[2] < CLEARANCE_Z:
+        top = _along(grasp_pos, up, rise)
+        if top[2] < CLEARANCE_Z:
             with saved_state(m.client):
-                clear_up = m.inverse_kinematics(
-                    (pre_pos[0], pre_pos[1], CLEARANCE_Z), found_orn, pre
-                )
+                clear_up = m.inverse_kinematics((top[0], top[1], CLEARANCE_Z), found_orn, pre)
         r.gripper.open()
+        res = yield from self._clear_of(body)
+        if res is not None:
+            return res
         plan = plan_arm(self, pre, seed)
         if not plan.ok:
             assert plan.failure is not None
@@ -104,11 +108,6 @@ class PickBox(Skill):
         res = yield from execute(self, plan.waypoints, trace=self.arm_trace)
         if res is not None:
             return res
-        plan = plan_arm(self, at, seed + 1, ignore=frozenset({body}))
-        if not plan.ok:
-            assert plan.failure is not None
-            return self.fail(plan.failure, f"down to the handle: {plan.detail}")
-        descent = plan.waypoints
         res = yield from execute(self, descent, frozenset({body}), slow=True, trace=self.arm_trace)
         if res is not None:
             return res
@@ -146,30 +145,91 @@ class PickBox(Skill):
             return res
         z1 = p.getBasePositionAndOrientation(body, physicsClientId=m.client)[0][2]
         self.box_lift = z1 - z0
-        if not r.gripper.holding() or self.box_lift < LIFT * 0.7:
+        if not r.gripper.holding() or self.box_lift < rise * 0.7:
             r.gripper.release()
             return self.fail(FailureReason.GRASP_SLIPPED, "the box did not come up with the hand")
-        plan = plan_arm(self, r.stow, seed + 3, held=held)
+        goal = r.stow
+        plan = plan_arm(self, goal, seed + 3, held=held)
         if not plan.ok and clear_up is not None:
             # A box picked up low (from the floor or the deck) may still touch the base
             # at the lift's end: raise it straight up, clear of the deck, and plan again.
             res = yield from execute(self, (pre, clear_up), frozenset({body}), slow=True)
             if res is not None:
                 return res
-            plan = plan_arm(self, r.stow, seed + 4, held=held)
+            plan = plan_arm(self, goal, seed + 4, held=held)
         if not plan.ok:
             assert plan.failure is not None
             r.gripper.release()  # put it down where it is rather than carry it badly
-            return self.fail(plan.failure, f"to the stowed pose: {plan.detail}")
+            return self.fail(plan.failure, f"to the carrying pose: {plan.detail}")
         res = yield from execute(self, plan.waypoints, trace=self.arm_trace)
         if res is not None:
             return res
+        # from the stowed pose down into the carrying pose, low over the deck
+        carry = carry_configs(r, held, geometry)
+        way = self._way_into_carry(carry, held, seed + 5) if carry is not None else None
+        if carry is not None and way is not None:
+            res = yield from execute(self, way, trace=self.arm_trace)
+            if res is not None:
+                return res
+            # the last stretch straight down, to just above the deck
+            res = yield from execute(self, carry, slow=True, trace=self.arm_trace)
+            if res is not None:
+                return res
+            r.carry_line, r.carry_approach = carry, way
         if not r.gripper.holding():
             r.gripper.release()
             return self.fail(FailureReason.GRASP_SLIPPED, "the box is not in the hand")
         if slips:
             r.gripper.schedule_slip(self._now + slip_after)
         return None
+
+    def _way_into_carry(
+        self, carry: tuple[Config, ...], held: HeldObject, seed: int
+    ) -> tuple[Config, ...] | None:
+        """Joints from the stowed pose to the top of the way down into the carrying pose.
+
+        The carrying pose lies in a pocket of the arm's workspace (close to the shoulder,
+        low over the deck) that OMPL needs about a second to find a way into; the way
+        found first is kept on the robot and reused, re-checked, for later boxes.
+        """
+        r = self.robot
+        planner = r.arm_planner
+        known = r.carry_approach
+        if known:
+            way = (*known[:-1], carry[0])
+            if all(
+                planner.motion_valid(a, b, frozenset(), held) for a, b in itertools.pairwise(way)
+            ):
+                return way
+        plan = plan_arm(self, carry[0], seed, held=held)
+        if not plan.ok:
+            return None  # carried in the stowed pose, as before
+        return plan.waypoints
+
+    def _clear_of(self, body: int) -> Behaviour:
+        """Raise the open hand straight up if it is still around the box's handle.
+
+        After a slip in the carrying pose the box lies just below the open fingers; a
+        plan cannot start in contact with it, so the hand first backs off the way it
+        came down.
+        """
+        r = self.robot
+        m = r.model
+        checker = r.arm_planner.checker
+        here = m.arm_positions()
+        with saved_state(m.client):
+            stuck = not checker.valid(here) and checker.valid(here, frozenset({body}))
+            pos, orn = m.link_pose(m.grasp_link)
+        if not stuck:
+            return None
+        up_off, way_back = r.carry_exit()
+        line: tuple[Config, ...] | None = (*up_off, *way_back[1:])
+        if not up_off:
+            up = (pos[0], pos[1], pos[2] + PRE_GRASP)
+            line = straight_line(r, here, up, (orn[0], orn[1], orn[2], orn[3]), frozenset({body}))
+        if line is None:
+            return self.fail(FailureReason.COLLISION, "the hand cannot back off the box")
+        return (yield from execute(self, line, frozenset({body}), slow=True, trace=self.arm_trace))
 
     def _support_bodies(self, body: int) -> frozenset[int]:
         """The bodies touching the box (what it stands on; the robot when on its deck)."""
@@ -183,12 +243,16 @@ class PickBox(Skill):
 
     def _grasp_configs(
         self, pre_pos: Vec3, grasp_pos: Vec3, orientations: list[Quat], body: int
-    ) -> tuple[tuple[Config, Config], Quat] | None:
-        """Arm joints above and at the handle, for the first hand orientation that works.
+    ) -> tuple[tuple[Config, ...], Quat, float] | None:
+        """The straight way down to the handle (joints, top first), its hand orientation
+        and its height.
 
-        IK starts from the arm's joints; where that finds nothing (a box on the floor or
-        on the robot's deck, far from the arm's usual poses) it restarts from a fixed,
-        seeded set of joint configurations.
+        IK solves at the handle, starting from the arm's joints and, where that finds
+        nothing (a box on the floor or on the robot's deck, far from the arm's usual
+        poses), from a fixed, seeded set of joint configurations; the way down is traced
+        up from there towards ``pre_pos``. Close to the shoulder (a box on the deck) the
+        elbow stops the line early: the first line rising at least ``MIN_RISE`` is kept
+        when none reaches the full height.
         """
         r = self.robot
         m = r.model
@@ -200,20 +264,30 @@ class PickBox(Skill):
             tuple(rng.uniform(a, b) for a, b in zip(lo, hi, strict=True))
             for _ in range(IK_RESTARTS)
         ]
-        with saved_state(m.client):
-            for start in starts:
-                for orn in orientations:
-                    pre = m.inverse_kinematics(pre_pos, orn, start)
-                    if pre is None:
+        full = math.dist(pre_pos, grasp_pos)
+        fallback: tuple[tuple[Config, ...], Quat, float] | None = None
+        ignore = frozenset({body})
+        for start in starts:
+            for orn in orientations:
+                with saved_state(m.client):
+                    at = m.inverse_kinematics(grasp_pos, orn, start)
+                    if at is None or not checker.valid(at, ignore):
                         continue
-                    at = m.inverse_kinematics(grasp_pos, orn, pre)
-                    if at is None:
-                        continue
-                    if max(abs(a - b) for a, b in zip(pre, at, strict=True)) > MAX_DESCENT_STEP:
-                        continue  # another IK branch: the way down would not be straight
-                    if checker.valid(pre) and checker.valid(at, frozenset({body})):
-                        return (pre, at), orn
-        return None
+                line = straight_line(r, at, pre_pos, orn, ignore, partial=True)
+                assert line is not None
+                with saved_state(m.client):
+                    m.reset_arm(line[-1])
+                    rise = math.dist(m.link_pose(m.grasp_link)[0], grasp_pos)
+                    if not checker.valid(line[-1]):
+                        continue  # the top still touches the box
+                found = (tuple(reversed(line)), orn, rise)
+                if rise >= full - 0.005:
+                    return found
+                if fallback is None and rise >= MIN_RISE:
+                    fallback = found
+            if fallback is not None:
+                return fallback
+        return fallback
 
 
 def _along(point: Vec3, direction: Vec3, distance: float) -> Vec3:

@@ -8,13 +8,15 @@ the table at its spot.
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import TYPE_CHECKING
 
 import pybullet as p
 
 from ..arm_planner import Config
-from ..collision import HeldObject, saved_state
+from ..carry import grasp_frame_for_box
+from ..collision import saved_state
 from ..grasp import box_geometry
 from ..outcome import FailureReason
 from .arm_motion import execute, plan_arm
@@ -27,6 +29,8 @@ ABOVE = 0.12  # metres above the place pose to come from
 RELEASE_GAP = 0.006  # metres between the box bottom and the table at release
 PLACE_TOLERANCE = 0.03  # metres: how far from its spot a placed box may rest
 SETTLE = 0.4  # seconds for the box to come to rest
+CARRY_SPEED = 0.8  # of the arm's limits, up out of the carrying pose (the elbow is folded
+# tight there, and a loaded arm overshoots its commanded speeds at full speed)
 
 
 class PlaceBox(Skill):
@@ -58,17 +62,19 @@ class PlaceBox(Skill):
         geometry = box_geometry(m.client, body)
         z_com = drop.z - geometry.bottom_z + RELEASE_GAP
         configs: tuple[Config, Config] | None = None
-        current = m.arm_positions()
+        # IK from the stowed pose first (the arm's usual way to the table), then from
+        # where the arm is (the carrying pose, low over the deck) and the stop-overs
+        starts = (r.stow, m.arm_positions(), *r.vias)
+        checker = r.arm_planner.checker
         with saved_state(m.client):
-            for flip in (0.0, math.pi):
+            for start, flip in itertools.product(starts, (0.0, math.pi)):
                 box_orn = p.getQuaternionFromEuler((0.0, 0.0, drop.yaw + flip))
-                at_pose = self._grasp_pose((drop.x, drop.y, z_com), box_orn, held)
-                above_pose = self._grasp_pose((drop.x, drop.y, z_com + ABOVE), box_orn, held)
-                above = m.inverse_kinematics(*above_pose, current)
+                at_pose = grasp_frame_for_box(r, held, (drop.x, drop.y, z_com), box_orn)
+                above_pose = grasp_frame_for_box(r, held, (drop.x, drop.y, z_com + ABOVE), box_orn)
+                above = m.inverse_kinematics(*above_pose, start)
                 if above is None:
                     continue
                 at = m.inverse_kinematics(*at_pose, above)
-                checker = r.arm_planner.checker
                 if (
                     at is not None
                     and checker.valid(above, held=held)
@@ -79,6 +85,15 @@ class PlaceBox(Skill):
         if configs is None:
             return self.fail(FailureReason.NO_PATH, "the drop spot is out of the arm's reach")
         above, at = configs
+        up_off, way_back = r.carry_exit()
+        if up_off:
+            # out of the carrying pose the way the arm came in, to the stowed pose, from
+            # where the way to the table is the arm's usual one
+            res = yield from execute(self, up_off, slow=True, trace=self.arm_trace)
+            if res is None:
+                res = yield from execute(self, way_back, trace=self.arm_trace, speed=CARRY_SPEED)
+            if res is not None:
+                return res
         plan = plan_arm(self, above, seed, held=held)
         if not plan.ok:
             assert plan.failure is not None
@@ -121,18 +136,3 @@ class PlaceBox(Skill):
                 f"{bottom:.3f} m for a table at {drop.z:.3f} m",
             )
         return None
-
-    def _grasp_pose(
-        self, box_pos: tuple[float, float, float], box_orn: tuple[float, ...], held: HeldObject
-    ) -> tuple[tuple[float, float, float], tuple[float, ...]]:
-        """Where the grasp frame must be for the held box to be at ``box_pos``/``box_orn``."""
-        m = self.robot.model
-        # hand = box * inverse(hand->box); grasp frame = hand * (hand->grasp)
-        inv_pos, inv_orn = p.invertTransform(held.position, held.orientation)
-        hand_pos, hand_orn = p.multiplyTransforms(box_pos, box_orn, inv_pos, inv_orn)
-        hand_now = m.link_pose(m.hand_link)
-        grasp_now = m.link_pose(m.grasp_link)
-        hinv_pos, hinv_orn = p.invertTransform(*hand_now)
-        rel_pos, rel_orn = p.multiplyTransforms(hinv_pos, hinv_orn, *grasp_now)
-        g_pos, g_orn = p.multiplyTransforms(hand_pos, hand_orn, rel_pos, rel_orn)
-        return tuple(g_pos), tuple(g_orn)

@@ -8,8 +8,9 @@
 #   nothing): the fetch is retried, looking again.
 # - grasp_slipped (the box fell while carrying it), or a box that came to rest off its
 #   spot (place reports collision): the box is looked for with the robot's camera
-#   (locate_box), picked up again from where it lies (the deck, the floor), and
-#   delivered; the delivery is tried up to three times.
+#   (locate_box), picked up again from where it lies (the deck, where a box carried
+#   low lands upright; the floor), and delivered; the delivery is tried up to five
+#   times (every pick may slip again).
 # - a box that cannot be found or picked up again is reported lost: the planner then
 #   takes the part as unavailable. Any other failure reports the part not delivered
 #   (its box is still in storage, so it can be brought later).
@@ -35,7 +36,7 @@ root:
                       - find_box: {part: "{part}"}
                       - pick_box: {part: "{part}"}
             - retry:
-                attempts: 3
+                attempts: 5
                 child:
                   sequence:
                     name: deliver box

@@ -34,14 +34,16 @@
       <origin xyz="0 0 0.2"/>
       <geometry><box size="0.64 0.48 0.40"/></geometry>
     </collision>
-    <!-- the arm riser, under panda_link0 -->
+    <!-- the arm riser, under panda_link0: set back so that the deck in front of it
+         (x 0.07 … 0.32 m, 25 cm) is longer than a carried box is wide (16 cm), and a box
+         that slips from the hand in the carrying pose lands flat on it -->
     <visual>
-      <origin xyz="0.08 0 0.475"/>
+      <origin xyz="-0.04 0 0.475"/>
       <geometry><box size="0.22 0.22 0.15"/></geometry>
       <material name="agr_base_grey"/>
     </visual>
     <collision>
-      <origin xyz="0.08 0 0.475"/>
+      <origin xyz="-0.04 0 0.475"/>
       <geometry><box size="0.22 0.22 0.15"/></geometry>
     </collision>
     <!-- the mast that carries the camera head -->
@@ -104,7 +106,7 @@
   <joint name="arm_mount" type="fixed">
     <parent link="base_link"/>
     <child link="panda_link0"/>
-    <origin xyz="0.08 0 0.55"/>
+    <origin xyz="-0.04 0 0.55"/>
   </joint>
   <link name="panda_link0">
   	<inertial>
