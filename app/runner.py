@@ -32,6 +32,7 @@ from py_trees.common import Status
 
 from agr.app import events
 from agr.app.control import RunControl
+from agr.app.nodes import offtick
 from agr.app.nodes.decision import DecisionState, make_state_factory
 from agr.app.scenario import Scenario, load_scenario
 from agr.app.summary import summarise
@@ -116,6 +117,11 @@ class ScenarioRun:
         self._finished = threading.Event()
         self._folder_lock = threading.Lock()
         self.max_tick_seconds = 0.0
+        """The slowest tick of the tree in wall seconds (includes being preempted)."""
+        self.max_tick_cpu_seconds = 0.0
+        """The slowest tick in CPU seconds of the runner thread: the work the tick did."""
+        self.off_tick = offtick.OffTick()
+        """Renders and inference the leaves hand over, done between ticks (see _loop)."""
         self._reload_warning: str | None = None
 
     # --- interruption ------------------------------------------------------------
@@ -266,6 +272,7 @@ class ScenarioRun:
                     truth=self._truth,
                 ),
                 "camera_sink": self._camera_image,
+                offtick.SERVICE: self.off_tick,
             },
         )
 
@@ -450,6 +457,8 @@ class ScenarioRun:
             "reference": any(st.reference for st in states),
             "planner": next((st.name for st in states), self.planner_override),
             "max_tick_seconds": self.max_tick_seconds,
+            "max_tick_cpu_seconds": self.max_tick_cpu_seconds,
+            "off_tick_jobs": self.off_tick.jobs_run,
             "max_decision_tick_seconds": max((st.max_update_seconds for st in states), default=0.0),
             "max_decision_tick_cpu_seconds": max(
                 (st.max_update_cpu_seconds for st in states), default=0.0
@@ -487,10 +496,11 @@ class ScenarioRun:
                     )
                 break
             if step % tick_every == 0:
-                started = time.perf_counter()
+                started, cpu = time.perf_counter(), time.thread_time()
                 for _ in tree.root.tick():
                     pass
                 self.max_tick_seconds = max(self.max_tick_seconds, time.perf_counter() - started)
+                self.max_tick_cpu_seconds = max(self.max_tick_cpu_seconds, time.thread_time() - cpu)
                 statuses = _statuses(tree.root)
                 changes = {k: v for k, v in statuses.items() if last_status.get(k) != v}
                 if changes:
@@ -506,6 +516,12 @@ class ScenarioRun:
                 if self.worker.complete:
                     self._ended = "completed"
                     break
+                if self.off_tick.pending:
+                    # Renders and inference a leaf asked for: done now, between ticks,
+                    # on this thread (the one pybullet runs on); the clock stands still
+                    # and the tree is ticked again at the same simulated time.
+                    self.off_tick.run_pending()
+                    continue
                 held = [st for st in self._decision_states() if st.holds_clock(self.clock.now)]
                 if held:  # a plan is due: the simulation waits for it (wall time only)
                     held[0].wait(HOLD_WAIT)

@@ -13,7 +13,11 @@ under a :class:`Budget`), the *policy* it returns (a :class:`Decision`), and *be
 updating* (``update`` with the action taken and the observation received). Subclass
 :class:`PlannerBase` and implement ``_reset``, ``_plan``, ``_update`` and ``_belief``;
 the base class enforces the lifecycle (reset before planning, no update after the
-episode ended, actions in range) so every plugin behaves the same to its callers.
+episode ended, actions of the problem) so every plugin behaves the same to its callers.
+A planner speaks in typed values: ``plan`` returns ``Decision.of(action, ...)`` with an
+:class:`Action` of ``problem.actions``, and ``_update`` receives the :class:`Action`
+taken and the decoded :class:`Observation` (both are ints too, so plugins written for
+bare ids keep working).
 The problem a planner plans on, its typed actions and observations and the belief
 summary live one layer down, in :mod:`agr.plugins.pomdp` (re-exported here).
 """
@@ -24,11 +28,11 @@ import math
 import threading
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import metadata
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
-from agr.plugins.pomdp import Action, BeliefSummary, Observation, Problem, TrueState
+from agr.plugins.pomdp import Action, BeliefSummary, Observation, Problem, Step, TrueState
 from agr.worlds.yamlio import ConfigError, Location, did_you_mean
 
 __all__ = [
@@ -43,6 +47,7 @@ __all__ = [
     "PlannerError",
     "PluginError",
     "Problem",
+    "Step",
     "TrueState",
     "available",
     "check_belief_summary",
@@ -98,17 +103,29 @@ class Budget:
 
 @dataclass(frozen=True)
 class ActionValue:
-    """Search statistics of one candidate action at the root."""
+    """Search statistics of one candidate action at the root (``action``: an
+    :class:`Action`, or its bare id)."""
 
     action: int
     name: str
     visits: int
     value: float
 
+    @classmethod
+    def of(cls, action: Action, visits: int, value: float) -> ActionValue:
+        """The statistics of ``action``, named by it."""
+        return cls(action, action.name, visits, value)
+
 
 @dataclass(frozen=True)
 class Decision:
-    """The action a planner chose and what the search behind it looked like."""
+    """The action a planner chose and what the search behind it looked like.
+
+    ``action`` is one of ``problem.actions`` (an :class:`Action`; its bare int id is
+    accepted too, from older plugins) and ``name`` its name: build one with
+    :meth:`Decision.of`, which takes the name from the action. The decision node hands
+    on the checked decision with ``action`` always an :class:`Action` of the problem.
+    """
 
     action: int
     name: str
@@ -121,6 +138,34 @@ class Decision:
     """Why the action is a fallback (e.g. out of particles), or None for a planned one."""
     actions: tuple[ActionValue, ...] = ()
     extra: Mapping[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def of(
+        cls,
+        action: Action,
+        *,
+        simulations: int,
+        seconds: float,
+        particles: int,
+        tree_nodes: int = 0,
+        max_depth: int = 0,
+        fallback: str | None = None,
+        actions: tuple[ActionValue, ...] = (),
+        extra: Mapping[str, Any] | None = None,
+    ) -> Decision:
+        """The decision for ``action`` (named by it) and the search behind it."""
+        return cls(
+            action,
+            action.name,
+            simulations,
+            seconds,
+            particles,
+            tree_nodes,
+            max_depth,
+            fallback,
+            actions,
+            dict(extra or {}),
+        )
 
     @property
     def simulations_per_second(self) -> float:
@@ -143,7 +188,11 @@ class Planner(Protocol):
 
     def plan(self, budget: Budget) -> Decision: ...
 
-    def update(self, action: int, observation: int, terminal: bool = False) -> None: ...
+    def update(self, action: Action, observation: Observation, terminal: bool = False) -> None:
+        """The action taken and what it gave, typed (an :class:`Action` and an
+        :class:`Observation`, which are ints as well: a plugin written for bare ids
+        keeps working)."""
+        ...
 
     def belief(self) -> BeliefSummary: ...
 
@@ -162,34 +211,42 @@ def is_reference(planner: object) -> bool:
 
 
 def check_decision(problem: Problem, decision: object, planner: str) -> Decision:
-    """``decision`` if it is a well-formed :class:`Decision` of ``problem``.
+    """``decision`` if it is a well-formed :class:`Decision` of ``problem``, with its
+    ``action`` made the problem's :class:`Action` (a bare id is accepted).
 
     Raises :class:`PlannerError` with a sentence naming the planner and what to fix:
-    a wrong return type, an action id that is no int or out of range, a name that is
-    not the action's.
+    a wrong return type, an action that is not one of ``problem.actions`` (no int, out
+    of range, or an :class:`Action` of another problem), a name that is not the action's.
     """
     if not isinstance(decision, Decision):
         raise PlannerError(
             f"planner '{planner}': plan() returned {type(decision).__name__}, "
-            "expected agr.plugins.api.Decision"
+            "expected agr.plugins.api.Decision (Decision.of(action, ...))"
         )
     action = decision.action
     if isinstance(action, bool) or not isinstance(action, int):
         raise PlannerError(
             f"planner '{planner}': Decision.action is {type(action).__name__} {action!r}, "
-            "expected an int action id (problem.actions[i].id)"
+            "expected one of problem.actions (an Action)"
         )
     if not 0 <= action < problem.num_actions:
         raise PlannerError(
-            f"planner '{planner}': Decision.action {action} is out of range "
-            f"[0, {problem.num_actions}); use an id of problem.actions"
+            f"planner '{planner}': Decision.action {int(action)} is out of range "
+            f"[0, {problem.num_actions}); choose one of problem.actions"
         )
-    if decision.name != problem.action_name(action):
+    typed = problem.action(action)
+    if isinstance(action, Action) and not typed.same(action):
+        raise PlannerError(
+            f"planner '{planner}': Decision.action {action!r} is not an action of this "
+            f"problem (its action {int(action)} is {typed!r}); take actions from the "
+            "problem given to reset()"
+        )
+    if decision.name != typed.name:
         raise PlannerError(
             f"planner '{planner}': Decision.name {decision.name!r} is not the name of action "
-            f"{action} ({problem.action_name(action)!r}); use problem.action_name(action)"
+            f"{int(action)} ({typed.name!r}); build it with Decision.of(action, ...)"
         )
-    return decision
+    return decision if action is typed else replace(decision, action=typed)
 
 
 def check_belief_summary(problem: Problem, belief: object, planner: str) -> BeliefSummary:
@@ -293,17 +350,30 @@ class PlannerBase(ABC):
         return self._truth
 
     def update(self, action: int, observation: int, terminal: bool = False) -> None:
+        """The action taken and what it gave: typed (:class:`Action`,
+        :class:`Observation`) or bare ints, which are decoded here, so ``_update``
+        always receives the typed values. ValueError for an action or an observation
+        the problem does not have."""
         self._check_running("update")
-        n = self.problem.num_actions
-        if isinstance(action, bool) or not isinstance(action, int) or not 0 <= action < n:
-            raise ValueError(f"action: {action!r} is out of range [0, {n})")
-        if isinstance(observation, bool) or not isinstance(observation, int) or observation < 0:
-            raise ValueError(f"observation: must be an int >= 0, got {observation!r}")
+        typed_action, typed = self._typed(action, observation)
         self._steps += 1
         if terminal:
             self._ended = True
             return
-        self._update(action, observation)
+        self._update(typed_action, typed)
+
+    def _typed(self, action: object, observation: object) -> tuple[Action, Observation]:
+        problem = self.problem
+        n = problem.num_actions
+        if isinstance(action, bool) or not isinstance(action, int) or not 0 <= action < n:
+            raise ValueError(f"action: {action!r} is out of range [0, {n})")
+        if isinstance(observation, bool) or not isinstance(observation, int):
+            raise ValueError(f"observation: must be an int >= 0, got {observation!r}")
+        try:
+            decoded = problem.observation(action, observation)
+        except ValueError as exc:
+            raise ValueError(f"observation: {exc}") from exc
+        return decoded.action, decoded
 
     def belief(self) -> BeliefSummary:
         self.problem  # noqa: B018 - raises before reset
@@ -350,7 +420,8 @@ class PlannerBase(ABC):
     def _plan(self, budget: Budget) -> Decision: ...
 
     @abstractmethod
-    def _update(self, action: int, observation: int) -> None: ...
+    def _update(self, action: Action, observation: Observation) -> None:
+        """Move the belief on: ``action`` was taken and gave ``observation`` (decoded)."""
 
     @abstractmethod
     def _belief(self) -> BeliefSummary: ...

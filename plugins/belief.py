@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from typing import Protocol, runtime_checkable
 
 from agr import _native
-from agr.plugins.pomdp import BeliefSummary, Problem
+from agr.plugins.pomdp import Action, BeliefSummary, Observation, Problem
 
 
 @runtime_checkable
@@ -25,8 +25,9 @@ class BeliefUpdater(Protocol):
         """Start from the prior with ``particles`` samples, seeded by ``seed``."""
         ...
 
-    def update(self, action: int, observation: int) -> None:
-        """Move the belief to what it is after ``action`` gave ``observation``."""
+    def update(self, action: Action, observation: Observation) -> None:
+        """Move the belief to what it is after ``action`` gave ``observation`` (typed;
+        bare ints are accepted as well)."""
         ...
 
     @property
@@ -76,6 +77,8 @@ class ParticleFilter:
         return [model.sample_initial(self._rng) for _ in range(self._size)]
 
     def update(self, action: int, observation: int) -> None:
+        """Keep the particles that explain ``observation`` after ``action`` (an
+        :class:`Action` and :class:`Observation`, or their bare ints)."""
         model = self.problem.model
         self.problem.observation(action, observation)  # a clear error for a bad value
         after = _native.filter_particles(

@@ -96,8 +96,14 @@ class _Calls:
         except PlannerError as exc:
             raise AssertionError(str(exc)) from exc
 
-    def update(self, action: int, observation: int, terminal: bool = False) -> None:
-        self.call("update()", lambda: self.planner.update(action, observation, terminal))
+    def update(
+        self, problem: Problem, action: int, observation: int, terminal: bool = False
+    ) -> None:
+        """``update`` with the typed values the decision node passes (an :class:`Action`
+        and the decoded :class:`Observation`)."""
+        seen = problem.observation(action, observation)
+        what = f"update({seen.action.name}, {seen.describe()!r})"
+        self.call(what, lambda: self.planner.update(seen.action, seen, terminal))
 
     def belief(self, problem: Problem) -> None:
         raw, _ = self.call("belief()", self.planner.belief)
@@ -148,7 +154,7 @@ def play(
             )
         actions.append(decision.action)
         observation, _, terminal = problem.model.step(world, decision.action, env_rng)
-        calls.update(decision.action, observation, terminal)
+        calls.update(problem, decision.action, observation, terminal)
         if terminal:
             break
         calls.belief(problem)
@@ -190,7 +196,7 @@ def check_legal_actions(factory: PlannerFactory, simulations: int = 64) -> None:
     calls = _calls(factory)
     calls.reset(problem, 4, simulations)
     for part in problem.hotel.part_names[:-1]:
-        calls.update(problem.bring(part).id, 1)
+        calls.update(problem, problem.bring(part), 1)
     last = problem.bring(problem.hotel.part_names[-1])
     legal = {a.id for a in problem.actions if not a.is_bring} | {last.id}
     for _ in range(3):
@@ -200,7 +206,7 @@ def check_legal_actions(factory: PlannerFactory, simulations: int = 64) -> None:
                 f"planner '{calls.name}' chose {decision.name} after that box was delivered "
                 "(its box is gone under finite storage); respect problem.legal_actions(state)"
             )
-        calls.update(decision.action, 1 if decision.action == last.id else 0)
+        calls.update(problem, decision.action, 1 if decision.action == last else 0)
 
 
 def check_budget(factory: PlannerFactory) -> None:
@@ -253,7 +259,7 @@ def check_stop(factory: PlannerFactory) -> None:
         raise AssertionError(
             f"planner '{calls.name}': a stopped plan() must still return a Decision"
         ) from failure[0]
-    calls.update(_native.PERCEIVE, 0)  # a stopped plan leaves the belief usable
+    calls.update(problem, _native.PERCEIVE, 0)  # a stopped plan leaves the belief usable
 
 
 def check_lifecycle(factory: PlannerFactory) -> None:
@@ -273,10 +279,11 @@ def check_lifecycle(factory: PlannerFactory) -> None:
     else:
         raise AssertionError(f"planner '{name}': plan() before reset() must raise PlannerError")
     planner.reset(problem, 1, 16)
-    decision = planner.plan(Budget(simulations=8))
-    planner.update(decision.action, 0, terminal=True)
+    decision = check_decision(problem, planner.plan(Budget(simulations=8)), name)
+    seen = problem.observation(decision.action, 0)
+    planner.update(seen.action, seen, terminal=True)
     for what, call in (
-        ("update()", lambda: planner.update(decision.action, 0)),
+        ("update()", lambda: planner.update(seen.action, seen)),
         ("plan()", lambda: planner.plan(Budget(simulations=8))),
     ):
         try:
@@ -291,8 +298,9 @@ def check_lifecycle(factory: PlannerFactory) -> None:
                 f"planner '{name}': {what} after a terminal update must raise PlannerError"
             )
     planner.reset(problem, 1, 16)
+    beyond: Any = problem.num_actions  # no action of the problem, as a bare int
     try:
-        planner.update(problem.num_actions, 0)
+        planner.update(beyond, seen)
     except ValueError:
         pass
     else:
@@ -309,7 +317,9 @@ def check_belief(factory: PlannerFactory, simulations: int = 64) -> None:
         for _ in range(3):
             calls.belief(problem)
             decision, _ = calls.plan(problem, Budget(simulations=simulations))
-            calls.update(decision.action, 1 if decision.action >= _native.FIRST_BRING else 0)
+            calls.update(
+                problem, decision.action, 1 if decision.action >= _native.FIRST_BRING else 0
+            )
         calls.belief(problem)
 
 

@@ -6,12 +6,13 @@ the model is asked of the native core and handed out typed, so that no plugin (a
 no part of the app) re-implements it:
 
 - :class:`Action` — an action id with its kind and, for a delivery, the part it brings
-  (``problem.actions``, ``problem.action(3)``, ``problem.bring("yellow")``);
+  (``problem.actions``, ``problem.action(3)``, ``problem.bring("yellow")``); an
+  ``Action`` *is* its id, an ``int``, as an ``IntEnum`` member is;
 - :meth:`Problem.legal_actions` — the actions a state allows (a delivery needs a box
   left in storage under the workshop's finite storage);
 - :class:`Observation` — an observation value decoded: the parts a look reports, the
   hotel type an inspection reports, whether a delivery succeeded
-  (``problem.observation(action, value)``);
+  (``problem.observation(action, value)``, :meth:`Problem.step`); it *is* its value;
 - :class:`BeliefSummary` — a belief by name; :meth:`Problem.summarise` computes it from
   any particle set with the same code as the native planners' beliefs;
 - :class:`TrueState` — the true world, for reference planners only (see
@@ -48,18 +49,51 @@ _KIND_OF_ID: dict[int, ActionKind] = {
 }
 
 
-@dataclass(frozen=True)
-class Action:
-    """One action of the problem: its id in the model, its kind and the part it brings.
+class _Frozen(int):
+    """An int with read-only attributes: the base of the typed action and observation.
 
-    ``id`` is what ``model.step`` and ``Planner.update`` take; ``name`` is what logs and
-    ``Decision.name`` show (``perceive``, ``bring:yellow``).
+    Like an ``IntEnum`` member, a value *is* its integer (``model.step``, a bit mask or
+    a plain ``==`` take it as one), so code written for bare ids keeps working, while
+    its attributes name what the integer means.
     """
 
-    id: int
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"{type(self).__name__} is read-only: cannot set {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise AttributeError(f"{type(self).__name__} is read-only: cannot delete {name!r}")
+
+    def _set(self, **attributes: object) -> None:
+        for name, value in attributes.items():
+            object.__setattr__(self, name, value)
+
+
+class Action(_Frozen):
+    """One action of the problem: its id in the model, its kind and the part it brings.
+
+    An ``Action`` is its id (an ``int``): ``model.step(state, action, rng)`` takes it,
+    and ``problem.actions[action]`` gives it back. ``name`` is what logs and
+    ``Decision.name`` show (``perceive``, ``bring:yellow``). Get them from the problem
+    (``problem.actions``, ``problem.action(3)``, ``problem.bring("yellow")``,
+    ``problem.legal_actions(state)``), never build them.
+    """
+
     kind: ActionKind
-    part: str | None = None
+    part: str | None
     """The part a delivery brings; None for the three looks."""
+
+    def __new__(cls, id: int, kind: ActionKind, part: str | None = None) -> Action:
+        self = super().__new__(cls, id)
+        self._set(kind=kind, part=part)
+        return self
+
+    def __reduce__(self) -> tuple[type[Action], tuple[int, ActionKind, str | None]]:
+        return Action, (int(self), self.kind, self.part)
+
+    @property
+    def id(self) -> int:
+        """The plain integer id (for JSON, native calls and masks)."""
+        return int(self)
 
     @property
     def name(self) -> str:
@@ -69,13 +103,25 @@ class Action:
     def is_bring(self) -> bool:
         return self.kind == "bring"
 
+    def same(self, other: object) -> bool:
+        """Whether ``other`` is this action with the same kind and part (``==`` compares ids
+        only, as for ints)."""
+        return (
+            isinstance(other, Action)
+            and int(other) == int(self)
+            and (other.kind, other.part) == (self.kind, self.part)
+        )
+
     def __str__(self) -> str:
         return self.name
 
+    def __repr__(self) -> str:
+        part = f", {self.part!r}" if self.part is not None else ""
+        return f"Action({int(self)}, {self.kind!r}{part})"
 
-@dataclass(frozen=True)
-class Observation:
-    """An observation value of the model, decoded.
+
+class Observation(_Frozen):
+    """An observation of the model, decoded; it *is* its raw value (an ``int``).
 
     - after ``perceive``: ``parts`` are the parts reported assembled;
     - after ``inspect_inventory``: ``parts`` are the parts reported in the inventory;
@@ -85,16 +131,44 @@ class Observation:
       was lost for good (dropped where the robot could not find or reach it: the part
       is out of stock from then on).
 
-    ``value`` is the raw observation that ``model.step`` returns and ``Planner.update``
-    takes; the other fields are None where they do not apply.
+    ``action`` is the action that gave it; fields that do not apply are None. Get one
+    with ``problem.observation(action, value)`` (or ``problem.step``); a planner's
+    ``update`` receives it.
     """
 
     action: Action
-    value: int
-    parts: frozenset[str] | None = None
-    hotel_type: str | None = None
-    delivered: bool | None = None
-    lost: bool | None = None
+    parts: frozenset[str] | None
+    hotel_type: str | None
+    delivered: bool | None
+    lost: bool | None
+
+    def __new__(
+        cls,
+        action: Action,
+        value: int,
+        parts: frozenset[str] | None = None,
+        hotel_type: str | None = None,
+        delivered: bool | None = None,
+        lost: bool | None = None,
+    ) -> Observation:
+        self = super().__new__(cls, value)
+        self._set(action=action, parts=parts, hotel_type=hotel_type, delivered=delivered, lost=lost)
+        return self
+
+    def __reduce__(self) -> tuple[type[Observation], tuple[Any, ...]]:
+        return Observation, (
+            self.action,
+            int(self),
+            self.parts,
+            self.hotel_type,
+            self.delivered,
+            self.lost,
+        )
+
+    @property
+    def value(self) -> int:
+        """The raw observation as a plain int (what ``model.step`` returned)."""
+        return int(self)
 
     @property
     def ambiguous(self) -> bool:
@@ -111,6 +185,22 @@ class Observation:
             return f"inspect_type: {self.hotel_type or 'ambiguous'}"
         what = "assembled" if kind == "perceive" else "in the inventory"
         return f"{kind}: {what} {{{', '.join(sorted(self.parts or ()))}}}"
+
+    def __str__(self) -> str:
+        return self.describe()
+
+    def __repr__(self) -> str:
+        return f"Observation({self.describe()!r}, value={int(self)})"
+
+
+@dataclass(frozen=True)
+class Step:
+    """What one step of the model gave (:meth:`Problem.step`): the decoded observation,
+    the reward and whether the episode ended (the hotel is complete)."""
+
+    observation: Observation
+    reward: float
+    terminal: bool
 
 
 @dataclass(frozen=True)
@@ -179,11 +269,12 @@ class Problem:
         return (*looks, *brings)
 
     def action(self, action: int) -> Action:
-        """The action with this id; ValueError when there is none."""
+        """The action with this id (an :class:`Action` or a bare int); ValueError when
+        there is none, TypeError for something that is no action id."""
         if isinstance(action, bool) or not isinstance(action, int):
-            raise TypeError(f"action: expected an int id, got {type(action).__name__}")
+            raise TypeError(f"action: expected an Action or an int id, got {type(action).__name__}")
         if not 0 <= action < self.num_actions:
-            raise ValueError(f"action {action} is out of range [0, {self.num_actions})")
+            raise ValueError(f"action {int(action)} is out of range [0, {self.num_actions})")
         return self.actions[action]
 
     def action_name(self, action: int) -> str:
@@ -221,10 +312,14 @@ class Problem:
         return 1 << self.num_parts
 
     def observation(self, action: int, value: int) -> Observation:
-        """Decode the observation ``value`` that ``action`` gave (ValueError if it cannot)."""
+        """Decode the observation ``value`` that ``action`` gave (ValueError if it cannot).
+
+        Both may be typed already or bare ints (an :class:`Observation` is decoded again
+        for ``action``)."""
         a = self.action(action)
         if isinstance(value, bool) or not isinstance(value, int):
             raise TypeError(f"observation: expected an int value, got {type(value).__name__}")
+        value = int(value)
         count = self.observation_count(action)
         if not 0 <= value < count:
             raise ValueError(f"observation {value} of {a.name} is out of range [0, {count})")
@@ -241,6 +336,18 @@ class Problem:
         mask = self.model.decode(value)
         names = self.hotel.part_names
         return Observation(a, value, parts=frozenset(names[p] for p in _bits(mask)))
+
+    def step(self, state: _native.AgrState, action: int, rng: _native.Rng) -> Step:
+        """Step the generative model (``state`` changes in place) and decode what it gave.
+
+        The typed form of ``model.step(state, action, rng)``, which returns the raw
+        ``(observation, reward, terminal)``; planners' rollouts call the raw one (it is
+        the fast path), episode loops call this one and pass ``step.observation`` on to
+        ``Planner.update``.
+        """
+        a = self.action(action)
+        value, reward, terminal = self.model.step(state, int(a), rng)
+        return Step(self.observation(a, value), reward, terminal)
 
     def encode_parts(self, parts: Iterable[str]) -> int:
         """The observation value of a look that reports exactly ``parts``."""
@@ -399,6 +506,7 @@ __all__ = [
     "BeliefSummary",
     "Observation",
     "Problem",
+    "Step",
     "TrueState",
     "describe",
     "load_problem",

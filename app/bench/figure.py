@@ -95,7 +95,8 @@ def _plugin_episodes(
             undiscounted += reward
             discount *= problem.model.discount(decision.action)
             steps += 1
-            planner.update(decision.action, observation, terminal)
+            seen = problem.observation(decision.action, observation)  # typed for the plugin
+            planner.update(seen.action, seen, terminal)
             if terminal:
                 break
         out.append(

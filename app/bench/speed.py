@@ -137,7 +137,8 @@ def measure(
             if len(latencies) >= decisions:
                 break
             observation, _, terminal = model.step(world, decision.action, rng)
-            planner.update(decision.action, observation, terminal)
+            seen = problem.observation(decision.action, observation)  # typed for the plugin
+            planner.update(seen.action, seen, terminal)
             if terminal:
                 break
     seconds = sum(latencies)

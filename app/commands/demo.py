@@ -80,7 +80,8 @@ def run(args: argparse.Namespace) -> int:
             observation, reward, terminal = problem.model.step(world, decision.action, env_rng)
             total += discount * reward
             discount *= problem.model.discount(decision.action)
-            planner.update(decision.action, observation, terminal)
+            typed = problem.observation(decision.action, observation)  # typed for the plugin
+            planner.update(typed.action, typed, terminal)
             belief = "" if terminal else _belief_text(planner.belief().p_type)
             seen = describe_observation(problem, decision.action, observation)
             print(f"  t={t:3d}  {decision.name:22s} -> {seen:34s} r={reward:+6.1f}  {belief}")

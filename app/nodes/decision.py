@@ -70,7 +70,7 @@ from agr.plugins.api import (
     load_planner,
     planner_name,
 )
-from agr.plugins.pomdp import Problem, TrueState, rules_of
+from agr.plugins.pomdp import Action, Observation, Problem, TrueState, rules_of
 from agr.worlds import limits
 from agr.worlds.schema import spec
 from agr.worlds.yamlio import Location
@@ -137,7 +137,7 @@ class PlanJob:
         planner: Planner,
         budget: Budget,
         sim_started: float,
-        observed: tuple[int, int] | None = None,
+        observed: tuple[Action, Observation] | None = None,
     ) -> None:
         self.planner = planner
         self.budget = budget
@@ -262,7 +262,8 @@ class DecisionState:
         self._awaiting_stop = False
         self.left_behind: list[threading.Thread] = []
         self.disabled: str | None = None
-        self.history: list[tuple[int, int]] = []
+        self.history: list[tuple[Action, Observation]] = []
+        """Every (action, observation) the belief was updated with (for a replay)."""
         self.decisions: list[Decision] = []
         self.fallbacks: list[str] = []
         self.warnings: list[str] = []
@@ -358,7 +359,9 @@ class DecisionState:
         )
 
     # --- planning ----------------------------------------------------------------
-    def start_planning(self, now: float, observed: tuple[int, int] | None = None) -> None:
+    def start_planning(
+        self, now: float, observed: tuple[Action, Observation] | None = None
+    ) -> None:
         """Hand the planner thread its next job: the update with ``observed`` (the last
         task's action and observation), then the plan."""
         if self.disabled is not None:
@@ -457,10 +460,9 @@ class DecisionState:
         or belief summary is returned as (why, traceback) for the fallback."""
         if job.observed is None:
             return None
-        action, observation = job.observed
         if job.update_error is not None:
             exc, detail = job.update_error
-            seen = self.problem.observation(action, observation).describe()
+            seen = job.observed[1].describe()
             return f"planner '{self.name}' failed to update its belief with {seen}: {exc!r}", detail
         if not job.updated:
             return None  # abandoned inside update(): the observation is lost
@@ -514,15 +516,15 @@ class DecisionState:
     ) -> Decision:
         """The safe action instead of a plan; the belief is kept. Logged and printed."""
         self.fallbacks.append(why)
-        safe = self.problem.action_name(SAFE_ACTION)
+        safe = self.problem.action(SAFE_ACTION)
         if not quiet:
             self.warn(now, f"{self.node}: {why}; falling back to {safe} (belief kept)", detail)
-        return Decision(SAFE_ACTION, safe, 0, 0.0, 0, fallback=why)
+        return Decision.of(safe, simulations=0, seconds=0.0, particles=0, fallback=why)
 
     # --- the belief --------------------------------------------------------------
-    def consume(self, outcome: TaskOutcome, now: float) -> tuple[int, int] | None:
-        """The finished task's (action, observation) for the belief, or None when the
-        task observed nothing (or something the model cannot have produced)."""
+    def consume(self, outcome: TaskOutcome, now: float) -> tuple[Action, Observation] | None:
+        """The finished task's action and decoded observation for the belief, or None
+        when the task observed nothing (or something the model cannot have produced)."""
         task = self.current
         assert task is not None
         self.current = None
@@ -539,11 +541,11 @@ class DecisionState:
             )
             return None
         try:
-            self.problem.observation(task.action.id, observation)
+            decoded = self.problem.observation(task.action, observation)
         except (TypeError, ValueError) as exc:
             self.warn(now, f"{task.label}: {exc}; the belief is not updated")
             return None
-        return task.action.id, observation
+        return decoded.action, decoded
 
     def _belief(self, now: float) -> BeliefSummary | None:
         """The planner's checked belief summary (None, with a warning, if it fails)."""
@@ -590,7 +592,7 @@ def decision_event(
     """The ``decision`` event; ``seconds`` is the planning time the node measured."""
     return events.DecisionMade(
         now,
-        action=d.action,
+        action=int(d.action),
         name=d.name,
         simulations=d.simulations,
         seconds=d.seconds if seconds is None else seconds,
@@ -600,7 +602,9 @@ def decision_event(
         tree_nodes=d.tree_nodes,
         max_depth=d.max_depth,
         fallback=d.fallback,
-        actions=[events.CandidateAction(a.action, a.name, a.visits, a.value) for a in d.actions],
+        actions=[
+            events.CandidateAction(int(a.action), a.name, a.visits, a.value) for a in d.actions
+        ],
         task=task_ref(task),
     )
 

@@ -5,6 +5,10 @@ answers INSPECT_INVENTORY (which containers hold their part) and ``type`` answer
 INSPECT_TYPE. The observation goes to the blackboard key ``observation``; a failed
 observation (black frame, nothing in view, a frame lost to the injected camera
 dropout ``faults.perception.dropout``) makes the node fail with its reason.
+
+The observation (the plugin's renders and inference, and the camera image saved for
+the log) is made off the tick (:mod:`agr.app.nodes.offtick`): the node starts it when
+it starts and holds RUNNING until it is made and the observation's duration is over.
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ from agr.perception.observations import Observation
 from agr.worlds.schema import spec
 
 from .base import AgrLeaf
+from .offtick import Job, off_tick
 
 CAMERA_OF = {"workspace": "workspace", "inventory": "inventory", "type": "workspace"}
 """The overhead camera each observation looks through (the world's camera names)."""
@@ -45,9 +50,17 @@ class Perceive(AgrLeaf):
         super().__init__(ctx, node)
         self.started = 0.0
         self.result: Any = None
+        self.job: Job[None] | None = None
 
     def initialise(self) -> None:
         self.started = self.ctx.now()
+        self.result = None
+        what = f"{self.name}: observe the {self.spec.params.observe}"
+        self.job = off_tick(self.ctx).submit(what, self._observe)
+
+    def _observe(self) -> None:
+        """Make the observation, write it, publish it and save the camera image (off the
+        tick, at the simulated instant the node started)."""
         perception = self.ctx.service("perception", self.name)
         view = self.ctx.service("perception_view", self.name)
         method = {
@@ -81,6 +94,9 @@ class Perceive(AgrLeaf):
             sink(camera, [dataclasses.asdict(d) for d in r.detections])
 
     def update(self) -> Status:
+        if self.job is None or not self.job.done:
+            return Status.RUNNING  # the runner makes the observation after this tick
+        self.job.result()  # what the plugin raised, raised in the tick as before
         if self.ctx.now() - self.started < self.spec.params.seconds:
             return Status.RUNNING
         if not self.result.ok:
@@ -88,6 +104,11 @@ class Perceive(AgrLeaf):
             return Status.FAILURE
         self.feedback_message = f"observation {self.result.value}"
         return Status.SUCCESS
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID and self.job is not None:
+            self.job.cancel()  # stopped from above before the runner made it: never made
+            self.job = None
 
 
 def _build(ctx: BuildContext, node: NodeSpec, children: list[Behaviour]) -> Behaviour:

@@ -5,7 +5,10 @@ robot's camera), ``navigate: {to: found_box}``, ``holding`` and ``box_lost``.
 
 Each wraps one robot skill (``agr.robot``): the skill starts when the node starts, is
 stepped with every physics step by the run's clock, and its typed outcome decides the
-node's status. A failure writes its reason (``no_path``, ``grasp_slipped``, ...) to
+node's status. Nothing slow happens inside a tick: a skill's first step (where it plans
+its path or arm motion) and every camera render and classification are handed to the
+runner's off-tick queue (:mod:`.offtick`) and done between ticks, at the same
+simulated instant. A failure writes its reason (``no_path``, ``grasp_slipped``, ...) to
 ``failure`` so recovery branches and the delivery report can use it. A node stopped
 from above (a timeout, a hot reload) cancels its skill.
 """
@@ -26,6 +29,7 @@ from agr.worlds.geometry import Obstacle2D, Pose2D
 from agr.worlds.schema import spec
 
 from .base import AgrLeaf
+from .offtick import Job, off_tick
 
 
 @dataclass(frozen=True)
@@ -96,6 +100,8 @@ class SkillNode(AgrLeaf):
         self.skill: Any = None
         self.adapter: _StepWithClock | None = None
         self.params: dict[str, Any] = {}
+        self.first_step: Job[Any] | None = None
+        """The skill's first step, where it plans (a path, an arm motion): off the tick."""
 
     def make(self, robot: Any) -> Any:
         raise NotImplementedError
@@ -106,11 +112,17 @@ class SkillNode(AgrLeaf):
         self.params = {k: self.param(k) for k in vars(self.spec.params)}
         self.skill = self.make(robot)
         self.emit(events.SkillStarted(self.now(), self.skill_name, self.name, dict(self.params)))
+        self.first_step = None
         if self.skill is None or self.skill is ALREADY_THERE:
             return
-        self.skill.start()
-        self.skill.step(clock.now)
-        self.adapter = _StepWithClock(self.skill)
+        skill = self.skill
+        skill.start()
+        # The first step plans (OMPL, IK: up to the planner's timeout): the runner does it
+        # after this tick, at this simulated instant, before the clock steps the skill on.
+        self.first_step = off_tick(self.ctx).submit(
+            f"{self.name}: start {self.skill_name}", lambda: skill.step(clock.now)
+        )
+        self.adapter = _StepWithClock(skill)
         clock.add(self.adapter)
 
     def update(self) -> Status:
@@ -118,6 +130,10 @@ class SkillNode(AgrLeaf):
             return self._finish(False, "target_missing", self.feedback_message)
         if self.skill is ALREADY_THERE:
             return self._finish(True, None, self.feedback_message)
+        if self.first_step is not None:
+            if not self.first_step.done:
+                return Status.RUNNING
+            self.first_step.result()  # what the skill raised, raised in the tick as before
         self.report_progress()
         outcome = self.skill.outcome
         if outcome is None:
@@ -154,6 +170,8 @@ class SkillNode(AgrLeaf):
             and self.skill is not ALREADY_THERE
             and self.skill.outcome is None
         ):
+            if self.first_step is not None:
+                self.first_step.cancel()  # never started: nothing was planned
             self.skill.cancel()
             self.emit(
                 events.SkillFinished(
@@ -266,14 +284,32 @@ class LookAt(SkillNode):
 
 
 class FindBox(AgrLeaf):
-    """Checks with the robot camera that the box in front holds the wanted part."""
+    """Checks with the robot camera that the box in front holds the wanted part.
 
-    def update(self) -> Status:
+    The camera frame is rendered and classified off the tick (:mod:`.offtick`): the
+    node is RUNNING until the runner has done it, then succeeds or fails on the reading.
+    """
+
+    def __init__(self, ctx: BuildContext, node: NodeSpec) -> None:
+        super().__init__(ctx, node)
+        self.job: Job[Any] | None = None
+
+    def initialise(self) -> None:
         part = self.param("part")
         perception = self.ctx.service("perception", self.name)
         camera = self.ctx.service("robot_camera", self.name)
-        frame, truth = camera(part)
-        reading = perception.classify_box(frame, truth=truth)
+
+        def classify() -> Any:
+            frame, truth = camera(part)
+            return perception.classify_box(frame, truth=truth)
+
+        self.job = off_tick(self.ctx).submit(f"{self.name}: classify the box of {part}", classify)
+
+    def update(self) -> Status:
+        if self.job is None or not self.job.done:
+            return Status.RUNNING  # the runner renders and classifies after this tick
+        reading = self.job.result()
+        part = self.param("part")
         ok = reading.part == part and reading.confidence >= self.spec.params.min_confidence
         self.emit(
             events.ObservationMade(
@@ -293,15 +329,20 @@ class FindBox(AgrLeaf):
         self.feedback_message = f"found {part} ({reading.confidence:.2f})"
         return Status.SUCCESS
 
+    def terminate(self, new_status: Status) -> None:
+        if self.job is not None:
+            self.job.cancel()  # a frame not rendered yet is never rendered
+            self.job = None
+
 
 class LocateBox(AgrLeaf):
     """Looks for the part's box around the robot with its own (mast) camera.
 
     The head points at the robot's deck and then at the floor around the robot, one
-    spot after another; after each look the camera frame is searched for the box
-    (:func:`agr.perception.locate.locate_body`). The first sighting is written to
-    ``box_seen`` (where, and whether it lies on the robot's deck); when no spot shows
-    it the node fails with ``target_missing``.
+    spot after another; after each look the camera frame is rendered and searched for
+    the box (:func:`agr.perception.locate.locate_body`) off the tick (:mod:`.offtick`).
+    The first sighting is written to ``box_seen`` (where, and whether it lies on the
+    robot's deck); when no spot shows it the node fails with ``target_missing``.
     """
 
     DECK_SPOT = (0.25, 0.0, 0.45)  # base frame: the deck in front of the arm
@@ -314,6 +355,8 @@ class LocateBox(AgrLeaf):
         self.look: Any = None
         self.adapter: _StepWithClock | None = None
         self.looks = 0
+        self.search: Job[Any] | None = None
+        """The search of the last look's frame, done off the tick (:mod:`.offtick`)."""
 
     def initialise(self) -> None:
         robot = self.ctx.service("robot", self.name)
@@ -327,6 +370,7 @@ class LocateBox(AgrLeaf):
                 self.spots.append((base.x + r * math.cos(a), base.y + r * math.sin(a), 0.05))
         self.looks = 0
         self.look = None
+        self.search = None
         self.publish(
             events.SKILL_STARTED,
             skill="locate_box",
@@ -339,16 +383,25 @@ class LocateBox(AgrLeaf):
         part = self.param("part")
         if part not in robot.scene.box_parts():
             return self._end(False, f"no box of part '{part}'")
-        if self.look is not None and self.look.outcome is None:
-            return Status.RUNNING
-        if self.look is not None:  # a look ended: search its frame
-            self._detach()
-            self.look = None
-            seen = self._search(robot, part)
+        if self.search is not None:  # the frame of the last look is being searched
+            if not self.search.done:
+                return Status.RUNNING
+            sighting, self.search = self.search.result(), None
+            seen = self._seen(robot, part, sighting)
             if seen is not None:
                 self.write("box_seen", seen)
                 where = "on the robot's deck" if seen["on_robot"] else "on the floor"
                 return self._end(True, f"saw it {where} at ({seen['x']:.2f}, {seen['y']:.2f})")
+        elif self.look is not None:
+            if self.look.outcome is None:
+                return Status.RUNNING
+            self._detach()  # a look ended: search its frame, off the tick
+            self.look = None
+            self.search = off_tick(self.ctx).submit(
+                f"{self.name}: search the frame for the box of {part}",
+                lambda: self._search(robot, part),
+            )
+            return Status.RUNNING
         while self.spots:
             look = robot.look_at(self.spots.pop(0))
             look.start()
@@ -363,13 +416,18 @@ class LocateBox(AgrLeaf):
             return Status.RUNNING
         return self._end(False, f"not seen in {self.looks} looks around the robot")
 
-    def _search(self, robot: Any, part: str) -> dict[str, Any] | None:
+    @staticmethod
+    def _search(robot: Any, part: str) -> Any:
+        """Render the mast camera and find the box's pixels in it (the off-tick part)."""
         from agr.perception.cameras import mounted_camera, render
         from agr.perception.locate import locate_body
 
         pos, orn = robot.model.camera_pose()
         frame = render(robot.client, mounted_camera("robot", pos, orn), segmentation=True)
-        sighting = locate_body(frame, robot.scene.box_body(part))
+        return locate_body(frame, robot.scene.box_body(part))
+
+    def _seen(self, robot: Any, part: str, sighting: Any) -> dict[str, Any] | None:
+        """Publish what the search found; where the box is, or None when not in view."""
         self.publish(
             events.OBSERVATION,
             action="locate_box",
@@ -408,6 +466,9 @@ class LocateBox(AgrLeaf):
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.INVALID and self.look is not None and self.look.outcome is None:
             self.look.cancel()
+        if self.search is not None:
+            self.search.cancel()  # a frame not searched yet is never rendered
+            self.search = None
         self._detach()
 
     def _detach(self) -> None:
