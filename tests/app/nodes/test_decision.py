@@ -16,7 +16,15 @@ from agr.app import events
 from agr.app.nodes import decision as decision_module
 from agr.app.nodes.decision import AgrDecision, DecisionState
 from agr.app.tasks import Task, TaskOutcome
-from agr.plugins.api import BeliefSummary, Budget, Decision, Planner, PluginError
+from agr.plugins.api import (
+    Action,
+    BeliefSummary,
+    Budget,
+    Decision,
+    Observation,
+    Planner,
+    PluginError,
+)
 from agr.plugins.planners.native import RagePlanner
 from agr.plugins.pomdp import Problem, TrueState
 
@@ -342,3 +350,28 @@ def test_a_failing_update_is_a_fallback_with_its_traceback(small: Problem, clock
     assert node.state.updates == 0 and "failed to update its belief" in warnings_of(bus)[0]
     logged = next(e for e in bus.history if e.kind == events.LOG and "traceback" in e.data)
     assert "KeyError" in logged.data["traceback"]
+
+
+class Receives(RagePlanner):
+    """RAGE behind a plugin's own ``update`` (no PlannerBase decoding): what it gets."""
+
+    received: ClassVar[list[tuple[object, object]]] = []
+
+    def update(self, action: int, observation: int, terminal: bool = False) -> None:
+        self.received.append((action, observation))
+        super().update(action, observation, terminal)
+
+
+def test_the_planner_is_updated_with_the_typed_action_and_observation(
+    small: Problem, clock: Any
+) -> None:
+    node, _ = node_with(Receives(), small, clock)
+    run_until_decided(node, clock)
+    task = current_task()
+    report(task)
+    run_until_decided(node, clock)
+    ((action, observation),) = Receives.received
+    assert isinstance(action, Action) and action.same(task.action)
+    assert isinstance(observation, Observation) and observation.action is action
+    assert observation.value == (1 if task.action.is_bring else 0)
+    assert node.state.history == [(action, observation)]  # what a replacement replays
