@@ -75,3 +75,30 @@ def test_the_example_plays_the_figure_experiment(
     (row,) = json.loads(capsys.readouterr().out)["rows"]
     assert (row["planner"], row["episodes"]) == ("rollout", 2)
     assert row["mean_steps"] >= 1
+
+
+def test_the_example_is_timed_by_bench_speed(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["bench", "speed", "--planner", "rollout", "--world", "workshop", "--sims", "16"]
+    assert main([*args, "--decisions", "2", "--threads", "1", "--no-memory", "--json"]) == 0
+    (row,) = json.loads(capsys.readouterr().out)["rows"]
+    assert (row["planner"], row["decisions"]) == ("rollout", 2)
+
+
+def test_the_example_is_in_the_dashboards_planner_menu() -> None:
+    from agr.app.dashboard.server import plugin_names
+
+    assert "rollout" in plugin_names(PLANNER_GROUP)
+
+
+@pytest.mark.slow
+def test_the_example_runs_in_bench_scenario(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scenario = tmp_path / "example.yaml"
+    scenario.write_text(SCENARIO.format(world=builtin_world("workshop")))
+    args = ["bench", "scenario", "--scenario", str(scenario), "--planner", "rollout"]
+    args += ["--runs", "1", "--jobs", "1", "--quiet", "--out", str(tmp_path / "b"), "--json"]
+    assert main(args) == 0
+    result = json.loads(capsys.readouterr().out)
+    (run,) = result["per_run"]
+    assert run["planner"] == "rollout" and result["runs"] == 1

@@ -47,6 +47,7 @@ def test_four_hundred_decisions_keep_one_belief(tmp_path: Path) -> None:
     # The decision node's own work in a tick stays under 50 ms over the whole run
     # (CPU time of the tick thread; a collector pause would count, see runner.FREEZE).
     assert summary["max_decision_tick_cpu_seconds"] < 0.05
+    assert summary["max_tick_cpu_seconds"] <= 0.05  # the whole tree too (renders off the tick)
     events = list(read_events(out / "events.jsonl"))
     entropy = [float(e.data["entropy"]) for e in events if e.kind == "belief"]
     assert len(entropy) >= 399
