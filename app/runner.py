@@ -55,6 +55,10 @@ never collected; those of a run live until its end anyway.
 HOLD_WAIT = 0.005
 """Wall seconds the loop waits for a due plan before it ticks the tree again."""
 
+MAX_RETICKS = 64
+"""Ticks at one simulated instant for off-tick work (a sequence of leaves each waiting
+for a render); past it the clock steps on, so no tree can hold simulated time forever."""
+
 
 @dataclass
 class RunResult:
@@ -487,6 +491,7 @@ class ScenarioRun:
         last_status: dict[int, str] = {}
         pending: list[_Tree] = []
         step = 0
+        reticks = 0  # ticks at this step for off-tick work (see MAX_RETICKS)
         while self.clock.now < s.limits.sim_seconds:
             if not self.control.wait_turn(self.clock.now):
                 if self._interrupted is None:
@@ -521,7 +526,9 @@ class ScenarioRun:
                     # on this thread (the one pybullet runs on); the clock stands still
                     # and the tree is ticked again at the same simulated time.
                     self.off_tick.run_pending()
-                    continue
+                    reticks += 1
+                    if reticks < MAX_RETICKS:
+                        continue
                 held = [st for st in self._decision_states() if st.holds_clock(self.clock.now)]
                 if held:  # a plan is due: the simulation waits for it (wall time only)
                     held[0].wait(HOLD_WAIT)
@@ -547,6 +554,7 @@ class ScenarioRun:
                 self.progress(f"[{self.clock.now:7.1f} s] tree reloaded")
             self.clock.step()
             step += 1
+            reticks = 0
         tree.root.stop(Status.INVALID)
 
     def _publish_poses(self) -> None:

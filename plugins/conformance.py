@@ -265,8 +265,8 @@ def check_stop(factory: PlannerFactory) -> None:
 def check_lifecycle(factory: PlannerFactory) -> None:
     """Planning before reset, and updating after the episode ended, are clear errors."""
     problem = small_hotel()
-    planner = _calls(factory).planner
-    name = planner_name(planner)
+    calls = _calls(factory)
+    planner, name = calls.planner, calls.name
     try:
         planner.plan(Budget(simulations=8))
     except PlannerError:
@@ -278,10 +278,10 @@ def check_lifecycle(factory: PlannerFactory) -> None:
         ) from exc
     else:
         raise AssertionError(f"planner '{name}': plan() before reset() must raise PlannerError")
-    planner.reset(problem, 1, 16)
-    decision = check_decision(problem, planner.plan(Budget(simulations=8)), name)
+    calls.reset(problem, 1, 16)
+    decision, _ = calls.plan(problem, Budget(simulations=8))
     seen = problem.observation(decision.action, 0)
-    planner.update(seen.action, seen, terminal=True)
+    calls.update(problem, seen.action, seen, terminal=True)
     for what, call in (
         ("update()", lambda: planner.update(seen.action, seen)),
         ("plan()", lambda: planner.plan(Budget(simulations=8))),
