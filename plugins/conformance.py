@@ -17,6 +17,7 @@ plays real episodes on two models:
 
 from __future__ import annotations
 
+import math
 import threading
 import time
 from collections.abc import Callable
@@ -41,6 +42,8 @@ PlannerFactory = Callable[[], Planner]
 CALL_SLACK = 0.25
 """Wall seconds a plan may take beyond twice its time budget (measured by the kit): room
 for a busy machine's scheduling, none for a search that ignores its budget."""
+TIME_TRIES = 3
+"""Calls a time budget gets to be kept in (the fastest counts)."""
 STOP_WITHIN = 1.0
 """Wall seconds a plan has to end after ``stop()``."""
 
@@ -220,20 +223,46 @@ def check_budget(factory: PlannerFactory) -> None:
             f"planner '{calls.name}' ran {decision.simulations} simulations of a budget of 40"
         )
     for limit in (0.05, 0.2):
-        _, seconds = calls.plan(problem, Budget(time_limit=limit))
-        if seconds > 2 * limit + CALL_SLACK:
+        # The fastest of a few tries: a busy machine stretches one call, a planner that
+        # ignores its time limit is late every time.
+        fastest = math.inf
+        for _ in range(TIME_TRIES):
+            _, seconds = calls.plan(problem, Budget(time_limit=limit))
+            fastest = min(fastest, seconds)
+            if fastest <= 2 * limit + CALL_SLACK:
+                break
+        else:
             raise AssertionError(
-                f"planner '{calls.name}': plan() took {seconds:.3f} s (timed by the kit) of a "
-                f"{limit} s time budget; check budget.time_limit in the search loop"
+                f"planner '{calls.name}': plan() took {fastest:.3f} s (timed by the kit, the "
+                f"fastest of {TIME_TRIES} calls) of a {limit} s time budget; check "
+                "budget.time_limit in the search loop"
             )
 
 
 def check_stop(factory: PlannerFactory) -> None:
-    """A plan asked to ``stop()`` from another thread ends soon (if the planner can stop)."""
-    calls = _calls(factory)
-    stop = getattr(calls.planner, "stop", None)
-    if not callable(stop):
+    """A plan asked to ``stop()`` from another thread ends soon (if the planner can stop).
+
+    The first of a few tries (each with a fresh planner) that ends in time counts: a
+    busy machine can keep one plan's thread off the cores past the limit, a planner
+    that ignores ``stop()`` overruns every time.
+    """
+    if not callable(getattr(_calls(factory).planner, "stop", None)):
         return  # the decision node leaves such a plan behind instead
+    for _ in range(TIME_TRIES):
+        stopped = _stop_once(factory)
+        if stopped is not None:
+            stopped.update(small_hotel(), _native.PERCEIVE, 0)  # the belief is still usable
+            return
+    raise AssertionError(
+        f"planner '{_name(factory)}': plan() went on for more than {STOP_WITHIN} s after "
+        f"stop() ({TIME_TRIES} tries); end the search loop when self.stop_requested is true"
+    )
+
+
+def _stop_once(factory: PlannerFactory) -> _Calls | None:
+    """Start a plan of the core's largest budget and stop it: the planner when the plan
+    ended within :data:`STOP_WITHIN`, None when it went on."""
+    calls = _calls(factory)
     problem = small_hotel()
     calls.reset(problem, 6, 256)
     done = threading.Event()
@@ -249,17 +278,15 @@ def check_stop(factory: PlannerFactory) -> None:
 
     threading.Thread(target=run, daemon=True).start()
     time.sleep(0.05)
+    stop = getattr(calls.planner, "stop")  # noqa: B009 - an optional capability
     stop()
     if not done.wait(STOP_WITHIN):
-        raise AssertionError(
-            f"planner '{calls.name}': plan() went on for more than {STOP_WITHIN} s after "
-            "stop(); end the search loop when self.stop_requested is true"
-        )
+        return None
     if failure:
         raise AssertionError(
             f"planner '{calls.name}': a stopped plan() must still return a Decision"
         ) from failure[0]
-    calls.update(problem, _native.PERCEIVE, 0)  # a stopped plan leaves the belief usable
+    return calls
 
 
 def check_lifecycle(factory: PlannerFactory) -> None:
