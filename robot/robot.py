@@ -42,7 +42,7 @@ STOW_CANDIDATES = ((0.20, 1.10), (0.18, 1.15), (0.22, 1.05), (0.15, 1.20), (0.25
 VIA_CANDIDATES = ((0.45, 1.0), (0.40, 1.1), (0.50, 0.95))
 MODEL_NAME = "mobile_panda"  # what world files name this robot (robot.model)
 # How far from the arm mount the base stops to pick up a box from the floor (metres).
-FLOOR_REACH = (0.42, 0.5)
+FLOOR_REACH = (0.52, 0.62)
 
 
 def base_limits_of(world: Any) -> BaseLimits:

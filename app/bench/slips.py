@@ -7,8 +7,10 @@ tilted; anywhere else, e.g. wedged at the rack, is "other"). Then the fault is t
 off and the recovery the shipped tree runs is tried with the robot's skills: a box on
 the deck is picked up where it lies, one elsewhere is driven to and picked up from
 there; a picked box is delivered to the inventory table. The table counts landings
-and, per landing, re-picks and deliveries. Everything is seeded (the fault injector's
-seed), so the figures do not depend on the machine.
+and, per landing, re-picks and deliveries. With ``--floor`` the box is instead stood
+upright on the floor near the robot (a seeded spot and heading), which measures the
+re-pick from the floor on its own. Everything is seeded (the fault injector's seed,
+the spot's), so the figures do not depend on the machine.
 """
 
 from __future__ import annotations
@@ -52,6 +54,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seeds", type=arg.positive_int, default=16, help="seeds per part")
     parser.add_argument("--seed", type=arg.seed, default=0, help="first seed")
     parser.add_argument(
+        "--floor",
+        action="store_true",
+        help="instead of slipping it, stand the box upright on the floor near the robot "
+        "(a seeded spot and heading) and measure the re-pick from there",
+    )
+    parser.add_argument(
         "--part",
         action="append",
         default=None,
@@ -61,12 +69,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
     parts = args.part or ["yellow", "dark_green"]
+    one = one_floor_box if args.floor else one_slip
     slips = [
-        asdict(one_slip(Path(args.world), seed, part))
+        asdict(one(Path(args.world), seed, part))
         for part in parts
         for seed in range(args.seed, args.seed + args.seeds)
     ]
-    return {"world": str(args.world), "slips": slips, "table": _table(slips)}
+    return {
+        "world": str(args.world),
+        "floor": bool(args.floor),
+        "slips": slips,
+        "table": _table(slips),
+    }
 
 
 def one_slip(world: Path, seed: int, part: str) -> Slip:
@@ -101,29 +115,89 @@ def one_slip(world: Path, seed: int, part: str) -> Slip:
         lo, _ = p.getAABB(body, physicsClientId=c)
         landing = "deck" if on_deck else "floor" if lo[2] < FLOOR_Z else "other"
         faults.faults = {}  # the re-pick and the delivery run without the fault
-        if not on_deck:
-            pos, _ = p.getBasePositionAndOrientation(body, physicsClientId=c)
-            goal = robot.approach_pose((pos[0], pos[1]), robot.floor_reach)
-            if goal is None:
-                return Slip(seed, part, True, landing, tilt, False, False, "no pose reaches it")
-            drive = run_skill(robot.navigate_to(goal), clock)
-            if not drive.succeeded:
-                return Slip(seed, part, True, landing, tilt, False, False, drive.detail)
-        pick = run_skill(robot.pick_box(part), clock)
-        if not pick.succeeded:
-            return Slip(seed, part, True, landing, tilt, False, False, f"pick: {pick.detail}")
-        drop = scene.inventory_drop_pose(part)
-        goal = robot.approach_pose((drop.x, drop.y))
-        if goal is None:
-            return Slip(seed, part, True, landing, tilt, True, False, "no pose reaches the drop")
-        for skill in (robot.navigate_to(goal), robot.place_box(part)):
-            done = run_skill(skill, clock)
-            if not done.succeeded:
-                detail = f"{done.skill}: {done.detail}"
-                return Slip(seed, part, True, landing, tilt, True, False, detail)
-        return Slip(seed, part, True, landing, tilt, True, True, "delivered")
+        slip = Slip(seed, part, True, landing, tilt, False, False, "")
+        return _recover(scene, robot, clock, slip)
     finally:
         scene.close()
+
+
+def one_floor_box(world: Path, seed: int, part: str) -> Slip:
+    """The box of ``part`` stood upright on the floor near the robot, then the recovery.
+
+    The spot (0.9–1.3 m from the robot, any bearing) and the box's heading are drawn
+    from ``seed``; spots in an obstacle are redrawn.
+    """
+    import random
+
+    import pybullet as p
+
+    from agr.robot.robot import Robot
+    from agr.worlds.clock import SimClock
+    from agr.worlds.scene import Scene
+
+    scene = Scene.from_file(world)
+    try:
+        clock = SimClock.for_scene(scene, real_time_factor=None)
+        clock.real_time_factor = None
+        robot = Robot(scene)
+        rng = random.Random(seed)
+        c = scene.client
+        base = robot.model.base_pose()
+        for _ in range(100):
+            a, r = rng.uniform(-math.pi, math.pi), rng.uniform(0.9, 1.3)
+            x, y = base.x + r * math.cos(a), base.y + r * math.sin(a)
+            others = [o for o in scene.footprints() if o.name != f"box_{part}"]
+            if not any(o.contains(x, y, 0.25) for o in others):
+                break
+        box = scene.box_body(part)
+        old = p.getBasePositionAndOrientation(box, physicsClientId=c)
+        new = ((x, y, 0.001), p.getQuaternionFromEuler((0.0, 0.0, rng.uniform(-math.pi, math.pi))))
+        inv = p.invertTransform(*old)
+        for body in (box, *scene.part_bodies(part)):
+            pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=c)
+            moved = p.multiplyTransforms(*new, *p.multiplyTransforms(*inv, pos, orn))
+            p.resetBasePositionAndOrientation(body, *moved, physicsClientId=c)
+            p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0), physicsClientId=c)
+        clock.run_for(SETTLE_S)
+        slip = Slip(seed, part, True, "floor", 0.0, False, False, "")
+        return _recover(scene, robot, clock, slip)
+    finally:
+        scene.close()
+
+
+def _recover(scene: Any, robot: Any, clock: Any, slip: Slip) -> Slip:
+    """Pick the box up where it lies (driving to it unless it is on the deck), deliver it."""
+    import dataclasses
+
+    import pybullet as p
+
+    from agr.robot.skills import run_skill
+
+    def ended(detail: str, repicked: bool = False, delivered: bool = False) -> Slip:
+        return dataclasses.replace(slip, detail=detail, repicked=repicked, delivered=delivered)
+
+    part = slip.part
+    body = scene.box_body(part)
+    if slip.landing != "deck":
+        pos, _ = p.getBasePositionAndOrientation(body, physicsClientId=scene.client)
+        goal = robot.approach_pose((pos[0], pos[1]), robot.floor_reach)
+        if goal is None:
+            return ended("no pose reaches it")
+        drive = run_skill(robot.navigate_to(goal), clock)
+        if not drive.succeeded:
+            return ended(f"navigate: {drive.detail}")
+    pick = run_skill(robot.pick_box(part), clock)
+    if not pick.succeeded:
+        return ended(f"pick: {pick.detail}")
+    drop = scene.inventory_drop_pose(part)
+    goal = robot.approach_pose((drop.x, drop.y))
+    if goal is None:
+        return ended("no pose reaches the drop", repicked=True)
+    for skill in (robot.navigate_to(goal), robot.place_box(part)):
+        done = run_skill(skill, clock)
+        if not done.succeeded:
+            return ended(f"{done.skill}: {done.detail}", repicked=True)
+    return ended("delivered", repicked=True, delivered=True)
 
 
 def _table(slips: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -153,4 +227,5 @@ def render(result: dict[str, Any]) -> str:
     total = sum(r["boxes"] for r in rows)
     done = sum(r["delivered"] for r in rows)
     runs = len(result["slips"])
-    return f"{table}\n\n{total} of {runs} brings slipped; {done} of {total} delivered after all"
+    what = "boxes stood on the floor" if result.get("floor") else "brings slipped"
+    return f"{table}\n\n{total} of {runs} {what}; {done} of {total} delivered after all"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import pybullet as p
@@ -9,6 +10,8 @@ import pytest
 from robot_helpers import World
 
 from agr.robot.faults import FaultInjector, SkillFaults
+from agr.robot.grasp import box_up
+from agr.robot.model import DECK_TOP
 from agr.robot.outcome import FailureReason
 from agr.robot.skills import run_skill
 
@@ -32,7 +35,12 @@ def test_slipping_grasp_fails_the_transport_and_leaves_the_world_consistent(
     (_x, _y, z), _ = p.getBasePositionAndOrientation(box, physicsClientId=c)
     lin, ang = p.getBaseVelocity(box, physicsClientId=c)
     assert max(map(abs, lin)) < 0.01 and max(map(abs, ang)) < 0.05
-    assert z < 0.9  # below where the hand carried it
+    # carried low over the deck, it dropped a centimetre or two and stands upright there
+    on_deck = any(
+        q[2] == robot.model.body for q in p.getContactPoints(bodyA=box, physicsClientId=c)
+    )
+    assert on_deck and box_up(c, box)[2] > math.cos(math.radians(2))
+    assert DECK_TOP - 0.01 < z < DECK_TOP + 0.02  # the box frame is at its bottom
     assert robot.model.base_pose() == stopped  # the base stopped where it lost the box
     assert "yellow" not in scene.available_parts()
     # the box lies where it fell, not inside the robot
@@ -40,9 +48,6 @@ def test_slipping_grasp_fails_the_transport_and_leaves_the_world_consistent(
         q for q in p.getClosestPoints(box, robot.model.body, 0.0, physicsClientId=c) if q[8] < -0.01
     ]
     assert not deep
-    # a box on the floor is an obstacle for the base from now on
-    if z < 0.1:
-        assert any(o.name == "box_yellow" for o in scene.footprints())
 
 
 def test_no_slip_without_the_fault(world: World) -> None:
