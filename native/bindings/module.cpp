@@ -150,6 +150,19 @@ HiddenWorld world_from(const py::tuple& t) {
   return h;
 }
 
+/// The exact belief's bookkeeping (states held, mass pruned, memory), as Python sees it.
+py::dict exact_stats(const ExactBelief& b) {
+  const auto& st = b.stats();
+  py::dict d;
+  d["states"] = st.states;
+  d["peak_states"] = st.peak_states;
+  d["pruned_mass"] = st.pruned_mass;
+  d["unexplained"] = st.unexplained;
+  d["updates"] = st.updates;
+  d["bytes"] = b.bytes();
+  return d;
+}
+
 py::dict exact_summary(const AgrModel& model, const ExactBelief& b) {
   py::dict out;
   out["particles"] = b.size();
@@ -164,15 +177,7 @@ py::dict exact_summary(const AgrModel& model, const ExactBelief& b) {
   e["p_empty"] = est.p_empty;
   e["type_assumed"] = est.type_assumed;
   out["estimates"] = e;
-  const auto& st = b.stats();
-  py::dict stats;
-  stats["states"] = st.states;
-  stats["peak_states"] = st.peak_states;
-  stats["pruned_mass"] = st.pruned_mass;
-  stats["unexplained"] = st.unexplained;
-  stats["updates"] = st.updates;
-  stats["bytes"] = b.bytes();
-  out["exact"] = stats;
+  out["exact"] = exact_stats(b);
   return out;
 }
 
@@ -413,6 +418,15 @@ PYBIND11_MODULE(_native, m) {
       .def("decode", &AgrModel::decode, py::arg("observation"))
       .def("bring_reward", &AgrModel::bring_reward, py::arg("state"), py::arg("part"))
       .def(
+          "set_type_posterior",
+          [](const AgrModel& self, AgrState& s, const std::vector<double>& p_type) {
+            if (p_type.size() != static_cast<size_t>(self.num_types()))
+              throw py::value_error("p_type: expected " + std::to_string(self.num_types()) + " probabilities");
+            self.set_type_posterior(s, p_type);
+          },
+          py::arg("state"), py::arg("p_type"),
+          "Make the state's running type estimate this posterior (then the INSPECT_TYPE answers to come).")
+      .def(
           "potential", [](const AgrModel& self, const AgrState& s) { return self.potential(s); },
           py::arg("state"), "RAGE's potential Φ(s) (spec §8).")
       .def(
@@ -563,21 +577,12 @@ PYBIND11_MODULE(_native, m) {
            },
            py::arg("world"), py::arg("action"), py::arg("observation") = 0, py::arg("weigh") = false,
            "The enumerated step of one hidden world: [(world, probability)].")
-      .def_property_readonly("stats", [](const ExactBelief& self) {
-        const auto& st = self.stats();
-        py::dict d;
-        d["states"] = st.states;
-        d["peak_states"] = st.peak_states;
-        d["pruned_mass"] = st.pruned_mass;
-        d["unexplained"] = st.unexplained;
-        d["updates"] = st.updates;
-        d["bytes"] = self.bytes();
-        return d;
-      });
+      .def_property_readonly("stats", &exact_stats);
 
   py::class_<BeliefPlanner>(m, "BeliefPlanner", "RAGE's search from the exact belief.")
-      .def(py::init<const AgrModel&, SearchParams, uint64_t, bool>(), py::arg("model"),
-           py::arg("params"), py::arg("seed"), py::arg("exact") = true, py::keep_alive<1, 2>())
+      .def(py::init<const AgrModel&, SearchParams, uint64_t, bool, bool>(), py::arg("model"),
+           py::arg("params"), py::arg("seed"), py::arg("exact") = true, py::arg("posterior_type") = false,
+           py::keep_alive<1, 2>())
       .def("reset", &BeliefPlanner::reset, py::arg("particles"))
       .def(
           "plan",
@@ -618,12 +623,14 @@ PYBIND11_MODULE(_native, m) {
   m.def(
       "run_quality_episodes",
       [](const AgrModel& model, const SearchParams& params, bool exact, long simulations,
-         const std::vector<uint64_t>& seeds, int max_steps, int type, long long available) {
+         const std::vector<uint64_t>& seeds, int max_steps, int type, long long available, bool omniscient,
+         bool posterior_type) {
         std::vector<QualityEpisode> results(seeds.size());
         {
           py::gil_scoped_release release;
           for (size_t i = 0; i < seeds.size(); ++i)
-            results[i] = run_quality_episode(model, params, exact, simulations, seeds[i], max_steps, type, available);
+            results[i] = run_quality_episode(model, params, exact, simulations, seeds[i], max_steps, type, available,
+                                             omniscient, posterior_type);
         }
         py::list out;
         for (const auto& r : results) {
@@ -633,13 +640,17 @@ PYBIND11_MODULE(_native, m) {
           d["wrong_type"] = r.wrong_type;
           d["wrong_when_sure"] = r.wrong_when_sure;
           d["min_true_type"] = r.min_true_type;
+          d["waiting_seconds"] = r.waiting_seconds;
+          d["seconds_to_complete"] = r.seconds_to_complete;
           out.append(d);
         }
         return out;
       },
       py::arg("model"), py::arg("params"), py::arg("exact"), py::arg("simulations"), py::arg("seeds"),
-      py::arg("max_steps"), py::arg("type") = -1, py::arg("available") = -1,
-      "Episodes of the belief planner (exact=False: RAGE's particles) with delivery counts.");
+      py::arg("max_steps"), py::arg("type") = -1, py::arg("available") = -1, py::arg("omniscient") = false,
+      py::arg("posterior_type") = false,
+      "Episodes of the belief planner (exact=False: RAGE's particles; omniscient=True: the omniscient robot, "
+      "no search) with delivery counts, model seconds of worker waiting and to completion.");
 
   py::class_<RockState>(m, "RockState", "A RockSample state.")
       .def(py::init<>())
