@@ -21,13 +21,16 @@ changes aimed at the wasted deliveries (README, "Decision quality"):
   version) the best of single-sample values was biased upward, most where a look had
   opened many young nodes, and bayes-rage looked on while the worker waited.
 
-Two more, after judging on the whole suite (README, "Decision quality"):
+Three more, after judging on the whole suite (README, "Decision quality"):
 
 - ``shaping=False``: no RAGE potential shaping in the search. A delivery resets its
   container's P(empty) to an unreliable value (a published quirk), so the shaping term
   charges every delivery until the next inventory look; with guided rollouts the
   shaping is not needed to find deliveries, and with it bayes-rage kept looking while
   the worker waited for a part it knew to be missing.
+- ``exploration=5``: UCB's constant below the root, scaled to the unshaped returns
+  (RAGE's 30 suits values ten times larger under shaping weight 10; at 30 the subtrees
+  were near-uniform and their returns a random policy's, with its useless deliveries).
 - ``informed="posterior"``: the root states' running type estimate is the exact
   posterior (``AgrModel.set_type_posterior``), so the rewards call a type-specific
   delivery informed once the belief is sure of the type. With ``"answers"`` (the
@@ -64,7 +67,7 @@ class BayesRagePlanner(NativePlanner):
     def __init__(
         self,
         *,
-        exploration: float = 30.0,
+        exploration: float = 5.0,
         root: RootRule = "halving",
         exact: bool = True,
         guided: bool = True,
