@@ -72,7 +72,6 @@ class LocateParams:
 ALREADY_THERE = object()
 """What :meth:`SkillNode.make` returns when there is nothing to do (the node succeeds)."""
 
-FLOOR_REACH = (0.42, 0.5)  # metres from the arm mount at which a box on the floor is picked
 DECK_SEEN_Z = 0.35  # metres: a box seen above this, over the base, lies on the deck (top 0.4)
 
 
@@ -192,7 +191,7 @@ class Navigate(SkillNode):
             if seen.get("on_robot"):
                 self.feedback_message = "the box lies on the robot's deck, within reach"
                 return ALREADY_THERE
-            goal = robot.approach_pose((seen["x"], seen["y"]), FLOOR_REACH)
+            goal = robot.approach_pose((seen["x"], seen["y"]), robot.floor_reach)
         else:
             if part not in scene.box_parts():
                 self.feedback_message = f"no box of part '{part}'"
@@ -304,7 +303,6 @@ class LocateBox(AgrLeaf):
     it the node fails with ``target_missing``.
     """
 
-    DECK_SPOT = (0.25, 0.0, 0.45)  # base frame: the deck in front of the arm
     BEARINGS_DEG = (0, 35, -35, 70, -70, 110, -110, 150, -150, 180)
     RANGES = (0.75, 1.2)  # metres from the base centre, on the floor
 
@@ -319,7 +317,7 @@ class LocateBox(AgrLeaf):
         robot = self.ctx.service("robot", self.name)
         base = robot.model.base_pose()
         c, s = math.cos(base.yaw), math.sin(base.yaw)
-        dx, dy, z = self.DECK_SPOT
+        dx, dy, z = robot.deck_spot  # base frame: the deck in front of the arm
         self.spots = [(base.x + c * dx - s * dy, base.y + s * dx + c * dy, z)]
         for r in self.RANGES:
             for deg in self.BEARINGS_DEG:
@@ -327,11 +325,10 @@ class LocateBox(AgrLeaf):
                 self.spots.append((base.x + r * math.cos(a), base.y + r * math.sin(a), 0.05))
         self.looks = 0
         self.look = None
-        self.publish(
-            events.SKILL_STARTED,
-            skill="locate_box",
-            node=self.name,
-            params={"part": self.param("part")},
+        self.emit(
+            events.SkillStarted(
+                self.now(), "locate_box", node=self.name, params={"part": self.param("part")}
+            )
         )
 
     def update(self) -> Status:
@@ -370,14 +367,16 @@ class LocateBox(AgrLeaf):
         pos, orn = robot.model.camera_pose()
         frame = render(robot.client, mounted_camera("robot", pos, orn), segmentation=True)
         sighting = locate_body(frame, robot.scene.box_body(part))
-        self.publish(
-            events.OBSERVATION,
-            action="locate_box",
-            part=part,
-            ok=sighting is not None,
-            camera="robot",
-            position=list(sighting.position) if sighting else None,
-            pixels=sighting.pixels if sighting else 0,
+        self.emit(
+            events.ObservationMade(
+                self.now(),
+                action="locate_box",
+                part=part,
+                ok=sighting is not None,
+                camera="robot",
+                position=list(sighting.position) if sighting else None,
+                pixels=sighting.pixels if sighting else 0,
+            )
         )
         if sighting is None:
             return None
@@ -393,15 +392,17 @@ class LocateBox(AgrLeaf):
         if not ok:
             self.write("failure", "target_missing")
         self.feedback_message = detail
-        self.publish(
-            events.SKILL_FINISHED,
-            skill="locate_box",
-            node=self.name,
-            outcome="succeeded" if ok else "failed",
-            reason=None if ok else "target_missing",
-            detail=detail,
-            duration=0.0,
-            params={"part": self.param("part")},
+        self.emit(
+            events.SkillFinished(
+                self.now(),
+                "locate_box",
+                node=self.name,
+                outcome="succeeded" if ok else "failed",
+                reason=None if ok else "target_missing",
+                detail=detail,
+                duration=0.0,
+                params={"part": self.param("part")},
+            )
         )
         return Status.SUCCESS if ok else Status.FAILURE
 
