@@ -84,6 +84,30 @@ def classify_deliveries(
     return out
 
 
+SURE = 0.9
+"""The belief in the true type from which a wrong delivery is a wrong decision, not a
+wrong guess (issue 15's target: none once P(true type) ≥ 0.9)."""
+
+
+def belief_when_decided(
+    history: Sequence[events.Event], deliveries: Sequence[Delivery], hotel_type: str
+) -> list[float | None]:
+    """P(true type) of the robot's belief in effect at each delivery's decision.
+
+    The last ``belief`` event at or before the decision (None: no belief yet).
+    """
+    beliefs = [
+        (e.t, float(e.p_type[hotel_type]))
+        for e in history
+        if isinstance(e, events.BeliefUpdated) and hotel_type in e.p_type
+    ]
+    out: list[float | None] = []
+    for d in deliveries:
+        before = [p for t, p in beliefs if t <= d.decided_at]
+        out.append(before[-1] if before else None)
+    return out
+
+
 def count_verdicts(deliveries: Sequence[Delivery]) -> dict[str, int]:
     """``{needed, redundant, wrong}`` counts (every key present, zero included)."""
     return {v: sum(1 for d in deliveries if d.verdict == v) for v in VERDICTS}
@@ -98,41 +122,37 @@ def summarise(
     wanted = set(hotel.types[s.hotel_type])
     initial = set(scenario.world.inventory.parts)
     end = max((e.t for e in history), default=0.0)
-    completed_at = next(
-        (
-            e.t
-            for e in history
-            if e.kind == events.WORKER and e.data.get("event") == "hotel_complete"
-        ),
-        None,
-    )
+    worker = [e for e in history if isinstance(e, events.WorkerActivity)]
+    completed_at = next((e.t for e in worker if e.event == "hotel_complete"), None)
     waiting, since = 0.0, None
-    for e in history:
-        if e.kind != events.WORKER:
-            continue
-        if e.data.get("event") == "waiting_started" and since is None:
-            since = e.t
-        elif e.data.get("event") == "waiting_ended" and since is not None:
-            waiting += e.t - since
+    for w in worker:
+        if w.event == "waiting_started" and since is None:
+            since = w.t
+        elif w.event == "waiting_ended" and since is not None:
+            waiting += w.t - since
             since = None
     if since is not None:
         waiting += end - since
     busy = {"perception": 0.0, "bring": 0.0}
     failed_deliveries = 0
     for e in history:
-        if e.kind != events.TASK_FINISHED:
+        if not isinstance(e, events.TaskFinished):
             continue
-        kind = "bring" if e.data.get("task") == "bring" else "perception"
-        busy[kind] += float(e.data.get("duration") or 0.0)
-        if kind == "bring" and e.data.get("outcome") != "succeeded":
+        kind = "bring" if e.task == "bring" else "perception"
+        busy[kind] += e.duration
+        if kind == "bring" and e.outcome != "succeeded":
             failed_deliveries += 1
     deliveries = classify_deliveries(history, wanted, initial)
-    decisions = [e for e in history if e.kind == events.DECISION]
-    latencies = [float(e.data.get("seconds") or 0.0) for e in decisions]
-    fallbacks = sum(
+    sure = belief_when_decided(history, deliveries, s.hotel_type)
+    wrong_when_sure = sum(
         1
-        for e in history
-        if e.kind == events.LOG and "falling back" in str(e.data.get("message", ""))
+        for d, p in zip(deliveries, sure, strict=True)
+        if d.verdict == "wrong" and p is not None and p >= SURE
+    )
+    decisions = [e for e in history if isinstance(e, events.DecisionMade)]
+    latencies = [e.seconds for e in decisions]
+    fallbacks = sum(
+        1 for e in history if isinstance(e, events.LogMessage) and "falling back" in e.message
     )
     sim_seconds = completed_at if completed_at is not None else end
     return {
@@ -153,6 +173,7 @@ def summarise(
         "failed_deliveries": failed_deliveries,
         "needed_parts": sorted(wanted - initial),
         "wrong_parts_brought": sorted({d.part for d in deliveries if d.verdict == "wrong"}),
+        "wrong_when_sure": wrong_when_sure,
         "decisions": len(decisions),
         "mean_decision_latency": sum(latencies) / len(latencies) if latencies else None,
         "fallbacks": fallbacks,
