@@ -6,8 +6,9 @@ the box came to rest is classified (on the robot's deck or on the floor, upright
 tilted; anywhere else, e.g. wedged at the rack, is "other"). Then the fault is turned
 off and the recovery the shipped tree runs is tried with the robot's skills: a box on
 the deck is picked up where it lies, one elsewhere is driven to and picked up from
-there; a picked box is delivered to the inventory table. The table counts landings
-and, per landing, re-picks and deliveries. With ``--floor`` the box is instead stood
+there; a picked box is delivered to the inventory table (delivered: placed on its
+spot with its part in it). The table counts landings and, per landing, re-picks and
+deliveries. With ``--floor`` the box is instead stood
 upright on the floor near the robot (a seeded spot and heading), which measures the
 re-pick from the floor on its own. Everything is seeded (the fault injector's seed,
 the spot's), so the figures do not depend on the machine.
@@ -197,6 +198,9 @@ def _recover(scene: Any, robot: Any, clock: Any, slip: Slip) -> Slip:
         done = run_skill(skill, clock)
         if not done.succeeded:
             return ended(f"{done.skill}: {done.detail}", repicked=True)
+    clock.run_for(1.0)
+    if part not in scene.available_parts():  # the box, but not the part in it
+        return ended("placed, but its part is not on the inventory table", repicked=True)
     return ended("delivered", repicked=True, delivered=True)
 
 

@@ -197,9 +197,12 @@ class PickBox(Skill):
         known = r.carry_approach
         if known:
             way = (*known[:-1], carry[0])
-            if all(
-                planner.motion_valid(a, b, frozenset(), held) for a, b in itertools.pairwise(way)
-            ):
+            with saved_state(r.model.client):  # the checks move the arm and the box
+                valid = all(
+                    planner.motion_valid(a, b, frozenset(), held)
+                    for a, b in itertools.pairwise(way)
+                )
+            if valid:
                 return way
         plan = plan_arm(self, carry[0], seed, held=held)
         if not plan.ok:

@@ -1,4 +1,4 @@
-"""Picking a box up again where it lies: upright on the floor, and the carrying pose."""
+"""Picking a box up again where it lies (the floor, the deck), and the carrying pose."""
 
 from __future__ import annotations
 
@@ -7,8 +7,10 @@ import math
 import pybullet as p
 from robot_helpers import World
 
+from agr.robot.faults import FaultInjector, SkillFaults
 from agr.robot.grasp import box_up
 from agr.robot.model import DECK_TOP
+from agr.robot.outcome import FailureReason
 from agr.robot.skills import run_skill
 from agr.worlds.geometry import Pose2D
 
@@ -55,3 +57,26 @@ def test_a_box_upright_on_the_floor_is_picked_up_and_carried_low_over_the_deck(
     base = robot.model.base_pose()
     assert math.hypot(pos[0] - base.x, pos[1] - base.y) < 0.32
     assert math.hypot(before[0] - 1.1, before[1] - 0.2) < 0.01  # it had not been pushed
+
+
+def test_a_box_that_slipped_onto_the_deck_is_picked_up_again_and_delivered_with_its_part(
+    world: World,
+) -> None:
+    scene = world.scene
+    faults = FaultInjector(0, {"pick": SkillFaults(grasp_slip=1.0)})
+    robot = world.robot(faults=faults)
+    part = "yellow"
+    outcome = run_skill(robot.bring(part), world.clock)
+    assert outcome.reason is FailureReason.GRASP_SLIPPED, outcome.detail
+    world.clock.run_for(2.0)
+    faults.faults = {}
+    # picked up where it lies on the deck (the way into the carrying pose the first
+    # pick planned is re-checked and reused), then delivered
+    assert run_skill(robot.pick_box(part), world.clock).succeeded
+    drop = scene.inventory_drop_pose(part)
+    goal = robot.approach_pose((drop.x, drop.y))
+    assert goal is not None
+    assert run_skill(robot.navigate_to(goal), world.clock).succeeded
+    assert run_skill(robot.place_box(part), world.clock).succeeded
+    world.clock.run_for(1.0)
+    assert part in scene.available_parts()  # its part came along, in the box
