@@ -197,9 +197,13 @@ class PickBox(Skill):
         known = r.carry_approach
         if known:
             way = (*known[:-1], carry[0])
-            if all(
-                planner.motion_valid(a, b, frozenset(), held) for a, b in itertools.pairwise(way)
-            ):
+            # the checks move the arm and the held box: the world must come back as it was
+            with saved_state(r.model.client):
+                clear = all(
+                    planner.motion_valid(a, b, frozenset(), held)
+                    for a, b in itertools.pairwise(way)
+                )
+            if clear:
                 return way
         plan = plan_arm(self, carry[0], seed, held=held)
         if not plan.ok:
