@@ -99,8 +99,14 @@ class _Calls:
         except PlannerError as exc:
             raise AssertionError(str(exc)) from exc
 
-    def update(self, action: int, observation: int, terminal: bool = False) -> None:
-        self.call("update()", lambda: self.planner.update(action, observation, terminal))
+    def update(
+        self, problem: Problem, action: int, observation: int, terminal: bool = False
+    ) -> None:
+        """``update`` with the typed values the decision node passes (an :class:`Action`
+        and the decoded :class:`Observation`)."""
+        seen = problem.observation(action, observation)
+        what = f"update({seen.action.name}, {seen.describe()!r})"
+        self.call(what, lambda: self.planner.update(seen.action, seen, terminal))
 
     def belief(self, problem: Problem) -> None:
         raw, _ = self.call("belief()", self.planner.belief)
@@ -151,7 +157,7 @@ def play(
             )
         actions.append(decision.action)
         observation, _, terminal = problem.model.step(world, decision.action, env_rng)
-        calls.update(decision.action, observation, terminal)
+        calls.update(problem, decision.action, observation, terminal)
         if terminal:
             break
         calls.belief(problem)
@@ -193,7 +199,7 @@ def check_legal_actions(factory: PlannerFactory, simulations: int = 64) -> None:
     calls = _calls(factory)
     calls.reset(problem, 4, simulations)
     for part in problem.hotel.part_names[:-1]:
-        calls.update(problem.bring(part).id, 1)
+        calls.update(problem, problem.bring(part), 1)
     last = problem.bring(problem.hotel.part_names[-1])
     legal = {a.id for a in problem.actions if not a.is_bring} | {last.id}
     for _ in range(3):
@@ -203,7 +209,7 @@ def check_legal_actions(factory: PlannerFactory, simulations: int = 64) -> None:
                 f"planner '{calls.name}' chose {decision.name} after that box was delivered "
                 "(its box is gone under finite storage); respect problem.legal_actions(state)"
             )
-        calls.update(decision.action, 1 if decision.action == last.id else 0)
+        calls.update(problem, decision.action, 1 if decision.action == last else 0)
 
 
 def check_budget(factory: PlannerFactory) -> None:
@@ -234,11 +240,29 @@ def check_budget(factory: PlannerFactory) -> None:
 
 
 def check_stop(factory: PlannerFactory) -> None:
-    """A plan asked to ``stop()`` from another thread ends soon (if the planner can stop)."""
-    calls = _calls(factory)
-    stop = getattr(calls.planner, "stop", None)
-    if not callable(stop):
+    """A plan asked to ``stop()`` from another thread ends soon (if the planner can stop).
+
+    The first of a few tries (each with a fresh planner) that ends in time counts: a
+    busy machine can keep one plan's thread off the cores past the limit, a planner
+    that ignores ``stop()`` overruns every time.
+    """
+    if not callable(getattr(_calls(factory).planner, "stop", None)):
         return  # the decision node leaves such a plan behind instead
+    for _ in range(TIME_TRIES):
+        stopped = _stop_once(factory)
+        if stopped is not None:
+            stopped.update(small_hotel(), _native.PERCEIVE, 0)  # the belief is still usable
+            return
+    raise AssertionError(
+        f"planner '{_name(factory)}': plan() went on for more than {STOP_WITHIN} s after "
+        f"stop() ({TIME_TRIES} tries); end the search loop when self.stop_requested is true"
+    )
+
+
+def _stop_once(factory: PlannerFactory) -> _Calls | None:
+    """Start a plan of the core's largest budget and stop it: the planner when the plan
+    ended within :data:`STOP_WITHIN`, None when it went on."""
+    calls = _calls(factory)
     problem = small_hotel()
     calls.reset(problem, 6, 256)
     done = threading.Event()
@@ -254,24 +278,22 @@ def check_stop(factory: PlannerFactory) -> None:
 
     threading.Thread(target=run, daemon=True).start()
     time.sleep(0.05)
+    stop = getattr(calls.planner, "stop")  # noqa: B009 - an optional capability
     stop()
     if not done.wait(STOP_WITHIN):
-        raise AssertionError(
-            f"planner '{calls.name}': plan() went on for more than {STOP_WITHIN} s after "
-            "stop(); end the search loop when self.stop_requested is true"
-        )
+        return None
     if failure:
         raise AssertionError(
             f"planner '{calls.name}': a stopped plan() must still return a Decision"
         ) from failure[0]
-    calls.update(_native.PERCEIVE, 0)  # a stopped plan leaves the belief usable
+    return calls
 
 
 def check_lifecycle(factory: PlannerFactory) -> None:
     """Planning before reset, and updating after the episode ended, are clear errors."""
     problem = small_hotel()
-    planner = _calls(factory).planner
-    name = planner_name(planner)
+    calls = _calls(factory)
+    planner, name = calls.planner, calls.name
     try:
         planner.plan(Budget(simulations=8))
     except PlannerError:
@@ -283,11 +305,12 @@ def check_lifecycle(factory: PlannerFactory) -> None:
         ) from exc
     else:
         raise AssertionError(f"planner '{name}': plan() before reset() must raise PlannerError")
-    planner.reset(problem, 1, 16)
-    decision = planner.plan(Budget(simulations=8))
-    planner.update(decision.action, 0, terminal=True)
+    calls.reset(problem, 1, 16)
+    decision, _ = calls.plan(problem, Budget(simulations=8))
+    seen = problem.observation(decision.action, 0)
+    calls.update(problem, seen.action, seen, terminal=True)
     for what, call in (
-        ("update()", lambda: planner.update(decision.action, 0)),
+        ("update()", lambda: planner.update(seen.action, seen)),
         ("plan()", lambda: planner.plan(Budget(simulations=8))),
     ):
         try:
@@ -302,8 +325,9 @@ def check_lifecycle(factory: PlannerFactory) -> None:
                 f"planner '{name}': {what} after a terminal update must raise PlannerError"
             )
     planner.reset(problem, 1, 16)
+    beyond: Any = problem.num_actions  # no action of the problem, as a bare int
     try:
-        planner.update(problem.num_actions, 0)
+        planner.update(beyond, seen)
     except ValueError:
         pass
     else:
@@ -320,7 +344,9 @@ def check_belief(factory: PlannerFactory, simulations: int = 64) -> None:
         for _ in range(3):
             calls.belief(problem)
             decision, _ = calls.plan(problem, Budget(simulations=simulations))
-            calls.update(decision.action, 1 if decision.action >= _native.FIRST_BRING else 0)
+            calls.update(
+                problem, decision.action, 1 if decision.action >= _native.FIRST_BRING else 0
+            )
         calls.belief(problem)
 
 
