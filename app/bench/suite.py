@@ -7,6 +7,8 @@ is picked up). Each scenario file fixes a load-independent planner setting (budg
 simulations, ``time_limit: 0``, a fixed ``charge``), so the table does not depend on
 the machine's load. ``--runs`` seeds per scenario (20, the benchmark), ``--quick`` 3
 (for tuning). Each run is a sweep work item (``--backend local|ray``, ``--resume``).
+``--native`` runs the same situations as model episodes in C++ instead (see
+:mod:`agr.app.bench.suite_native`): minutes, not hours, for tuning.
 
 Prints per scenario and in total: completion, worker waiting, the ``omniscient``
 robot's completion and waiting for reference (when that planner is installed),
@@ -66,6 +68,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="override every scenario's simulations per decision (time_limit 0; for tuning)",
     )
     parser.add_argument("--folder", help="another folder of scenario files (default: the suite)")
+    parser.add_argument(
+        "--native",
+        action="store_true",
+        help="model episodes in C++ instead of real runs (no physics; for tuning; "
+        "rage, bayes-rage, omniscient; --sims default 4096)",
+    )
     add_sweep_arguments(parser, out="bench-out/suite", timeout=1800.0)
 
 
@@ -106,8 +114,13 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     reference = not args.no_omniscient and OMNISCIENT in installed_planners()
     if args.sims is not None and args.sims < 1:
         raise UsageError("--sims must be positive")
-    options = sweep_options(args)
     seeds = [args.seed + i for i in range(runs_per)]
+    if args.native:
+        from agr.app.bench.suite_native import run_native
+
+        native_planners = [p for p in planners if p is not None] or ["bayes-rage"]
+        return run_native(files, native_planners, args.sims or 4096, seeds)
+    options = sweep_options(args)
     budgets: list[int | None] = [args.sims]
     items: list[WorkItem] = []
     for f in files:
@@ -151,6 +164,11 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def render(result: dict[str, Any]) -> str:
+    if result.get("native"):
+        from agr.app.bench.suite_native import render_native
+
+        return render_native(result)
+
     def omni(r: dict[str, Any]) -> list[str]:
         if r.get("omniscient_runs") is None:
             return ["-", "-"]
