@@ -58,3 +58,22 @@ def test_without_the_exact_belief_it_keeps_rage_particles() -> None:
     planner = BayesRagePlanner(exact=False)
     planner.reset(problem, seed=2, particles=128)
     assert planner.plan(Budget(simulations=128)).extra["belief"] == "particles"
+
+
+def test_a_bad_type_evidence_is_refused() -> None:
+    with pytest.raises(ValueError, match="informed"):
+        BayesRagePlanner(informed="belief")  # type: ignore[arg-type]
+
+
+def test_both_type_evidences_plan_from_the_same_exact_belief(workshop: Problem) -> None:
+    """informed only changes what the roots' estimate reads, not the belief itself."""
+    decisions = {}
+    for informed in ("answers", "posterior"):
+        planner = BayesRagePlanner(informed=informed)  # type: ignore[arg-type]
+        assert not planner.params.shaping  # the search runs unshaped (README)
+        planner.reset(workshop, seed=4, particles=128)
+        planner.update(_native.PERCEIVE, workshop.model.encode(0))
+        decisions[informed] = planner.plan(Budget(simulations=128))
+        assert decisions[informed].extra["belief"] == "exact"
+    answers, posterior = decisions["answers"], decisions["posterior"]
+    assert answers.extra["belief_states"] == posterior.extra["belief_states"]
