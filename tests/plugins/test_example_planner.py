@@ -51,6 +51,7 @@ def test_the_example_runs_a_scenario(tmp_path: Path) -> None:
     # The decision node never does more than 50 ms of work in a tick (CPU time of the
     # tick thread: the wall time of a tick on a shared machine includes preemption).
     assert summary["max_decision_tick_cpu_seconds"] < 0.05
+    assert summary["max_tick_cpu_seconds"] <= 0.05  # and the whole tree's
 
 
 def test_the_readme_shows_the_file() -> None:
