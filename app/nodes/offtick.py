@@ -92,8 +92,10 @@ class OffTick:
 
     @property
     def pending(self) -> bool:
-        """Whether work is waiting (the runner then does it before the clock steps on)."""
-        return any(not job.done for job in self._jobs)
+        """Whether work is waiting (the runner then does it before the clock steps on);
+        cancelled jobs are dropped here."""
+        self._jobs = [job for job in self._jobs if not job.done]
+        return bool(self._jobs)
 
     def run_pending(self) -> None:
         """Do every queued job, in the order they were submitted (the runner, between

@@ -25,6 +25,7 @@ def test_a_cancelled_job_never_runs() -> None:
     queue, done = OffTick(), []
     job = queue.submit("render", lambda: done.append("rendered"))
     job.cancel()
+    assert not queue.pending  # nothing left to hold the clock for
     queue.run_pending()
     assert done == [] and job.cancelled and queue.jobs_run == 0
     with pytest.raises(RuntimeError, match="before the work ran"):
