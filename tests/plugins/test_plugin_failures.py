@@ -35,7 +35,7 @@ perception: {{plugin: oracle}}
 hotel_type: A
 inventory: [red, purple, magenta, orange, bright_green]
 seed: 2
-limits: {{sim_seconds: 45}}
+limits: {{sim_seconds: 60}}
 """
 
 

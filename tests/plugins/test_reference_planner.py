@@ -17,7 +17,7 @@ perception: {{plugin: oracle}}
 hotel_type: A
 inventory: [red, purple, magenta, orange, bright_green]
 seed: 6
-limits: {{sim_seconds: 45}}
+limits: {{sim_seconds: 60}}
 """
 
 

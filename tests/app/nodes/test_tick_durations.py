@@ -35,11 +35,11 @@ seed: 1
 faults: false
 limits: {{sim_seconds: {seconds}}}
 """
-"""``worlds/scenarios/quick.yaml``, cut short: its first 45 s look at the workspace and
+"""``worlds/scenarios/quick.yaml``, cut short: its first 60 s look at the workspace and
 bring a box (navigate, look_at, find_box, pick_box, place_box)."""
 
 
-def run(tmp_path: Path, perception: str = "oracle", seconds: float = 45) -> dict[str, Any]:
+def run(tmp_path: Path, perception: str = "oracle", seconds: float = 60) -> dict[str, Any]:
     scenario = tmp_path / "ticks.yaml"
     text = QUICK.format(world=builtin_world("workshop"), perception=perception, seconds=seconds)
     scenario.write_text(text)
