@@ -45,8 +45,13 @@ MIN_COVER = 0.3
 when the place is not known."""
 MIN_PART_COVER = 0.35
 """Fraction of a lying part's own image area that must show its colour to be seen."""
-MIN_BOX_COVER = 0.03
-"""Fraction of the robot camera's view into a box a part must cover to be seen there."""
+MIN_BOX_COVER = 0.015
+"""Fraction of the robot camera's view into a box a part must cover to be seen there.
+
+From the look pose of the robot with its arm mount 12 cm further back (the low carrying
+pose), a part fills 3.0 % of the view's centre: at 0.03 every reading came out at
+confidence 0.498, just below ``find_box``'s 0.5, and no box was ever fetched; at half
+that a part reads at 0.67."""
 
 _KERNEL = np.ones((3, 3), dtype=np.uint8)
 

@@ -74,5 +74,7 @@ def test_with_a_camera_plugin_no_tick_takes_more_than_50_ms(tmp_path: Path) -> N
     summary = run(tmp_path, perception="hsv")
     seen = [e.data for e in summary["events"] if e.kind == "observation"]
     assert any(o["action"] == "workspace" and o["ok"] for o in seen)
-    assert any(o["action"] == "find_box" and o["seen"] for o in seen)
+    # the box's part is read with the confidence find_box needs, so it is fetched
+    assert any(o["action"] == "find_box" and o["ok"] for o in seen)
+    assert "pick_box" in skills_run(summary)
     assert 0 < summary["max_tick_cpu_seconds"] <= TICK_CPU_LIMIT, summary["max_tick_cpu_seconds"]
