@@ -93,9 +93,13 @@ def test_observations_are_decoded_into_words(recorded: RecordedRun) -> None:
     assert texts["inventory"].startswith("inventory: ")
     assert texts["workspace"].startswith("workspace: ")
     assert texts["type"].startswith("type: ")
-    first_inventory = recorded.first(ev.ObservationMade)
+    first_inventory = next(
+        o for o in recorded.all(ev.ObservationMade) if o.action == "inventory" and any(o.bits)
+    )
     named = describe_observation(first_inventory, parts, types).split(": ")[1].split(", ")
     assert named == [p for p, bit in zip(parts, first_inventory.bits, strict=True) if bit]
+    nothing = dataclasses.replace(first_inventory, bits=[False] * len(parts))
+    assert describe_observation(nothing, parts, types) == "inventory: none (parts on the table)"
     assert describe_observation(
         dataclasses.replace(first_inventory, action="type", value=1), parts, types
     ) == (f"type: {types[0]}")
