@@ -90,9 +90,15 @@ class RunControl:
             self._anchor = None
 
     def request_restart(self) -> None:
+        """End this run and start the next one, running: a pause, a "next decision" or
+        single steps asked for in this run are dropped (the new run would otherwise
+        stop at its first decision, as if the restart had stalled)."""
         with self._cond:
             self._restart = True
             self._paused = False
+            self._until_decision = False
+            self._steps_allowed = 0
+            self._anchor = None
             self._cond.notify_all()
 
     def stop(self) -> None:

@@ -70,6 +70,7 @@ class Controls:
         self.current = current or Settings()
         self.staged = self.current
         self.restarts = 0
+        self.seeds_drawn = 0
 
     # -- at once --------------------------------------------------------------------------
 
@@ -102,8 +103,12 @@ class Controls:
         return self.pending()
 
     def new_seed(self, rng: random.Random | None = None) -> int:
-        """Stage a fresh random seed and return it."""
-        seed = (rng or random.Random()).randrange(1, 2**31)
+        """Stage a fresh seed and return it: by default drawn from a stream seeded by the
+        running run's seed and how many were drawn, so a session's seeds are reproducible."""
+        if rng is None:
+            rng = random.Random(f"agr-next-seed:{self.current.seed}:{self.seeds_drawn}")
+        self.seeds_drawn += 1
+        seed = rng.randrange(1, 2**31)
         self.stage(seed=seed)
         return seed
 

@@ -58,6 +58,16 @@ def test_pause_next_decision_and_resume_act_on_the_simulation_loop() -> None:
         thread.join(2)
 
 
+def test_a_restart_drops_this_runs_next_decision_request() -> None:
+    control = RunControl(AS_FAST_AS_POSSIBLE)
+    control.pause()
+    control.run_to_next_decision()  # asked for, then a restart before the decision
+    control.request_restart()
+    assert control.wait_turn(0.0) is False and control.take_restart()
+    control.decision_made()  # the new run's first decision
+    assert not control.paused and control.wait_turn(0.0) is True
+
+
 def test_after_a_run_the_loop_waits_for_a_restart_or_a_stop() -> None:
     control = RunControl()
     assert control.wait_for_restart(timeout=0.05) is False  # nothing asked
@@ -123,3 +133,13 @@ def test_restart_hands_the_settings_to_the_runner() -> None:
     assert (n.simulations, n.perception, n.accuracy, n.faults) == (512, "hsv", 0.8, True)
     assert control.take_restart() and not control.take_restart()
     assert control.wait_turn(0.0) is True
+
+
+def test_new_seeds_come_from_the_running_runs_seed() -> None:
+    def drawn(run_seed: int) -> list[int]:
+        controls = Controls(RunControl(), Settings(seed=run_seed))
+        return [controls.new_seed() for _ in range(3)]
+
+    first = drawn(7)
+    assert first == drawn(7) and len(set(first)) == 3  # reproducible, and each one new
+    assert first != drawn(8)
