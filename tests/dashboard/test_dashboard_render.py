@@ -109,7 +109,13 @@ def test_the_summary_card_has_every_figure(recorded: RecordedRun) -> None:
     ):
         assert wanted in fields
     s = recorded.summary
-    assert f"completed in {s['completion_time']:.1f} s" in html
+    # The card says how the run ended, whichever way the recorded one did.
+    ended = f"completed in {s['completion_time']:.1f} s" if s["completed"] else "not completed"
+    assert ended in html
+    done = {**s, "completed": True, "completion_time": 225.0}
+    assert "completed in 225.0 s" in panels.summary_html(done)
+    not_done = {**s, "completed": False, "completion_time": None}
+    assert "not completed" in panels.summary_html(not_done)
     assert f"{s['real_time_factor']:.1f}×" in html
     assert f"<b>{s['deliveries']['needed']}</b>" in html
     assert panels.summary_html(None) == ""
