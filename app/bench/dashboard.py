@@ -5,7 +5,9 @@ in simulations with a fixed ``charge``, so a slower planner cannot hide the cost
 alternately headless, as ``agr run`` does, and live in the dashboard with headless
 Chromium connected and the speed at "as fast as possible", in pairs (A B A B …), and
 reports each run's achieved real-time factor (simulated seconds per wall second of the
-whole run), the medians and their ratio. The target is a ratio of at least 0.8.
+whole run), the medians and their ratio, and where the extra CPU of an attached run
+went: the browser's processes (per wall second) and the dashboard's update thread.
+The target is a ratio of at least 0.8.
 
 Needs Debian Chromium at ``/usr/bin/chromium`` and Python playwright (a test
 dependency); it never downloads a browser.
@@ -14,12 +16,17 @@ dependency); it never downloads a browser.
 from __future__ import annotations
 
 import argparse
+import os
 import socket
 import statistics
 import tempfile
+import threading
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import psutil
 
 from agr.app.bench._table import render_table
 from agr.app.bench.sweep import UsageError
@@ -58,9 +65,42 @@ def _headless(scenario: Path, out: Path) -> float:
     return float(summary["real_time_factor"])
 
 
-def _with_browser(scenario: Path, out: Path, page_factory: Any) -> tuple[float, float | None]:
-    """The run's real-time factor with the page open, and the speed the page showed."""
-    import threading
+@dataclass(frozen=True)
+class Attached:
+    """One run with the page open: its real-time factor, the speed the page showed, and
+    where the extra CPU went (the browser's processes, the dashboard's update thread)."""
+
+    rtf: float
+    shown: float | None
+    browser_cpu_per_s: float
+    """CPU seconds of the browser's processes per wall second of the run."""
+    update_thread_cpu_s: float
+    """CPU seconds of the dashboard's update thread over the run."""
+    wall_s: float
+
+
+def _children_cpu() -> float:
+    """CPU seconds used so far by this process's children (the browser's processes)."""
+    total = 0.0
+    for child in psutil.Process().children(recursive=True):
+        try:
+            times = child.cpu_times()
+        except psutil.Error:  # gone already
+            continue
+        total += times.user + times.system
+    return total
+
+
+def _thread_cpu(thread: threading.Thread) -> float:
+    """CPU seconds of one of this process's threads (0 when it is gone)."""
+    for t in psutil.Process().threads():
+        if t.id == thread.native_id:
+            return float(t.user_time + t.system_time)
+    return 0.0
+
+
+def _with_browser(scenario: Path, out: Path, page_factory: Any) -> Attached:
+    """The run with the page open, as :class:`Attached`."""
 
     from agr.app.commands.dashboard import resolve_world
     from agr.app.control import AS_FAST_AS_POSSIBLE, RunControl
@@ -87,15 +127,25 @@ def _with_browser(scenario: Path, out: Path, page_factory: Any) -> tuple[float, 
         page.wait_for_selector("canvas", timeout=120_000)
         while not any(isinstance(e, RunStarted) for e in list(bus.history)):
             time.sleep(0.05)
+        updater = next(t for t in threading.enumerate() if t.name == "agr-dashboard")
+        browser0, updater0, wall0 = _children_cpu(), _thread_cpu(updater), time.monotonic()
         control.resume()
         while thread.is_alive():
             thread.join(0.5)
             speed = dash.speed.speed()
             if speed is not None:
                 shown.append(speed)
+        wall = time.monotonic() - wall0
+        browser, updating = _children_cpu() - browser0, _thread_cpu(updater) - updater0
         page.close()
     summary = result["run"].summary
-    return float(summary["real_time_factor"]), statistics.median(shown) if shown else None
+    return Attached(
+        float(summary["real_time_factor"]),
+        statistics.median(shown) if shown else None,
+        browser / wall if wall > 0 else 0.0,
+        updating,
+        wall,
+    )
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
@@ -115,8 +165,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             "python playwright is not installed", hint="pip install playwright (a test extra)"
         ) from None
     headless: list[float] = []
-    dashboard: list[float] = []
-    page_speeds: list[float] = []
+    attached: list[Attached] = []
     with tempfile.TemporaryDirectory(prefix="agr-bench-dashboard-") as tmp, sync_playwright() as p:
         context = p.chromium.launch_persistent_context(
             str(Path(tmp) / "profile"),
@@ -128,12 +177,12 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         try:
             for k in range(args.pairs):
                 headless.append(_headless(scenario, Path(tmp) / f"headless-{k}"))
-                rtf, shown = _with_browser(scenario, Path(tmp) / f"dashboard-{k}", context.new_page)
-                dashboard.append(rtf)
-                if shown is not None:
-                    page_speeds.append(shown)
+                page = context.new_page
+                attached.append(_with_browser(scenario, Path(tmp) / f"dashboard-{k}", page))
         finally:
             context.close()
+    dashboard = [r.rtf for r in attached]
+    page_speeds = [r.shown for r in attached if r.shown is not None]
     a, b = statistics.median(headless), statistics.median(dashboard)
     return {
         "scenario": str(scenario),
@@ -145,6 +194,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "dashboard_median": b,
         "ratio": b / a if a > 0 else None,
         "target_ratio": TARGET_RATIO,
+        "browser_cpu_per_s": [r.browser_cpu_per_s for r in attached],
+        "update_thread_cpu_share": [r.update_thread_cpu_s / r.wall_s for r in attached],
+        "load_average": list(os.getloadavg()),
     }
 
 
@@ -163,4 +215,11 @@ def render(result: dict[str, Any]) -> str:
     ]
     if shown is not None:
         lines.append(f"speed the page showed while running (median): {shown:.1f}x")
+    browser = statistics.median(result["browser_cpu_per_s"])
+    updater = statistics.median(result["update_thread_cpu_share"])
+    load = ", ".join(f"{v:.1f}" for v in result["load_average"])
+    lines.append(
+        f"CPU while attached (medians): the browser {browser:.2f} of a core, the dashboard's "
+        f"update thread {updater:.3f}; load average at the end {load}"
+    )
     return "\n".join(lines)
