@@ -93,7 +93,8 @@ def test_observations_are_decoded_into_words(recorded: RecordedRun) -> None:
     assert texts["inventory"].startswith("inventory: ")
     assert texts["workspace"].startswith("workspace: ")
     assert texts["type"].startswith("type: ")
-    first_inventory = recorded.first(ev.ObservationMade)
+    looks = recorded.all(ev.ObservationMade)
+    first_inventory = next(o for o in looks if o.action == "inventory" and any(o.bits))
     named = describe_observation(first_inventory, parts, types).split(": ")[1].split(", ")
     assert named == [p for p, bit in zip(parts, first_inventory.bits, strict=True) if bit]
     assert describe_observation(
