@@ -497,20 +497,21 @@ void AgrModel::update_type(State& s, uint64_t obs) const {
   if (!s.type_assumed && s.type_reliable) s.type_assumed = true;
 }
 
+uint32_t AgrModel::type_informed_parts(const State& s) const {
+  if (!d_.rules.consistent_types) return s.type_assumed ? type_mask_[s.believed_type] : 0;
+  if (s.likely_types == 0) return 0;
+  uint32_t ok = all_;
+  for (uint32_t m = s.likely_types; m; m &= m - 1) ok &= type_mask_[static_cast<size_t>(__builtin_ctz(m))];
+  return ok;
+}
+
 BringRewards AgrModel::bring_rewards(const State& s) const {
   const auto& r = d_.rewards;
   BringRewards out;
   // Informed: both estimates reliable, the part neither mounted nor at hand, and for a
   // type-specific part the type test (type_informed) passed.
   uint32_t informed = s.inv_reliable & s.asm_reliable & ~s.assembled & ~s.available & all_;
-  uint32_t type_ok = 0;
-  if (!d_.rules.consistent_types) {
-    if (s.type_assumed) type_ok = type_mask_[s.believed_type];
-  } else if (s.likely_types != 0) {
-    type_ok = all_;
-    for (uint32_t m = s.likely_types; m; m &= m - 1) type_ok &= type_mask_[static_cast<size_t>(__builtin_ctz(m))];
-  }
-  informed &= ~specific_ | type_ok;
+  informed &= ~specific_ | type_informed_parts(s);
   out.needed = informed & s.needed;
   out.anticipated = informed & ~s.needed;
   out.unused = ~type_mask_[s.type] & all_;
@@ -1088,16 +1089,7 @@ double AgrModel::delivery_bound(const State& s, const int* brings, int count) co
   // mounted part leaves the hotel only for the hand).
   const uint32_t may_be_needed = s.needed | (~s.available & ~s.assembled);
   uint32_t informable = s.inv_reliable & s.asm_reliable & all_;
-  {
-    uint32_t type_ok = 0;
-    if (!d_.rules.consistent_types) {
-      if (s.type_assumed) type_ok = type_mask_[s.believed_type];
-    } else if (s.likely_types != 0) {
-      type_ok = all_;
-      for (uint32_t m = s.likely_types; m; m &= m - 1) type_ok &= type_mask_[static_cast<size_t>(__builtin_ctz(m))];
-    }
-    informable &= ~specific_ | type_ok;
-  }
+  informable &= ~specific_ | type_informed_parts(s);
   const double informed_best = std::max({rw.bring_needed, rw.bring_anticipated, rw.bring_uninformed});
   double best = -std::numeric_limits<double>::infinity();
   if (d_.bring_lost > 0.0 || d_.bring_success < 1.0) best = rw.bring_failed;  // nothing delivered

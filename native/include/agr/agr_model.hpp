@@ -374,6 +374,9 @@ class AgrModel {
   // --- Rewards and shaping (spec §6, §8) ---
   double bring_reward(const State& s, int part) const;
   BringRewards bring_rewards(const State& s) const;
+  // Parts whose delivery passes the type test: every type-specific part of the assumed
+  // type (published rule), or of every still-likely type (consistent_types).
+  uint32_t type_informed_parts(const State& s) const;
   static Outcome outcome(const State& s) {
     return {s.needed, s.inv_reliable, s.complete, s.type_reliable, s.activity, s.result};
   }
