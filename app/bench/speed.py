@@ -141,6 +141,15 @@ def measure(
             planner.update(seen.action, seen, terminal)
             if terminal:
                 break
+    # the first decision has nothing to reuse
+    reuse = statistics.fmean(reused[1:]) if len(reused) > 1 else 0.0
+    return _row(simulations, latencies, total_sims, cpu, reuse)
+
+
+def _row(
+    simulations: int, latencies: list[float], total_sims: int, cpu: float, reused: float
+) -> dict[str, Any]:
+    """One row of the table from the decisions' wall latencies and the CPU they took."""
     seconds = sum(latencies)
     ordered = sorted(latencies)
     return {
@@ -150,7 +159,7 @@ def measure(
         "simulations_per_cpu_second": total_sims / cpu if cpu > 0 else 0.0,
         "latency_ms_mean": 1000 * statistics.fmean(latencies),
         "latency_ms_p95": 1000 * ordered[int(0.95 * (len(ordered) - 1))],
-        "reused_fraction": statistics.fmean(reused[1:]) if len(reused) > 1 else 0.0,
+        "reused_fraction": reused,
     }
 
 
@@ -178,17 +187,7 @@ def measure_rocksample(simulations: int, threads: int, decisions: int, seed: int
             observation, _, terminal = model.step(world, d["action"], rng)
             if terminal or not native.update(d["action"], observation):
                 break
-    seconds = sum(latencies)
-    ordered = sorted(latencies)
-    return {
-        "simulations": simulations,
-        "decisions": len(latencies),
-        "simulations_per_second": total_sims / seconds if seconds > 0 else 0.0,
-        "simulations_per_cpu_second": total_sims / cpu if cpu > 0 else 0.0,
-        "latency_ms_mean": 1000 * statistics.fmean(latencies),
-        "latency_ms_p95": 1000 * ordered[int(0.95 * (len(ordered) - 1))],
-        "reused_fraction": 0.0,
-    }
+    return _row(simulations, latencies, total_sims, cpu, 0.0)
 
 
 def _peak_memory(world: str, planner: str, simulations: int, threads: int, seed: int) -> Any:
