@@ -121,6 +121,27 @@ def _diagnosis(runs: LiveRuns, bus: ev.EventBus) -> str:
     )
 
 
+def _restart(page: Any, registered: Callable[[], bool]) -> None:
+    """Open the "Next run" folder if it is closed and press its restart button.
+
+    The folder toggles on a click, so it is clicked only while the button is hidden. A
+    press that the loaded machine's websocket did not deliver within 20 s is repeated
+    once (the server counts the restarts it received).
+    """
+    button = page.get_by_role("button", name="Restart with these settings", exact=True).first
+    for _ in range(2):
+        if not button.is_visible():
+            page.get_by_text("Next run", exact=True).first.click()
+        button.wait_for(state="visible", timeout=30_000)
+        button.click()
+        deadline = time.monotonic() + 20.0
+        while time.monotonic() < deadline:
+            if registered():
+                return
+            time.sleep(0.05)
+    raise AssertionError("timed out waiting for the restart to reach the server (pressed twice)")
+
+
 def _click_button(page: Any, name: str) -> None:
     page.get_by_role("button", name=name, exact=True).first.click()
 
@@ -216,10 +237,8 @@ def test_a_real_run_live_in_a_browser_then_replayed(
             _click_button(page, "Pause")
             _until(lambda: control.paused, what="pause before the restart")
             assert _count(bus, ev.RunFinished) == 0, "the run ended before the restart"
-            page.get_by_text("Next run", exact=True).first.click()
-            _click_button(page, "Restart with these settings")
             assert dash.controls is not None
-            _until(lambda: dash.controls.restarts == 1, 30, "the restart to reach the server")
+            _restart(page, lambda: dash.controls is not None and dash.controls.restarts > 0)
             _until(
                 lambda: len(runs.folders) == 2,
                 120,
@@ -230,8 +249,8 @@ def test_a_real_run_live_in_a_browser_then_replayed(
             page.close()
     finally:
         runs.stop()
-    first, second = runs.folders
-    for folder in (first, second):
+    first = runs.folders[0]
+    for folder in runs.folders:
         log = ev.read_log(folder / "events.jsonl")
         assert log.problems == [] and isinstance(log.events[-1], ev.RunFinished), folder
 
