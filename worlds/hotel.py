@@ -177,6 +177,11 @@ class RulesSpec:
         "the action (assist)",
         default=None,
     )
+    dead_end_rollouts: bool | None = spec(
+        "a rollout at a dead end (a part of the true type nowhere) ends with the return of "
+        "looking on (assist)",
+        default=None,
+    )
     evidence_moves: bool | None = spec(
         "reinvigoration moves weigh a changed fact by the particle's evidence (assist)",
         default=None,

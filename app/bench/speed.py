@@ -6,7 +6,9 @@ hotel and the workshop), the way a scenario run builds it (the workshop's timed 
 with one box per part), at each budget (``--sims``) and thread count (``--threads``).
 Decisions are taken along real episodes (plan, act on a world drawn from the model,
 update), through the planner plugin's own interface, so the figures include what a
-decision costs a robot: belief updates, subtree reuse and the plugin layer.
+decision costs a robot: belief updates, subtree reuse and the plugin layer. Every
+thread count of a (world, planner, budget) plans along the same episodes: the first
+count's actions are replayed for the others, so the speed-up compares equal work.
 
 Per row: simulations per wall second, per CPU second of the process (the per-core
 rate) and the parallel speed-up over the same row at one thread; mean and p95
@@ -108,15 +110,29 @@ def _problem(world: str, accuracy: float | None) -> Problem:
 
 
 def measure(
-    problem: Problem, planner_name: str, simulations: int, threads: int, decisions: int, seed: int
-) -> dict[str, Any]:
-    """Plan `decisions` times along episodes; throughput, latency and reuse figures."""
+    problem: Problem,
+    planner_name: str,
+    simulations: int,
+    threads: int,
+    decisions: int,
+    seed: int,
+    script: list[int] | None = None,
+) -> tuple[dict[str, Any], list[int]]:
+    """Plan `decisions` times along episodes; throughput, latency and reuse figures.
+
+    Returns the row's figures and the actions the episodes took. Given a ``script``
+    (those of another row), the episodes take its actions instead of the planner's,
+    so that every thread count plans from the same worlds: a decision's cost depends
+    on its state (the first one, from the prior, costs about twice a later one), and
+    rows along different episodes would compare different work.
+    """
     model = problem.model
     planner: Planner = load_planner(planner_name)
     reference = is_reference(planner)
     budget = Budget(simulations=simulations, threads=threads or None)
     rng = _native.Rng(seed)
     latencies: list[float] = []
+    taken: list[int] = []
     cpu = 0.0
     total_sims = 0
     reused: list[float] = []
@@ -134,16 +150,18 @@ def measure(
             cpu += time.process_time() - process
             total_sims += decision.simulations
             reused.append(float(decision.extra.get("reused_fraction", 0.0)))
+            action = decision.action if script is None else script[len(taken)]
+            taken.append(action)
             if len(latencies) >= decisions:
                 break
-            observation, _, terminal = model.step(world, decision.action, rng)
-            seen = problem.observation(decision.action, observation)  # typed for the plugin
+            observation, _, terminal = model.step(world, action, rng)
+            seen = problem.observation(action, observation)  # typed for the plugin
             planner.update(seen.action, seen, terminal)
             if terminal:
                 break
     # the first decision has nothing to reuse
     reuse = statistics.fmean(reused[1:]) if len(reused) > 1 else 0.0
-    return _row(simulations, latencies, total_sims, cpu, reuse)
+    return _row(simulations, latencies, total_sims, cpu, reuse), taken
 
 
 def _row(
@@ -221,8 +239,12 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         problem = _problem(world, args.accuracy)
         for planner in planners:
             for sims in budgets:
+                script: list[int] | None = None  # the first count's actions, for the rest
                 for threads in counts:
-                    figures = measure(problem, planner, sims, threads, args.decisions, args.seed)
+                    figures, taken = measure(
+                        problem, planner, sims, threads, args.decisions, args.seed, script
+                    )
+                    script = script or taken
                     rows.append({"world": world, "planner": planner, "threads": threads, **figures})
             if not args.no_memory:
                 key = f"{world}/{planner}"

@@ -477,6 +477,16 @@ PYBIND11_MODULE(_native, m) {
            },
            py::arg("before"), py::arg("after"), py::arg("action"),
            "RAGE's Δ(s, s', a) of spec §8 (before the weight α_PGS).")
+      .def("dead_end", &AgrModel::dead_end, py::arg("state"),
+           "Rule dead_end_rollouts: a part of the true type is nowhere, so the hotel can never be finished.")
+      .def(
+          "dead_end_return",
+          [](const AgrModel& self, AgrState& s, int steps, bool shaped, Rng& rng) {
+            if (steps < 0) throw py::value_error("steps: must be >= 0");
+            return self.dead_end_return(s, steps, shaped, rng);
+          },
+          py::arg("state"), py::arg("steps"), py::arg("shaped"), py::arg("rng"),
+          "A rollout's tail at a dead end: the discounted return of `steps` looks (state advanced).")
       .def(
           "rollout_score",
           [](const AgrModel& self, const AgrState& before, const AgrState& after, int action,

@@ -195,6 +195,7 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
       t_decisions_frac_[i] = Rng::threshold(decisions_frac_[i]);
     }
   }
+  dead_end_rollouts_ = d_.rules.dead_end_rollouts && timed_;
   t_accuracy_ = Rng::threshold(d_.accuracy);
   t_mistake_ = Rng::threshold(1.0 - d_.expertise);
   t_expertise_ = Rng::threshold(d_.expertise);
@@ -737,6 +738,52 @@ void AgrModel::advance_worker_by(State& s, int decisions, StepResult& out, Rng& 
   } else {
     for (; decisions > 0 && !s.complete; --decisions) worker_decision(s, rng, out.reward);
   }
+}
+
+double AgrModel::dead_end_return(State& s, int steps, bool shaped, Rng& rng) const {
+  // Why a dead end ends the rollout: nothing the robot does can finish the hotel, so the
+  // rollout policy there mostly looks, and a rollout that met one (a 2 % lost box on
+  // the way) ran its policy's one-step trials to the depth limit: 37 % of a RAGE search
+  // on the workshop model (README, "Speed of the deployed model").
+  const double look = d_.rewards.perceive;
+  const double gamma = discount(kPerceive);
+  // Step i of the tail earns γ^i·(look + the worker's reward in it + w·Δ). Δ is the
+  // change of Φ, which a look leaves alone here: only the worker's decisions move it.
+  auto worker_moves = [&](int decisions, double& reward) {
+    StepResult r;
+    if (shaped) {
+      const Probe before = probe(s);
+      advance_worker_by(s, decisions, r, rng);
+      reward += r.reward + d_.shaping.weight * shaping_delta(before, s, kPerceive);
+    } else {
+      advance_worker_by(s, decisions, r, rng);
+      reward += r.reward;
+    }
+  };
+  const double frac = decisions_frac_[kPerceive];
+  if (decisions_whole_[kPerceive] > 0 || frac <= 0.0 || frac >= 1.0) {
+    double total = 0.0, weight = 1.0;
+    for (int i = 0; i < steps; ++i) {
+      double reward = look;
+      worker_moves(worker_decisions(kPerceive, rng), reward);
+      total += weight * reward;
+      weight *= gamma;
+    }
+    return total;
+  }
+  // A look holds at most one worker decision (with probability frac): the looks' costs
+  // in closed form, and the steps with a decision found by geometric gaps (one random
+  // number per decision instead of one per look).
+  double total = look * (gamma >= 1.0 ? steps : (1.0 - std::pow(gamma, steps)) / (1.0 - gamma));
+  const double log_miss = std::log1p(-frac);
+  for (int i = 0;; ++i) {
+    i += static_cast<int>(std::min(std::floor(std::log1p(-rng.uniform()) / log_miss), 1e9));
+    if (i >= steps) break;
+    double reward = 0.0;
+    worker_moves(1, reward);
+    total += std::pow(gamma, i) * reward;
+  }
+  return total;
 }
 
 void AgrModel::worker_decision(State& s, Rng& rng, double& reward) const {

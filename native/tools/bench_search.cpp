@@ -4,13 +4,14 @@
 // without the interpreter; `agr bench speed` is the benchmark of record.
 //
 //   agr_bench [--world workshop|small] [--planner rage|pomcp] [--sims N] [--threads T]
-//             [--decisions D] [--seed S]
+//             [--decisions D] [--seed S] [--rule-off NAME]...   (a rule of kRuleTable off)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 #include <ctime>
+#include <vector>
 
 #include "agr/agr_model.hpp"
 #include "agr/pomcp.hpp"
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   int decisions = 3;
   int threads = 1;
   uint64_t seed = 1;
+  std::vector<std::string> rules_off;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     const char* value = argv[i + 1];
@@ -33,13 +35,27 @@ int main(int argc, char** argv) {
     else if (key == "--decisions") decisions = std::atoi(value);
     else if (key == "--seed") seed = std::strtoull(value, nullptr, 10);
     else if (key == "--threads") threads = std::atoi(value);
+    else if (key == "--rule-off") rules_off.emplace_back(value);
     else {
       std::fprintf(stderr, "error: unknown option %s\n", key.c_str());
       return 2;
     }
   }
-  const AgrModel model(world == "small" ? tools::small_hotel_description()
-                                        : tools::workshop_description());
+  HotelDescription description = world == "small" ? tools::small_hotel_description() : tools::workshop_description();
+  for (const auto& name : rules_off) {
+    bool found = false;
+    for (const auto& rule : kRuleTable) {
+      if (name == rule.name) {
+        description.rules.*rule.field = false;
+        found = true;
+      }
+    }
+    if (!found) {
+      std::fprintf(stderr, "error: no rule %s\n", name.c_str());
+      return 2;
+    }
+  }
+  const AgrModel model(description);
   SearchParams params;
   params.shaping = params.pgs_rollouts = planner == "rage";
   params.threads = threads;

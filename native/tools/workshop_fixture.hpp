@@ -1,8 +1,9 @@
 // The deployed model as C++ data, for the native tools (benchmark driver, sanitizer
 // tests) that run without Python: the hotel section of worlds/workshop.yaml with its
 // eight boxes in storage, as agr.plugins.pomdp.describe builds it for a scenario run.
-// A copy by hand: the benchmark of record is `agr bench speed`, which reads the world
-// file; these tools only need a model of the same shape and cost.
+// A copy by hand, kept equal to the file's model (49 s deliveries and 2 % lost boxes: a
+// lost box makes the dead ends of rule dead_end_rollouts, a third of a search's cost
+// without it). The benchmark of record is `agr bench speed`, which reads the world file.
 #pragma once
 
 #include "agr/agr_model.hpp"
@@ -24,7 +25,8 @@ inline HotelDescription workshop_description() {
   d.timing.perceive = 2.1;
   d.timing.inspect_type = 2.1;
   d.timing.inspect_inventory = 2.1;
-  d.timing.bring = 39.0;
+  d.timing.bring = 49.0;
+  d.bring_lost = 0.02;
   d.rewards.perceive = -0.1;
   d.rewards.inspect_type = -0.1;
   d.rewards.inspect_type_ambiguous = -0.2;

@@ -57,3 +57,18 @@ def test_bad_arguments_are_one_error_line(
     assert code == 2
     err = capsys.readouterr().err
     assert err.startswith("error: ") and message in err and "Traceback" not in err
+
+
+def test_every_thread_count_plans_along_the_first_counts_episode() -> None:
+    """The speed-up compares equal work: a decision from the prior costs about twice a
+    later one, so the rows of other thread counts take the first row's actions."""
+    from agr.app.bench.speed import measure
+    from agr.plugins.pomdp import deployed_problem
+
+    problem = deployed_problem("workshop")
+    first, actions = measure(problem, "rage", 64, 1, 12, seed=3)
+    row, replayed = measure(problem, "rage", 64, 2, 12, seed=3, script=actions)
+    assert replayed == actions and first["decisions"] == row["decisions"] == 12
+    # a script the planner would not choose is followed all the same
+    looks = [0] * 12
+    assert measure(problem, "rage", 64, 2, 12, seed=3, script=looks)[1] == looks

@@ -40,6 +40,7 @@ def test_profiles_are_presets_of_rules() -> None:
         "published_delta",
         "reward_aware_rollouts",
         "own_effect_rollouts",
+        "dead_end_rollouts",
         "evidence_moves",
         "explain_last_observation",
         "timed_steps",

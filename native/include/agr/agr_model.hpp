@@ -121,6 +121,11 @@ struct Rules {
   // effect (its reward and the Φ it changes at the end of its duration), leaving out
   // the worker's moves during it, which a long delivery would count and a short look not.
   bool own_effect_rollouts = false;
+  // Timed model: a rollout that reaches a dead end (a part the true type uses is neither
+  // mounted, at hand nor in storage, so the hotel can never be finished) ends with the
+  // return of looking on to the depth limit, with only the worker simulated (what
+  // AgrModel::dead_end_return computes), instead of running the rollout policy there.
+  bool dead_end_rollouts = false;
   // Reinvigoration moves weigh a changed fact by the particle's own evidence counts
   // (Metropolis–Hastings) instead of proposing any fact uniformly (spec §7 moves).
   bool evidence_moves = false;
@@ -164,6 +169,8 @@ inline constexpr RuleInfo kRuleTable[] = {
      "RAGE's rollouts maximise r + weight * delta instead of delta alone (assist)"},
     {"own_effect_rollouts", &Rules::own_effect_rollouts,
      "RAGE's rollout trials score the robot's own effect, not the worker's moves during the action (assist)"},
+    {"dead_end_rollouts", &Rules::dead_end_rollouts,
+     "a rollout at a dead end (a part of the true type nowhere) ends with the return of looking on (assist)"},
     {"evidence_moves", &Rules::evidence_moves,
      "reinvigoration moves weigh a changed fact by the particle's evidence (assist)"},
     {"explain_last_observation", &Rules::explain_last_observation,
@@ -182,6 +189,7 @@ inline Rules rules_for(Profile profile) {
     r.published_delta = false;
     r.reward_aware_rollouts = true;
     r.own_effect_rollouts = true;
+    r.dead_end_rollouts = true;
     r.evidence_moves = true;
     r.explain_last_observation = true;
     r.timed_steps = true;
@@ -433,6 +441,17 @@ class AgrModel {
     const double delta = shaping_delta(before, after, action);
     return d_.rules.reward_aware_rollouts ? reward + d_.shaping.weight * delta : delta;
   }
+  // Rule dead_end_rollouts (timed model): s can never be finished, because a part of its
+  // true type is neither mounted, at hand nor in storage (a lost box, a short storage).
+  bool dead_end(const State& s) const {
+    return dead_end_rollouts_ && !s.complete && (type_mask_[s.type] & ~(s.assembled | s.available | s.stocked)) != 0;
+  }
+  // The discounted return of `steps` PERCEIVE steps from the dead end s (advanced in
+  // place), with RAGE's Δ when `shaped`: the rollout's tail there. Only the worker is
+  // simulated: a look's observation changes the PERCEIVE estimates alone, which neither
+  // the rewards of a look nor Φ read, so skipping it leaves the return's distribution
+  // that of stepping the model (tests/native/test_dead_end.py compares the two).
+  double dead_end_return(State& s, int steps, bool shaped, Rng& rng) const;
   // The guided rollout policy (guided_rollout.cpp): what a robot that knew this
   // sampled world would do next, given the running estimates the rewards read.
   int guided_action(const State& s, Rng& rng) const;
@@ -560,6 +579,7 @@ class AgrModel {
   std::array<std::array<uint64_t, kMaxParts + 1>, kMaxTypes> draw_miss_{};
   // Timing: worker decisions per action kind (perceive, type, inventory, bring).
   bool timed_ = false;
+  bool dead_end_rollouts_ = false;  // rule dead_end_rollouts, on a timed model
   std::array<int, 4> decisions_whole_{};
   std::array<double, 4> decisions_frac_{};
   std::array<double, 4> discount_{};

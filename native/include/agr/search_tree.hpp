@@ -395,6 +395,13 @@ class alignas(64) SearchTree {
   double rollout(State& s, int depth) {
     double total = 0.0, discount = 1.0;
     for (; depth < p_->max_depth; ++depth) {
+      if constexpr (D::kHasShaping) {
+        // The domain's dead end (nothing can finish the task): its tail in closed form.
+        if (d_->dead_end(s)) {
+          total += discount * d_->dead_end_return(s, p_->max_depth - depth, p_->shaping, rng_);
+          break;
+        }
+      }
       const int action = rollout_action(s);
       const StepResult r = shaped_step(s, action);
       total += discount * r.reward;
