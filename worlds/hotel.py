@@ -200,6 +200,16 @@ class RulesSpec:
         "and the still-likely ones (off in both presets: the published two-type rule)",
         default=None,
     )
+    type_guesses_by_world: bool | None = spec(
+        "a type-specific delivery is judged by the sampled world's type, not the type test "
+        "(off in both presets; bayes-rage plans with it on)",
+        default=None,
+    )
+    blind_guided_rollouts: bool | None = spec(
+        "guided rollouts bring a type-specific part only once the estimates tell the type "
+        "(off in both presets; bayes-rage plans with it on)",
+        default=None,
+    )
 
     def overrides(self) -> dict[str, bool]:
         """The switches this file sets, by name."""

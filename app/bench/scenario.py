@@ -75,6 +75,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "untimed, published rewards) at the world's accuracy and expertise",
     )
     parser.add_argument(
+        "--no-omniscient",
+        action="store_true",
+        help="with --sims: leave out the omniscient reference's line (e.g. measured apart)",
+    )
+    parser.add_argument(
         "--keep-runs",
         action="store_true",
         help="keep every run folder under --out/runs (on this machine's backends)",
@@ -204,7 +209,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         if min(b for b in budgets if b is not None) < 1:
             raise UsageError("--sims: budgets must be positive")
         charge = 1.0 if charge is None else charge
-        if OMNISCIENT in installed_planners() and OMNISCIENT not in planners:
+        reference = not args.no_omniscient and OMNISCIENT in installed_planners()
+        if reference and OMNISCIENT not in planners:
             planners.append(OMNISCIENT)
     if charge is not None and charge < 0:
         raise UsageError("--charge must be 0 or more")

@@ -81,16 +81,18 @@ def _episodes(planner: str, s: Situation, simulations: int, seeds: list[int]) ->
     from agr.plugins.planners.native import RagePlanner
 
     doubt = 0.0
+    model = s.model
     if planner == "bayes-rage":
         bayes = BayesRagePlanner()
-        params, exact, posterior = bayes.params, bayes.exact, bayes.informed == "posterior"
+        params, exact, posterior = bayes.params, bayes.exact, bayes.informed != "answers"
         doubt = bayes.doubt
+        model = bayes.planning_model(s.model)
     else:
         params, exact, posterior = RagePlanner().params, False, False
     params.threads = 1
     return list(
         _native.run_quality_episodes(
-            s.model,
+            model,
             params,
             exact,
             simulations,
@@ -100,7 +102,7 @@ def _episodes(planner: str, s: Situation, simulations: int, seeds: list[int]) ->
             s.inventory,
             omniscient=planner == "omniscient",
             posterior_type=posterior,
-            environment=s.environment,
+            environment=s.environment or s.model,
             doubt=doubt,
         )
     )

@@ -382,6 +382,7 @@ PYBIND11_MODULE(_native, m) {
   py::class_<AgrModel>(m, "AgrModel", "The AGR-POMDP generative model (profile ecmr2025).")
       .def(py::init<HotelDescription>(), py::arg("description"))
       .def_property_readonly("num_parts", &AgrModel::num_parts)
+      .def_property_readonly("timed", &AgrModel::timed, "One step is one robot action of its duration.")
       .def_property_readonly("num_types", &AgrModel::num_types)
       .def_property_readonly("num_actions", &AgrModel::num_actions)
       .def("discount", &AgrModel::discount, py::arg("action"), "γ of a step with this action.")
@@ -477,6 +478,17 @@ PYBIND11_MODULE(_native, m) {
            },
            py::arg("before"), py::arg("after"), py::arg("action"),
            "RAGE's Δ(s, s', a) of spec §8 (before the weight α_PGS).")
+      .def(
+          "with_rules",
+          [](const AgrModel& self, const Rules& rules) {
+            HotelDescription d = self.description();
+            d.rules = rules;
+            return AgrModel(std::move(d));
+          },
+          py::arg("rules"),
+          "The same model with other rule switches (a planner's own objective, e.g. bayes-rage's).")
+      .def("guided_action", &AgrModel::guided_action, py::arg("state"), py::arg("rng"),
+           "The guided rollout policy's action in this sampled world (SearchParams.guided_rollouts).")
       .def("dead_end", &AgrModel::dead_end, py::arg("state"),
            "Rule dead_end_rollouts: a part of the true type is nowhere, so the hotel can never be finished.")
       .def(

@@ -507,6 +507,8 @@ void AgrModel::update_type(State& s, uint64_t obs) const {
 }
 
 uint32_t AgrModel::type_informed_parts(const State& s) const {
+  // Rule type_guesses_by_world: the sampled world's type decides (a planner's objective).
+  if (d_.rules.type_guesses_by_world) return type_mask_[s.type];
   if (!d_.rules.consistent_types) return s.type_assumed ? type_mask_[s.believed_type] : 0;
   if (s.likely_types == 0) return 0;
   uint32_t ok = all_;

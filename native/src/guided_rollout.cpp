@@ -37,7 +37,17 @@ int AgrModel::guided_action(const State& s, Rng& rng) const {
     // small-hotel episodes at each α >= 0.65). Where a telling part is at hand the worker
     // may still reveal the type, and the rollout keeps bringing the needed part.
     const bool telling_at_hand = (specific_ & (s.assembled | s.available)) != 0;
-    if (!(specific_ & b) || type_informed(s, b) || telling_at_hand) return kFirstBring + part;
+    if (!(specific_ & b) || type_informed(s, b)) return kFirstBring + part;
+    if (telling_at_hand) {
+      // Rule blind_guided_rollouts: bringing the part the worker waits for reads the
+      // type off the hidden world, so every root action was judged by rollouts that
+      // know the type, and a look ("then the rollout brings the right part") beat every
+      // delivery until the belief was sure: bayes-rage looked while the worker waited,
+      // 47 s longer than the omniscient robot where every telling part is missing. A
+      // blind rollout waits for the worker to show the type, as the robot must.
+      if (!d_.rules.blind_guided_rollouts) return kFirstBring + part;
+      return type_informative(s.assembled) ? kInspectType : kPerceive;
+    }
     uint32_t guess = type_mask_[s.believed_type] & specific_ & ~s.assembled & ~s.available & s.stocked & all_;
     if (guess & b) return kFirstBring + part;
     if (guess == 0) return kPerceive;

@@ -31,12 +31,19 @@ Three more, after judging on the whole suite (README, "Decision quality"):
 - ``exploration=5``: UCB's constant below the root, scaled to the unshaped returns
   (RAGE's 30 suits values ten times larger under shaping weight 10; at 30 the subtrees
   were near-uniform and their returns a random policy's, with its useless deliveries).
-- ``informed="posterior"``: the root states' running type estimate is the exact
-  posterior (``AgrModel.set_type_posterior``), so the rewards call a type-specific
-  delivery informed once the belief is sure of the type. With ``"answers"`` (the
-  published estimate) only INSPECT_TYPE answers count, and when every part that tells
-  the types apart is missing no answer can ever be informative: bayes-rage waited for
-  the worker to fail before bringing those parts.
+- ``informed="world"``: the root states' running type estimate is the exact
+  posterior (``AgrModel.set_type_posterior``), a type-specific delivery is judged by
+  the sampled world's type (rule ``type_guesses_by_world``: a right guess earns what a
+  sure delivery earns, a wrong one costs ``bring_unused`` as before, and the exact
+  belief weighs the worlds), and the guided rollouts do not read that type (rule
+  ``blind_guided_rollouts``). Before, a guess cost −10 even when right and the
+  rollouts brought the part the worker waited for by reading the hidden type, so
+  "look, then the rollout brings the right part" beat every delivery until the
+  belief was sure (P ≥ 0.89): where every part that tells the types apart is missing
+  bayes-rage looked while the worker waited, 47 s longer than the omniscient robot.
+  ``"posterior"`` keeps the published rewards with the posterior as the type estimate
+  (the rewards call a delivery informed once the belief is sure of the type);
+  ``"answers"`` (the published estimate) counts INSPECT_TYPE answers only.
 
 And two root rules read from the exact posterior (``doubt``, README, "Decision
 quality"; timed models only, where a look is ~2 s and a delivery ~49 s):
@@ -67,7 +74,7 @@ from agr.plugins.pomdp import Problem
 from .native import NativePlanner
 
 RootRule = Literal["ucb", "halving"]
-TypeEvidence = Literal["answers", "posterior"]
+TypeEvidence = Literal["answers", "posterior", "world"]
 
 
 class BayesRagePlanner(NativePlanner):
@@ -85,16 +92,18 @@ class BayesRagePlanner(NativePlanner):
         guided: bool = True,
         max_backup: int = 16,
         shaping: bool = False,
-        informed: TypeEvidence = "posterior",
-        doubt: float = 0.01,
+        informed: TypeEvidence = "world",
+        doubt: float = 0.005,
     ) -> None:
         super().__init__(exploration=exploration)
         if root not in ("ucb", "halving"):
             raise ValueError(f"root: expected 'ucb' or 'halving', got {root!r}")
         if max_backup < 0:
             raise ValueError(f"max_backup: must be >= 0, got {max_backup}")
-        if informed not in ("answers", "posterior"):
-            raise ValueError(f"informed: expected 'answers' or 'posterior', got {informed!r}")
+        if informed not in ("answers", "posterior", "world"):
+            raise ValueError(
+                f"informed: expected 'answers', 'posterior' or 'world', got {informed!r}"
+            )
         if not 0.0 <= doubt < 0.5:
             raise ValueError(f"doubt: must lie in [0, 0.5), got {doubt}")
         self.params.root_halving = root == "halving"
@@ -106,12 +115,27 @@ class BayesRagePlanner(NativePlanner):
         self.informed: TypeEvidence = informed
         self.doubt = doubt
         self._planner: _native.BeliefPlanner | None = None
+        self._model: _native.AgrModel | None = None
 
     @property
     def belief_planner(self) -> _native.BeliefPlanner:
         if self._planner is None:
             raise RuntimeError("reset() first")
         return self._planner
+
+    def planning_model(self, model: _native.AgrModel) -> _native.AgrModel:
+        """The model this planner searches: the problem's, with rules
+        ``type_guesses_by_world`` and ``blind_guided_rollouts`` on when
+        ``informed="world"`` on a timed model (the planner's objective and rollout
+        policy; the belief follows the same dynamics and observations either way)."""
+        if self.informed != "world" or not model.timed:
+            # Untimed (the published experiment) the published objective stays: it is
+            # what `agr bench figure` scores, and a look costs a step like a delivery.
+            return model
+        rules = model.rules
+        rules.type_guesses_by_world = True
+        rules.blind_guided_rollouts = True
+        return model.with_rules(rules)
 
     def _reset(self, problem: Problem, seed: int, particles: int) -> None:
         guided = self.params.guided_rollouts
@@ -120,13 +144,14 @@ class BayesRagePlanner(NativePlanner):
             # guided rollouts (which look until one is) never deliver and every root
             # action was judged by rollouts that only look. RAGE's greedy rollouts here.
             self.params.guided_rollouts = False
+        model = self._model = self.planning_model(problem.model)  # the search refers to it
         try:  # the planner keeps its own copy of the parameters
             self._planner = _native.BeliefPlanner(
-                problem.model,
+                model,
                 self.params,
                 seed,
                 self.exact,
-                posterior_type=self.informed == "posterior",
+                posterior_type=self.informed != "answers",
             )
         finally:
             self.params.guided_rollouts = guided

@@ -32,3 +32,14 @@ def test_the_curve_has_a_point_per_planner_and_budget_and_a_png(
         assert row["wrong_deliveries"] >= 0 and row["redundant_deliveries"] >= 0
     png = Path(result["png"])
     assert png == out / "scenario-curve.png" and png.read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.slow
+def test_the_reference_line_may_be_left_out(
+    short_scenario: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    args = ["bench", "scenario", "--scenario", str(short_scenario), "--runs", "1", "--quiet"]
+    args += ["--planners", "rage", "--sims", "256", "--no-omniscient", "--out", str(tmp_path)]
+    assert main([*args, "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert {(r["planner"], r["simulations"]) for r in result["rows"]} == {("rage", 256)}

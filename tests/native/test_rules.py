@@ -249,3 +249,57 @@ def test_a_world_file_sets_one_rule(tmp_path: Path) -> None:
     world.write_text(text.replace(marker, marker + "    rules: {reward_aware_rolouts: false}\n"))
     with pytest.raises(ConfigError, match="reward_aware_rollouts"):
         load_hotel(world)
+
+
+def _waiting_for_dark_green(problem: Problem, hotel_type: str) -> _native.AgrState:
+    """The workshop with three shared parts mounted and every other part but dark green on
+    the table; dark green is missing and needed, the estimates are sure of all that, and
+    no INSPECT_TYPE answer has come yet."""
+    hotel, model = problem.hotel, problem.model
+    mask = lambda *names: sum(1 << hotel.index(n) for n in names)  # noqa: E731
+    state = model.sample_initial(_native.Rng(2))
+    state.type = hotel.type_names.index(hotel_type)
+    state.assembled = mask("bright_green", "magenta", "purple")
+    state.available = mask("black", "red", "yellow", "orange")
+    state.needed = mask("dark_green")
+    for _ in range(12):
+        model.observe(state, _native.PERCEIVE, model.encode(state.assembled))
+        model.observe(state, _native.INSPECT_INVENTORY, model.encode(state.available))
+    return state
+
+
+def test_type_guesses_by_world() -> None:
+    """Off, a delivery of a type-specific part is a guess (−10) until the running type
+    estimate passes the entropy test, right or wrong; on, the sampled world's type
+    judges it: right, what a sure delivery earns; wrong, the guess and bring_unused."""
+    from agr.plugins.pomdp import deployed_problem
+
+    deployed = deployed_problem("workshop")
+    dark_green = deployed.hotel.index("dark_green")
+    rewards = deployed.hotel.model.rewards
+    on = with_rules(deployed, type_guesses_by_world=True)
+    in_a, in_b = (_waiting_for_dark_green(deployed, t) for t in ("A", "B"))
+    assert not in_a.type_assumed
+    assert deployed.model.bring_reward(in_a, dark_green) == rewards.bring_uninformed
+    assert on.model.bring_reward(in_a, dark_green) == rewards.bring_needed
+    wrong = rewards.bring_uninformed + rewards.bring_unused
+    assert deployed.model.bring_reward(in_b, dark_green) == wrong
+    assert on.model.bring_reward(in_b, dark_green) == wrong
+
+
+def test_blind_guided_rollouts() -> None:
+    """The worker waits for dark green (A only), black (B only) lies on the table, the
+    type is not known yet. The guided rollout brought dark green in the worlds of type A
+    only, reading the type off the hidden world; blind, it watches in both."""
+    from agr.plugins.pomdp import deployed_problem
+
+    deployed = deployed_problem("workshop")
+    bring_dark_green = _native.FIRST_BRING + deployed.hotel.index("dark_green")
+    blind = with_rules(deployed, blind_guided_rollouts=True)
+    rng = _native.Rng(3)
+    seen = _waiting_for_dark_green(deployed, "A")
+    assert {deployed.model.guided_action(seen, rng) for _ in range(50)} == {bring_dark_green}
+    for hotel_type in ("A", "B"):
+        state = _waiting_for_dark_green(blind, hotel_type)
+        actions = {blind.model.guided_action(state, rng) for _ in range(50)}
+        assert actions <= {_native.PERCEIVE, _native.INSPECT_TYPE}

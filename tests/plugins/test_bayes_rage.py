@@ -68,15 +68,28 @@ def test_a_bad_type_evidence_is_refused() -> None:
 def test_both_type_evidences_plan_from_the_same_exact_belief(workshop: Problem) -> None:
     """informed only changes what the roots' estimate reads, not the belief itself."""
     decisions = {}
-    for informed in ("answers", "posterior"):
+    for informed in ("answers", "posterior", "world"):
         planner = BayesRagePlanner(informed=informed)  # type: ignore[arg-type]
         assert not planner.params.shaping  # the search runs unshaped (README)
         planner.reset(workshop, seed=4, particles=128)
         planner.update(_native.PERCEIVE, workshop.model.encode(0))
         decisions[informed] = planner.plan(Budget(simulations=128))
         assert decisions[informed].extra["belief"] == "exact"
-    answers, posterior = decisions["answers"], decisions["posterior"]
-    assert answers.extra["belief_states"] == posterior.extra["belief_states"]
+    assert len({d.extra["belief_states"] for d in decisions.values()}) == 1
+
+
+def test_informed_world_plans_with_its_own_rules_on_timed_models_only(
+    small: Problem, workshop: Problem
+) -> None:
+    """The objective and rollouts of informed="world" are the planner's: the problem's
+    model is untouched, and the untimed published model keeps its objective."""
+    planner = BayesRagePlanner()
+    assert planner.informed == "world"
+    searched = planner.planning_model(workshop.model).rules
+    assert searched.type_guesses_by_world and searched.blind_guided_rollouts
+    assert not workshop.model.rules.type_guesses_by_world
+    assert planner.planning_model(small.model) is small.model
+    assert BayesRagePlanner(informed="posterior").planning_model(workshop.model) is workshop.model
 
 
 def test_where_no_reading_can_tell_the_type_it_guesses_instead_of_looking_forever() -> None:
@@ -94,7 +107,7 @@ def test_where_no_reading_can_tell_the_type_it_guesses_instead_of_looking_foreve
     assert all(e["terminated"] for e in episodes)
     assert all(e["steps"] < problem.hotel.model.horizon for e in episodes)
     doubt = BayesRagePlanner().doubt
-    assert doubt == 0.01  # the workshop's delivery rules; the untimed small hotel ignores them
+    assert doubt == 0.005  # the workshop's delivery rules; the untimed small hotel ignores them
 
 
 def test_a_bad_doubt_is_refused() -> None:

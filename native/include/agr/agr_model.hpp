@@ -146,6 +146,18 @@ struct Rules {
   // its own can then be recognised, and a part every remaining candidate shares may be
   // brought before the type is known.
   bool consistent_types = false;
+  // --- Beyond both presets: a planner's own objective (bayes-rage turns it on). ---
+  // A delivery of a part only some types use is judged by the sampled world's type, not
+  // by the type test of the running estimates: in the worlds whose type uses the part it
+  // earns what an informed delivery earns, in the others bring_uninformed and
+  // bring_unused as before. With a belief that weighs the worlds exactly, a guess is
+  // then worth its probability of being right, instead of −10 even when right.
+  bool type_guesses_by_world = false;
+  // Guided rollouts (SearchParams::guided_rollouts) do not read the sampled world's
+  // type: a part only some types use, which the worker waits for, is brought once the
+  // running estimates tell the type (or, where nothing could tell it, guessed by them);
+  // until then the rollout watches, as the robot must (bayes-rage turns it on).
+  bool blind_guided_rollouts = false;
 };
 
 // Every rule with its name and a one-line description, for bindings and error messages.
@@ -180,6 +192,10 @@ inline constexpr RuleInfo kRuleTable[] = {
      "storage holds one box per part and a delivery takes it (assist)"},
     {"consistent_types", &Rules::consistent_types,
      "INSPECT_TYPE and informed deliveries for any number of types (off in both presets)"},
+    {"type_guesses_by_world", &Rules::type_guesses_by_world,
+     "a type-specific delivery is judged by the sampled world's type, not the type test (off in both presets)"},
+    {"blind_guided_rollouts", &Rules::blind_guided_rollouts,
+     "guided rollouts bring a type-specific part only once the estimates tell the type (off in both presets)"},
 };
 
 // The preset rules of a profile.
@@ -355,6 +371,8 @@ class AgrModel {
 
   const HotelDescription& description() const { return d_; }
   int num_parts() const { return n_; }
+  // One step is one robot action of its duration (HotelDescription::timing).
+  bool timed() const { return timed_; }
   int num_types() const { return k_; }
   int num_actions() const { return n_ + 3; }
   // γ of one step: per action, or with timing γ per worker decision (pace), so that a
