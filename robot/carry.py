@@ -107,7 +107,7 @@ def straight_line(
     m = robot.model
     checker = robot.arm_planner.checker
     with saved_state(m.client):
-        m.reset_arm(start)
+        m.set_arm_joints(start)
         here, _ = m.link_pose(m.grasp_link)
         n = max(math.ceil(math.dist(here, goal) / LINE_STEP), 1)
         out: list[Config] = [start]

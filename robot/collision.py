@@ -4,29 +4,20 @@ The arm planner calls :meth:`ArmCollisionChecker.valid` thousands of times, so e
 check is one ``performCollisionDetection`` (arm and held box against everything
 else) plus a short list of closest-point queries for the link pairs of the robot that
 can actually meet (pybullet's physics self-collision is off for this robot). The
-checks move joints with ``resetJointState``: callers wrap them in :func:`saved_state`.
+checks move joints with ``resetJointState`` (and the held box): callers wrap them in
+:func:`~agr.robot.world_state.saved_state`, and a check called outside one wraps itself.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 
 import pybullet as p
 
 from .model import MobileManipulator
+from .world_state import inside_saved_state, saved_state
 
-
-@contextmanager
-def saved_state(client: int) -> Iterator[None]:
-    """Restore the whole pybullet world (joints, bodies, velocities) on exit."""
-    state = p.saveState(physicsClientId=client)
-    try:
-        yield
-    finally:
-        p.restoreState(stateId=state, physicsClientId=client)
-        p.removeState(state, physicsClientId=client)
+__all__ = ["ArmCollisionChecker", "HeldObject", "saved_state"]
 
 
 @dataclass(frozen=True)
@@ -66,7 +57,18 @@ class ArmCollisionChecker:
         ignore: frozenset[int] = frozenset(),
         held: HeldObject | None = None,
     ) -> bool:
-        """Whether the arm at ``q`` (and ``held``) touches nothing but ``ignore``."""
+        """Whether the arm at ``q`` (and ``held``) touches nothing but ``ignore``.
+
+        The check moves the arm and the held box; outside a caller's
+        :func:`saved_state` it restores the world itself (a planner's thousands of
+        checks share the planner's one).
+        """
+        if not inside_saved_state(self.robot.client):
+            with saved_state(self.robot.client):
+                return self._valid(q, ignore, held)
+        return self._valid(q, ignore, held)
+
+    def _valid(self, q: tuple[float, ...], ignore: frozenset[int], held: HeldObject | None) -> bool:
         self.checks += 1
         r, c, m = self.robot, self.robot.client, self.margin
         for j, v in zip(r.arm_joints, q, strict=True):

@@ -20,6 +20,8 @@ import pybullet_data
 
 from agr.worlds.geometry import Pose2D
 
+from .world_state import inside_saved_state, saved_state
+
 ASSET_DIR = Path(__file__).resolve().parent.parent / "worlds" / "assets" / "mobile_panda"
 URDF_PATH = ASSET_DIR / "mobile_panda.urdf"
 
@@ -200,10 +202,18 @@ class MobileManipulator:
         return tuple(float(s[1]) for s in states)
 
     def reset_arm(self, q: tuple[float, ...]) -> None:
-        """Set the arm joints directly (for set-up and for collision checks only)."""
+        """Set the arm joints directly and hold them there (for set-up and for checks)."""
+        self.set_arm_joints(q)
+        self.command_arm(q, (0.0,) * len(q))
+
+    def set_arm_joints(self, q: tuple[float, ...]) -> None:
+        """Move the arm joints without touching the motors' commands.
+
+        A what-if query (IK) must leave the motors driving where the running skill
+        commanded: :func:`saved_state` restores joints, not motor targets.
+        """
         for j, v in zip(self.arm_joints, q, strict=True):
             p.resetJointState(self.body, j, v, physicsClientId=self.client)
-        self.command_arm(q, (0.0,) * len(q))
 
     def command_arm(self, q: tuple[float, ...], qd: tuple[float, ...]) -> None:
         """Position control towards ``q`` with feed-forward velocity ``qd``."""
@@ -292,9 +302,22 @@ class MobileManipulator:
         """Arm joints that put the grasp frame at a world pose, or None if unreachable.
 
         pybullet's damped-least-squares IK with null-space bias towards ``rest``; the
-        answer is checked with forward kinematics (it moves the arm joints, so call
-        it inside a saved-state block).
+        answer is checked with forward kinematics. It moves the arm joints (never the
+        motors' commands), so callers call it inside a saved-state block; called
+        outside one, it restores the world itself.
         """
+        if not inside_saved_state(self.client):
+            with saved_state(self.client):
+                return self._inverse_kinematics(position, orientation, rest, tolerance)
+        return self._inverse_kinematics(position, orientation, rest, tolerance)
+
+    def _inverse_kinematics(
+        self,
+        position: tuple[float, float, float],
+        orientation: tuple[float, ...],
+        rest: tuple[float, ...],
+        tolerance: float,
+    ) -> tuple[float, ...] | None:
         movable = self._movable
         arm_index = [movable.index(j) for j in self.arm_joints]
         lower = [self._lower[j] for j in movable]
@@ -304,7 +327,7 @@ class MobileManipulator:
         full_rest = [float(s[0]) for s in current]
         for i, v in zip(arm_index, rest, strict=True):
             full_rest[i] = v
-        self.reset_arm(rest)
+        self.set_arm_joints(rest)
         for k in range(12):
             # the first solve is biased towards ``rest``; later ones refine from there
             null_space = (
@@ -328,7 +351,7 @@ class MobileManipulator:
                 **null_space,
             )
             q = tuple(min(max(float(sol[i]), lower[i]), upper[i]) for i in arm_index)
-            self.reset_arm(q)
+            self.set_arm_joints(q)
             pos, orn = self.link_pose(self.grasp_link)
             err = math.dist(pos, position)
             dot = abs(sum(a * b for a, b in zip(orn, orientation, strict=True)))

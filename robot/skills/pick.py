@@ -280,7 +280,7 @@ class PickBox(Skill):
                 line = straight_line(r, at, pre_pos, orn, ignore, partial=True)
                 assert line is not None
                 with saved_state(m.client):
-                    m.reset_arm(line[-1])
+                    m.set_arm_joints(line[-1])
                     rise = math.dist(m.link_pose(m.grasp_link)[0], grasp_pos)
                     if not checker.valid(line[-1]):
                         continue  # the top still touches the box
