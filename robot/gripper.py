@@ -9,6 +9,7 @@ fingers, so the box falls under physics and nothing is left attached.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pybullet as p
@@ -115,6 +116,21 @@ class Gripper:
         have, _ = p.getBasePositionAndOrientation(self.held.body, physicsClientId=c)
         return math.dist(want, have) < tolerance
 
+    def riders_in_box(self) -> frozenset[int]:
+        """The riders of the held box that still lie in it; the others are riders no more.
+
+        The base moves the held box and its riders together (kinematically); a part that
+        has left the box (thrown out, fallen off) must stay where physics put it, not be
+        dragged through walls and floors with the robot.
+        """
+        held = self.held
+        if held is None:
+            return frozenset()
+        inside = frozenset(b for b in held.riders if _inside(self.robot.client, held.body, b))
+        if inside != held.riders:
+            self.held = dataclasses.replace(held, riders=inside)
+        return inside
+
     def _finger_contacts(self, body: int, enabled: bool) -> None:
         r = self.robot
         for link in (r.hand_link, *r.finger_links):
@@ -139,13 +155,16 @@ def _wake(client: int, body: int) -> None:
 
 def _riders(client: int, box: int, robot: int) -> frozenset[int]:
     """Bodies lying in the box (touching it, their centre above its bottom, inside its rim)."""
-    lo, hi = p.getAABB(box, physicsClientId=client)
     out = set()
     for c in p.getContactPoints(bodyA=box, physicsClientId=client):
         other = c[2]
-        if other == robot:
-            continue
-        pos, _ = p.getBasePositionAndOrientation(other, physicsClientId=client)
-        if all(lo[i] < pos[i] < hi[i] for i in range(3)):
+        if other != robot and _inside(client, box, other):
             out.add(other)
     return frozenset(out)
+
+
+def _inside(client: int, box: int, body: int) -> bool:
+    """Whether the centre of ``body`` lies within the box's bounding box."""
+    lo, hi = p.getAABB(box, physicsClientId=client)
+    pos, _ = p.getBasePositionAndOrientation(body, physicsClientId=client)
+    return all(lo[i] < pos[i] < hi[i] for i in range(3))

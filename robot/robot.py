@@ -216,18 +216,20 @@ class Robot:
 
         The base is teleported each physics step along its timed trajectory, which the
         hand's constraint would only follow with a lag; moving the held box by the same
-        rigid motion keeps the grasp exact, as on a real robot carrying it.
+        rigid motion keeps the grasp exact, as on a real robot carrying it. A part that
+        has left the box is no longer moved (:meth:`Gripper.riders_in_box`).
         """
         old = self.model.base_pose()
         self.model.set_base_pose(pose)
         held = self.gripper.held
         if held is None:
             return
+        riders = self.gripper.riders_in_box()
         c = self.client
         old_pos, old_orn = (old.x, old.y, 0.0), p.getQuaternionFromEuler((0, 0, old.yaw))
         new_pos, new_orn = (pose.x, pose.y, 0.0), p.getQuaternionFromEuler((0, 0, pose.yaw))
         inv_pos, inv_orn = p.invertTransform(old_pos, old_orn)
-        for body in (held.body, *held.riders):
+        for body in (held.body, *riders):
             pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=c)
             local = p.multiplyTransforms(inv_pos, inv_orn, pos, orn)
             moved = p.multiplyTransforms(new_pos, new_orn, *local)

@@ -15,8 +15,10 @@ from robot_helpers import World
 from agr.robot.model import TUCKED
 from agr.robot.outcome import SkillStatus
 from agr.robot.robot import Robot
+from agr.robot.skills import run_skill
 from agr.robot.skills.base import Skill
 from agr.robot.world_state import inside_saved_state, saved_state
+from agr.worlds.geometry import Pose2D, Pose3D
 
 Vec3 = tuple[float, float, float]
 
@@ -133,3 +135,27 @@ def test_saved_state_blocks_nest_and_close() -> None:
         assert not inside_saved_state(client)
     finally:
         p.disconnect(client)
+
+
+def test_a_part_that_left_the_carried_box_stays_where_it_fell_while_the_robot_drives(
+    world: World,
+) -> None:
+    """Carried kinematically with the base, a thrown-out part had circled 50 m below
+    the floor under the robot; one lying on the floor must stay there."""
+    part = "yellow"
+    robot = _holding(world, part)
+    c = world.scene.client
+    (body,) = world.scene.part_bodies(part)
+    base = robot.model.base_pose()
+    on_floor = (base.x, base.y - 0.8, 0.011)  # beside the robot, on the floor
+    world.scene.set_body_pose(body, Pose3D(on_floor))
+    world.clock.run_for(0.5)
+    rest = p.getBasePositionAndOrientation(body, physicsClientId=c)[0]
+    drive = robot.navigate_to(Pose2D(base.x - 1.5, base.y - 0.3, base.yaw))
+    outcome = run_skill(drive, world.clock)
+    assert outcome.succeeded, outcome.detail
+    assert robot.gripper.holding()
+    now = p.getBasePositionAndOrientation(body, physicsClientId=c)[0]
+    assert max(abs(a - b) for a, b in zip(rest, now, strict=True)) < 0.01
+    held = robot.gripper.held
+    assert held is not None and body not in held.riders
