@@ -155,6 +155,8 @@ class ScenarioRun:
         self.off_tick = offtick.OffTick()
         """Renders and inference the leaves hand over, done between ticks (see _loop)."""
         self._reload_warning: str | None = None
+        self.physics_faults: list[dict[str, Any]] = []
+        """Bodies the physics lost (see _lost_bodies); the run ended at the first."""
 
     # --- interruption ------------------------------------------------------------
     def interrupt(self, why: str) -> None:
@@ -215,6 +217,7 @@ class ScenarioRun:
         if self._interrupted is not None:
             summary["interrupted_by"] = self._interrupted
         summary.update(self._decision_summary())
+        summary["physics_faults"] = list(self.physics_faults)
         return summary
 
     # --- set-up ------------------------------------------------------------------
@@ -404,6 +407,34 @@ class ScenarioRun:
         self._reload_warning = self._lost_beliefs(fresh, before)
         pending[:] = [fresh]
 
+    def _lost_bodies(self) -> bool:
+        """Whether the physics has lost a part or a box (under the floor, out of the room).
+
+        Checked once a simulated second. Such a body can never be fetched again, so the
+        worker may wait for it for ever and every figure of the run would measure the
+        simulator's failure, not the robot: the run says which body went where (an
+        error line in the log, on the console, ``physics_faults`` in the summary) and
+        ends at once, not completed, instead of running on to its time limit.
+        """
+        escaped = self.scene.escaped_bodies()
+        for lost in escaped:
+            x, y, z = lost.position
+            message = (
+                f"{lost.name} is {lost.where} at ({x:.2f}, {y:.2f}, {z:.2f}) m: the physics "
+                "lost it and nothing can fetch it, so the run ends here"
+            )
+            self.bus.publish(events.LogMessage(self.clock.now, "error", message, "physics"))
+            self.progress(f"[{self.clock.now:7.1f} s] {message}")
+            self.physics_faults.append(
+                {
+                    "t": self.clock.now,
+                    "body": lost.name,
+                    "where": lost.where,
+                    "position": [x, y, z],
+                }
+            )
+        return bool(escaped)
+
     def _lost_beliefs(self, fresh: _Tree, before: dict[DecisionState, str]) -> str | None:
         """A warning when the new tree's decision nodes do not carry on a belief of the
         old one (a renamed node starts a fresh planner); None when every belief is kept."""
@@ -562,6 +593,9 @@ class ScenarioRun:
             if step % pose_every == 0:
                 self._publish_poses()
             if step % watch_every == 0:
+                if self._lost_bodies():
+                    self._ended = "physics_fault"
+                    break
                 self._watch(tree, pending)
                 gc.freeze()  # see FREEZE below
             if pending and self._safe_point(tree):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
 
@@ -29,10 +30,26 @@ STORAGE_TOLERANCE = 0.3
 """How far (metres) a box may stand from its storage place and still count as stored."""
 ON_SURFACE = 0.35
 """A body whose frame is at most this far above a table top lies on that table."""
+BELOW_FLOOR = 0.05
+"""A body whose centre is this far below the floor's top has passed through the floor."""
+OUTSIDE_ROOM = 0.02
+"""A body whose centre is this far beyond the outer face of a wall has left the room."""
 _MARKER_COLOUR = (0.9, 0.9, 0.88)
 _FLOOR_COLOUR = (0.55, 0.55, 0.52)
 _WALL_COLOUR = (0.82, 0.8, 0.75)
 _RACK_COLOUR = (0.35, 0.35, 0.38)
+
+
+@dataclass(frozen=True)
+class EscapedBody:
+    """A part or box where nothing can ever fetch it from: under the floor, out of the room."""
+
+    name: str
+    """``part/<name>/<copy>`` or ``box/<part>``, as the run's pose events name bodies."""
+    body: int
+    position: tuple[float, float, float]
+    where: str
+    """``below the floor`` or ``outside the room``."""
 
 
 class Scene:
@@ -337,6 +354,34 @@ class Scene:
     def assembled_parts(self) -> set[str]:
         """Parts with a body mounted in its slot on the workspace."""
         return {n for n, found in self._parts.items() if any(self.mounted(b) for b in found)}
+
+    def escaped_bodies(self) -> list[EscapedBody]:
+        """Parts and boxes whose centre lies below the floor or beyond the walls.
+
+        Nothing in the real workshop can put a part there, and nothing in the
+        simulated one can bring it back: a body found there means the physics went
+        wrong (a body thrown or tunnelled through the world's shell), so whoever steps
+        the scene (the scenario runner) checks this and stops trusting the run.
+        """
+        sx, sy = self.world.room.size
+        rim = (self.world.room.walls.thickness if self.walls else 0.2) + OUTSIDE_ROOM
+        named = [
+            (f"part/{name}/{i}", body)
+            for name in self.world.hotel.part_names
+            for i, body in enumerate(self._parts[name])
+        ]
+        named += [(f"box/{name}", body) for name, body in self._boxes.items()]
+        out = []
+        for name, body in named:
+            x, y, z = self.body_pose(body).position
+            if z < -BELOW_FLOOR:
+                where = "below the floor"
+            elif abs(x) > sx / 2 + rim or abs(y) > sy / 2 + rim:
+                where = "outside the room"
+            else:
+                continue
+            out.append(EscapedBody(name, body, (x, y, z), where))
+        return out
 
     def footprints(self) -> list[Obstacle2D]:
         """What the robot base must keep out of: walls, tables, rack, worker, standing boxes.

@@ -92,6 +92,9 @@ def print_summary(result: RunResult) -> None:
     done = f"completed in {s['completion_time']:.0f} s" if s["completed"] else "NOT completed"
     if s.get("interrupted"):
         done += f" (interrupted by {s.get('interrupted_by', 'a signal')})"
+    elif s.get("physics_faults"):
+        lost = ", ".join(f"{f['body']} {f['where']}" for f in s["physics_faults"])
+        done += f" (ended by the physics: {lost})"
     print(f"{s['scenario']} (seed {s['seed']}, type {s['hotel_type']}): {done}")
     print(f"  worker waiting       {s['worker_waiting_time']:7.1f} s")
     print(

@@ -145,3 +145,19 @@ def test_cameras_are_exposed_by_name(scene_of: MakeScene) -> None:
     scene = scene_of(world)
     assert set(scene.cameras) == {"inventory", "workspace"}
     assert scene.cameras["inventory"] is world.camera("inventory")
+
+
+def test_a_body_below_the_floor_or_beyond_the_walls_is_reported_escaped(
+    scene_of: MakeScene,
+) -> None:
+    world = load_world(str(WORKSHOP))
+    scene = scene_of(world)
+    SimClock.for_scene(scene).run_for(1.0)
+    assert scene.escaped_bodies() == []  # a scene at rest: no false alarm
+    red = scene.part_bodies("red")[0]
+    scene.set_body_pose(red, Pose3D((-1.0, 0.5, -0.2)))  # tunnelled through the floor
+    sy = world.room.size[1]
+    box = scene.box_body("yellow")
+    scene.set_body_pose(box, Pose3D((0.0, sy / 2 + 0.5, 0.0)))  # thrown over the north wall
+    found = {(e.name, e.where) for e in scene.escaped_bodies()}
+    assert found == {("part/red/0", "below the floor"), ("box/yellow", "outside the room")}
