@@ -173,6 +173,7 @@ class SearchParams:
     reuse: bool
     root_halving: bool
     guided_rollouts: bool
+    min_particles: int
     max_backup: int
     def __init__(self) -> None: ...
 

@@ -537,6 +537,8 @@ PYBIND11_MODULE(_native, m) {
       .def_readwrite("ire", &SearchParams::ire)
       .def_readwrite("transforms", &SearchParams::transforms)
       .def_readwrite("transform_attempts", &SearchParams::transform_attempts)
+      .def_readwrite("min_particles", &SearchParams::min_particles,
+                     "reinvigoration refills the next belief up to this many particles (0: S/16 transforms only)")
       .def_readwrite("threads", &SearchParams::threads,
                      "search trees run in parallel (root parallelisation); 0: all cores")
       .def_readwrite("reuse", &SearchParams::reuse,

@@ -16,6 +16,9 @@ from agr import _native
 from agr.plugins.api import ActionValue, BeliefSummary, Budget, Decision, PlannerBase
 from agr.plugins.pomdp import Problem
 
+MIN_PARTICLES = 64
+"""The robot's particle floor: reinvigoration refills a thinner next belief up to it."""
+
 
 class NativePlanner(PlannerBase):
     """POMCP over the AGR-POMDP, configured by :class:`agr._native.SearchParams`."""
@@ -28,6 +31,8 @@ class NativePlanner(PlannerBase):
         self.params = _native.SearchParams()
         self.params.exploration = exploration
         self.params.reuse = reuse
+        # A live run's belief must last for hundreds of decisions (SearchParams docs).
+        self.params.min_particles = MIN_PARTICLES
         self.params.threads = 0
         self.params.shaping = self.shaping
         self.params.pgs_rollouts = self.shaping

@@ -203,7 +203,10 @@ class Pomcp {
     std::vector<State> next;
     for (auto& t : trees_) t.take_particles(action, observation, next);
     if (!particles_.empty()) {
-      const long wanted = p_.transforms >= 0 ? p_.transforms : std::max(1L, last_simulations_ / 16);
+      long wanted = p_.transforms >= 0 ? p_.transforms : std::max(1L, last_simulations_ / 16);
+      // A floor for a belief that must last (the robot's planners): a thin set of
+      // depth-1 particles is refilled up to min_particles, each try a transform.
+      wanted = std::max(wanted, static_cast<long>(p_.min_particles) - static_cast<long>(next.size()));
       for (long i = 0; i < wanted; ++i) {
         for (int attempt = 0; attempt < p_.transform_attempts; ++attempt) {
           State s = particles_[rng_.below(static_cast<uint32_t>(particles_.size()))];

@@ -34,6 +34,12 @@ struct SearchParams {
   bool ire = false;            // RAGE option: relevance estimation of action groups
   int transforms = -1;         // reinvigoration per update; -1: max(1, S/16)
   int transform_attempts = 1000;  // attempts per transform
+  // Reinvigoration refills the next belief up to this many particles (0: the published
+  // S/16 transforms only). A live run keeps one belief for hundreds of decisions, and at
+  // small budgets the depth-1 particles of an unlikely observation can be a handful: a
+  // RAGE run at 256 simulations ran out of particles after 500 decisions and acted at
+  // random from then on (tests/app/nodes/test_long_run.py).
+  int min_particles = 0;
   int threads = 1;             // search trees run in parallel (root parallelisation); 0: all cores
   bool reuse = false;          // keep the subtree of h·a·o between decisions (the robot's
                                // planners do; the published experiment's did not)
