@@ -30,7 +30,9 @@ def register(sub: Any) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.add_argument("--world", default="small_hotel", help="--planning: world file or name")
     parser.add_argument(
-        "--planner", type=arg.plugin_name(arg.PLANNERS), default="rage", help="planner plugin"
+        "--planner",
+        type=arg.plugin_name(arg.PLANNERS),
+        help="planner plugin (default: the scenario's; with --planning: rage)",
     )
     parser.add_argument("--simulations", type=arg.positive_int, default=4096, help="per decision")
     parser.add_argument("--episodes", type=arg.positive_int, default=3)
@@ -65,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
     returns = []
     for episode in range(args.episodes):
         seed = args.seed + episode
-        planner = load_planner(args.planner)
+        planner = load_planner(args.planner or "rage")
         planner.reset(problem, seed, particles=args.simulations)
         env_rng = _native.Rng(seed * 7919 + 1)
         world = problem.model.sample_initial(env_rng)
