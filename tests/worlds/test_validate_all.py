@@ -116,10 +116,10 @@ def _scenario(tmp_path: Path, *edits: tuple[str, str]) -> Path:
 
 
 @pytest.mark.parametrize(
-    ("edit", "message", "line"),
+    ("edit", "message"),
     [
-        (("name: rage", "name: rgae"), "planner.name: unknown planner 'rgae'", 7),
-        (("plugin: oracle", "plugin: orcale"), "perception.plugin: unknown perception plugin", 8),
+        (("name: bayes-rage", "name: rgae"), "planner.name: unknown planner 'rgae'"),
+        (("plugin: oracle", "plugin: orcale"), "perception.plugin: unknown perception plugin"),
     ],
 )
 def test_scenario_plugins_are_checked_at_the_scenario_line(
@@ -127,9 +127,10 @@ def test_scenario_plugins_are_checked_at_the_scenario_line(
     capsys: pytest.CaptureFixture[str],
     edit: tuple[str, str],
     message: str,
-    line: int,
 ) -> None:
     bad = _scenario(tmp_path, edit)
+    lines = bad.read_text().splitlines()
+    line = next(i for i, text in enumerate(lines, 1) if edit[1] in text)
     code, errors, _ = _validate(capsys, bad)
     assert code == 2
     assert any(f"{bad}:{line}:" in e and message in e for e in errors), errors
