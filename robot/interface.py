@@ -50,6 +50,15 @@ class SceneLike(Protocol):
         """Where on the inventory table the box of ``part_name`` should be put."""
         ...
 
+    def reached_bodies(self, part_name: str) -> list[int]:
+        """The bodies of ``part_name`` on the inventory table (loose or in a box), in the
+        worker's hands or mounted.
+
+        The simulation's ground truth: ``place_box`` asks it before and after a place, in
+        place of looking at the table, to tell a delivered part from an empty box.
+        """
+        ...
+
 
 class ClockLike(Protocol):
     """The one simulation clock: ``step()`` advances pybullet by one time step."""

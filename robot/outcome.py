@@ -18,6 +18,7 @@ class FailureReason(enum.Enum):
     COLLISION = "collision"
     GRASP_SLIPPED = "grasp_slipped"
     TARGET_MISSING = "target_missing"
+    PART_MISSING = "part_missing"  # the box was delivered, but without its part
     CANCELED = "canceled"
 
 

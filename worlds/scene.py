@@ -337,6 +337,18 @@ class Scene:
         found = self._parts[part_name]
         return [b for b in found if b not in self._held and self.on_table(b, "inventory")]
 
+    def reached_bodies(self, part_name: str) -> list[int]:
+        """Bodies of a part the worker can get or has got: on the inventory table (loose
+        or in a box), in someone's hands, or mounted in the hotel.
+
+        What a delivery must add to: a part the worker takes out of the box while the
+        robot is still putting it down was delivered all the same.
+        """
+        found = self._parts[part_name]
+        return [
+            b for b in found if b in self._held or self.on_table(b, "inventory") or self.mounted(b)
+        ]
+
     def mounted(self, body: int) -> bool:
         """Whether a part body lies in the hotel slot of its role."""
         name = self._part_of.get(body)

@@ -25,6 +25,7 @@ from py_trees.common import Status
 from agr.app import events
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
+from agr.robot.outcome import FailureReason, Outcome
 from agr.worlds.geometry import Obstacle2D, Pose2D
 from agr.worlds.schema import spec
 
@@ -137,11 +138,18 @@ class SkillNode(AgrLeaf):
         outcome = self.skill.outcome
         if outcome is None:
             return Status.RUNNING
+        warning = self.warning(outcome)
+        if warning is not None:
+            self.emit(events.LogMessage(self.now(), "warning", warning, source=self.name))
         reason = outcome.reason.value if outcome.reason is not None else None
         return self._finish(outcome.succeeded, reason, outcome.detail, outcome.duration_s)
 
     def report_progress(self) -> None:
         """Hook for skills with something to show while they run (a planned path)."""
+
+    def warning(self, outcome: Outcome) -> str | None:
+        """Hook: a warning for the run's log when ``outcome`` is worth one (None: none)."""
+        return None
 
     def _finish(self, ok: bool, reason: str | None, detail: str, duration: float = 0.0) -> Status:
         self._detach()
@@ -261,6 +269,12 @@ class PlaceBox(SkillNode):
             drop = robot.scene.inventory_drop_pose(part)
             self.emit(events.PlanPath(self.now(), arm_goal=(drop.x, drop.y, drop.z)))
         return robot.place_box(part)
+
+    def warning(self, outcome: Outcome) -> str | None:
+        """A box that arrived without its part: the delivery fails, and the log says why."""
+        if outcome.reason is not FailureReason.PART_MISSING:
+            return None
+        return f"the box of {self.params['part']} was placed without its part: {outcome.detail}"
 
 
 class LookAt(SkillNode):

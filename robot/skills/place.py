@@ -3,7 +3,9 @@
 The hand carries the box above the spot (OMPL, with the box in the collision checks),
 lowers it until it is a few millimetres above the table top, lets go, and retracts up
 and back to the stowed pose. The skill succeeds only when the box is seen to rest on
-the table at its spot.
+the table at its spot and its part came to the table with it (in the box or beside
+it); a box that arrives without its part (it fell out on the way) fails with
+``part_missing``, so the delivery is not reported as one the worker can use.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from .arm_motion import execute, plan_arm
 from .base import Behaviour, Skill
 
 if TYPE_CHECKING:
+    from ..interface import SceneLike
     from ..robot import Robot
 
 ABOVE = 0.12  # metres above the place pose to come from
@@ -58,6 +61,7 @@ class PlaceBox(Skill):
             r.gripper.release()
             return self.fail(FailureReason.GRASP_SLIPPED, "the box is not in the hand")
         body = held.body
+        already = frozenset(r.scene.reached_bodies(self.part))
         drop = r.scene.inventory_drop_pose(self.part)
         geometry = box_geometry(m.client, body)
         z_com = drop.z - geometry.bottom_z + RELEASE_GAP
@@ -135,4 +139,23 @@ class PlaceBox(Skill):
                 f"the box came to rest {self.error_m:.3f} m from its spot, bottom at "
                 f"{bottom:.3f} m for a table at {drop.z:.3f} m",
             )
+        if not brought_part(r.scene, self.part, already):
+            return self.fail(
+                FailureReason.PART_MISSING,
+                f"the box is on its spot, but no {self.part} part came with it to the table",
+            )
         return None
+
+
+def brought_part(scene: SceneLike, part: str, already: frozenset[int]) -> bool:
+    """Whether the place brought a body of ``part`` within the worker's reach.
+
+    Called when a placed box has come to rest, to tell a delivery the worker can use
+    from an empty box. ``already`` are the part's bodies within reach before the place
+    began (a copy the world started with on the table is not a delivered one); a body
+    the worker took out of the box while it was being put down counts as delivered.
+    This is the simulated check: the scene's ground truth
+    (:meth:`SceneLike.reached_bodies`: in the box or loose on the table top, in the
+    worker's hands, mounted) stands in for the robot's look at the table.
+    """
+    return bool(frozenset(scene.reached_bodies(part)) - already)

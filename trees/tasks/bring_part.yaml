@@ -11,6 +11,9 @@
 #   (locate_box), picked up again from where it lies (the deck, where a box carried
 #   low lands upright; the floor), and delivered; the delivery is tried up to five
 #   times (every pick may slip again).
+# - part_missing (place: the box is on its spot, but its part did not come with it, e.g.
+#   it fell out on the way): not picked up again (the robot fetches boxes, not loose
+#   parts), so the delivery fails at once and the box is reported lost, the part with it.
 # - a box that cannot be found or picked up again is reported lost: the planner then
 #   takes the part as unavailable. Any other failure reports the part not delivered
 #   (its box is still in storage, so it can be brought later).
@@ -48,6 +51,7 @@ root:
                             - sequence:
                                 name: pick up the dropped box
                                 children:
+                                  - condition: {key: failure, op: ne, value: part_missing}
                                   - locate_box: {part: "{part}"}
                                   - navigate: {to: found_box, part: "{part}"}
                                   - pick_box: {part: "{part}"}

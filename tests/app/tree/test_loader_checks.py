@@ -37,7 +37,8 @@ def _error(tmp_path: Path, *edits: tuple[str, str]) -> ConfigError:
 
 
 def test_the_shipped_tree_passes_every_check(tmp_path: Path) -> None:
-    assert len(load_tree(_edited(tmp_path)).nodes()) == 35  # with the dropped-box recovery
+    # with the dropped-box recovery and its part_missing guard
+    assert len(load_tree(_edited(tmp_path)).nodes()) == 36
 
 
 def test_task_switch_before_agr_decision(tmp_path: Path) -> None:
