@@ -745,8 +745,9 @@ void AgrModel::advance_worker_by(State& s, int decisions, StepResult& out, Rng& 
 double AgrModel::dead_end_return(State& s, int steps, bool shaped, Rng& rng) const {
   // Why a dead end ends the rollout: nothing the robot does can finish the hotel, so the
   // rollout policy there mostly looks, and a rollout that met one (a 2 % lost box on
-  // the way) ran its policy's one-step trials to the depth limit: 37 % of a RAGE search
-  // on the workshop model (README, "Speed of the deployed model").
+  // the way) ran its policy's one-step trials to the depth limit: ending it here makes a
+  // RAGE search on the workshop model 1.29× faster per CPU second (README, "Speed of the
+  // deployed model").
   const double look = d_.rewards.perceive;
   const double gamma = discount(kPerceive);
   // Step i of the tail earns γ^i·(look + the worker's reward in it + w·Δ). Δ is the
