@@ -246,7 +246,8 @@ def _rotate(quaternion: Sequence[float], vector: Sequence[float]) -> NDArray[np.
             [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
         ]
     )
-    return m @ np.asarray(vector, dtype=np.float64)
+    rotated: NDArray[np.float64] = m @ np.asarray(vector, dtype=np.float64)
+    return rotated
 
 
 def mounted_camera(

@@ -177,7 +177,7 @@ def render(result: dict[str, Any]) -> str:
             fmt(r["omniscient_mean_worker_waiting_time"]),
         ]
 
-    total = {**result["total"], "scenario_name": "TOTAL", "planner": None}
+    total: dict[str, Any] = {**result["total"], "scenario_name": "TOTAL", "planner": None}
     table = render_table(
         [
             "scenario",
