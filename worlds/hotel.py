@@ -182,6 +182,11 @@ class RulesSpec:
         "looking on (assist)",
         default=None,
     )
+    recent_assembled_evidence: bool | None = spec(
+        "PERCEIVE evidence of a part is a net count held within the readings one estimate "
+        "needs, plus one (assist)",
+        default=None,
+    )
     evidence_moves: bool | None = spec(
         "reinvigoration moves weigh a changed fact by the particle's evidence (assist)",
         default=None,

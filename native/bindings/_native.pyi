@@ -70,6 +70,7 @@ class Rules:
     reward_aware_rollouts: bool
     own_effect_rollouts: bool
     dead_end_rollouts: bool
+    recent_assembled_evidence: bool
     evidence_moves: bool
     explain_last_observation: bool
     timed_steps: bool
@@ -266,6 +267,7 @@ class BeliefPlanner:
     def belief(self) -> dict[str, Any]: ...
     def stop(self) -> None: ...
     def support(self) -> list[tuple[World, float]]: ...
+    def root_rules(self) -> dict[str, Any]: ...
 
 def run_quality_episodes(
     model: AgrModel,

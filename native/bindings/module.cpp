@@ -652,6 +652,21 @@ PYBIND11_MODULE(_native, m) {
                     "likely than this to be redundant; bring a delivery useful with at least 1 - doubt "
                     "instead of looking.")
       .def_property_readonly("exact", &BeliefPlanner::exact)
+      .def(
+          "root_rules",
+          [](const BeliefPlanner& self) {
+            const auto rules = self.root_rules();
+            py::dict settle;
+            for (int part = 0; part < self.search().domain().num_parts(); ++part)
+              if ((rules.held >> (kFirstBring + part)) & 1u) settle[py::int_(part)] = rules.settle[static_cast<size_t>(part)];
+            py::dict out;
+            out["allowed"] = rules.allowed;
+            out["held"] = rules.held;
+            out["settle"] = settle;
+            return out;
+          },
+          "The root's delivery rules now (see doubt): the root actions left open (bit a), the deliveries "
+          "held back by the doubt alone, and per held part the look that settles it.")
       .def("support",
            [](const BeliefPlanner& self) {
              py::list out;

@@ -178,6 +178,17 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
   }
   logit_threshold_ = std::log(hi / (1.0 - hi));
   likely_floor_ = 1.0 - hi;
+  // Rule recent_assembled_evidence: the window is one reading more than an estimate
+  // needs, so one stray reading leaves a settled estimate reliable.
+  assembled_window_ = 0;
+  if (d_.rules.recent_assembled_evidence) {
+    const double per_reading = log_alpha_ - log_miss_;  // +∞ for a perfect sensor
+    int needed = 0;
+    if (per_reading > 0.0)
+      for (int k = 1; k < 4096 && needed == 0; ++k)
+        if (k * per_reading >= logit_threshold_) needed = k;
+    assembled_window_ = needed + 1;  // α ≤ 0.5: never reliable; the window is moot
+  }
 
   finite_storage_ = !d_.storage_parts.empty();
   storage_ = finite_storage_ ? 0u : all_;
@@ -334,6 +345,12 @@ void AgrModel::update_assembled(State& s, uint64_t obs) const {
     const auto i = static_cast<size_t>(p);
     auto& counter = (seen & bit(p)) ? s.asm_present[i] : s.asm_absent[i];
     if (counter < std::numeric_limits<uint16_t>::max()) ++counter;
+    if (assembled_window_ > 0) {  // rule recent_assembled_evidence: keep the net count only
+      const int net = std::clamp(static_cast<int>(s.asm_present[i]) - static_cast<int>(s.asm_absent[i]),
+                                 -assembled_window_, assembled_window_);
+      s.asm_present[i] = static_cast<uint16_t>(std::max(net, 0));
+      s.asm_absent[i] = static_cast<uint16_t>(std::max(-net, 0));
+    }
     if (assembled_reliable(s, p)) reliable |= bit(p);
   }
   s.asm_reliable = reliable;

@@ -5,7 +5,11 @@ part the posterior gave a few per cent of being mounted already (the model's wor
 may take a part between two looks), and with a part surely missing it kept looking
 while the worker waited. Rule (1): no root delivery more than ``doubt`` likely to be
 redundant. Rule (2): when some delivery is useful with probability ≥ 1 − ``doubt``, the
-root brings one of those and does not look.
+root brings one of those and does not look. Rule (3): a delivery that only rule (1)'s
+doubt holds back stays open to the search, and when the search picks it the robot takes
+the look that settles the doubt instead (without it, the search saw every look followed
+by that delivery, chose one that could not settle it, and the next root held the
+delivery back again: 400 steps of looks in ``archetypal-sensor-0.8``, seed 4).
 """
 
 from __future__ import annotations
@@ -51,19 +55,50 @@ def doubtful_bright_green(p: _native.BeliefPlanner, problem: Problem) -> None:
     )
 
 
-def test_a_doubtful_delivery_is_not_taken_at_the_root(workshop: Problem) -> None:
+def test_a_doubtful_delivery_is_settled_by_a_look_first(workshop: Problem) -> None:
     bring = _native.FIRST_BRING + workshop.hotel.index("bright_green")
-    seen = {}
+    decisions = {}
     for doubt in (0.0, 0.01):
         p = planner(workshop, doubt)
         doubtful_bright_green(p, workshop)
         support = p.support()
         on_hand = sum(w for world, w in support if (world[1] | world[2]) & (1 << (bring - 3)))
         assert 0.01 < on_hand < 0.2  # the belief's doubt that the rule reads
-        seen[doubt] = visits(p.plan(SIMULATIONS))
-    assert seen[0.0][bring] > 0  # the search alone tries it
-    assert seen[0.01][bring] == 0  # the rule leaves it out; a look settles it first
-    assert seen[0.01][_native.PERCEIVE] > 0
+        decisions[doubt] = p.plan(SIMULATIONS)
+    assert decisions[0.0]["action"] == bring  # the search alone brings it
+    # With the rule the search is the same (the delivery stays open: only the doubt
+    # holds it back), but the robot looks at the hotel, where the doubt lies.
+    assert visits(decisions[0.01]) == visits(decisions[0.0])
+    assert decisions[0.01]["action"] == _native.PERCEIVE
+
+
+def test_the_settling_look_is_where_the_doubt_lies(workshop: Problem) -> None:
+    p = planner(workshop, 0.01)
+    doubtful_bright_green(p, workshop)
+    green = workshop.hotel.index("bright_green")
+    assert p.root_rules()["settle"][green] == _native.PERCEIVE  # mounted between looks
+    # Nothing mounted, seen three times, and no inventory look: a shared part's doubt is
+    # whether it is on the table.
+    p = planner(workshop, 0.01)
+    for _ in range(3):
+        p.update(_native.PERCEIVE, workshop.model.encode(0))
+    rules = p.root_rules()
+    shared = [workshop.hotel.index(n) for n in ("bright_green", "magenta", "purple", "yellow")]
+    assert sorted(rules["settle"]) == sorted(shared)
+    assert all(rules["settle"][part] == _native.INSPECT_INVENTORY for part in shared)
+
+
+def test_a_delivery_the_type_leaves_in_doubt_is_not_open(workshop: Problem) -> None:
+    """From the prior a type-specific part may be unused: rule (1) removes it (rule (3)
+    keeps only deliveries that the doubt alone holds back)."""
+    p = planner(workshop, 0.01)
+    tried = visits(p.plan(SIMULATIONS))
+    for name in ("dark_green", "red", "black", "orange"):
+        assert tried[_native.FIRST_BRING + workshop.hotel.index(name)] == 0
+    for name in ("bright_green", "magenta", "purple", "yellow"):
+        assert tried[_native.FIRST_BRING + workshop.hotel.index(name)] > 0
+    rules = p.root_rules()
+    assert not rules["allowed"] & rules["held"]
 
 
 def test_a_sure_delivery_is_brought_instead_of_a_look(workshop: Problem) -> None:

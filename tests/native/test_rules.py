@@ -41,6 +41,7 @@ def test_profiles_are_presets_of_rules() -> None:
         "reward_aware_rollouts",
         "own_effect_rollouts",
         "dead_end_rollouts",
+        "recent_assembled_evidence",
         "evidence_moves",
         "explain_last_observation",
         "timed_steps",
@@ -79,6 +80,37 @@ def test_clamp_assembled(small: Problem) -> None:
         p[clamp] = problem.model.estimates(state)["p_assembled"][GREEN]
     assert p[True] == pytest.approx(0.5)
     assert p[False] > 0.999
+
+
+def _p_mounted(problem: Problem, readings: str) -> float:
+    """P(GREEN mounted) after PERCEIVE readings: 'y' sees it mounted, 'n' not."""
+    state = problem.model.sample_initial(_native.Rng(1))
+    for r in readings:
+        seen = problem.model.encode(1 << GREEN if r == "y" else 0)
+        problem.model.observe(state, _native.PERCEIVE, seen)
+    return float(problem.model.estimates(state)["p_assembled"][GREEN])
+
+
+def test_recent_assembled_evidence(small: Problem) -> None:
+    """Stray readings and a late mounting: the windowed count follows, the clamp forgets.
+
+    At α = 0.95 one net reading passes the entropy test (P ≤ 0.11 or ≥ 0.89), so the
+    window is two readings.
+    """
+    recent = with_rules(small, 0.95, recent_assembled_evidence=True)
+    published = with_rules(small, 0.95, recent_assembled_evidence=False)
+    stray = "nnnnnynnnnnnynnnnnnn"  # two stray "mounted" among 18 "not mounted"
+    assert _p_mounted(recent, stray) < 0.11
+    assert _p_mounted(published, stray) == pytest.approx(0.5)
+    # The worker mounts the part: three readings make the estimate say so.
+    assert _p_mounted(recent, stray + "yyy") > 0.89
+    assert _p_mounted(published, stray + "yyy") == pytest.approx(0.5)
+    # One stray reading after fifty does not unsettle it; the window caps the evidence,
+    # so it is exactly what two net readings give.
+    settled = _p_mounted(recent, "n" * 50)
+    assert settled == pytest.approx(_p_mounted(recent, "nn"))
+    assert _p_mounted(recent, "n" * 50 + "y") < 0.11
+    assert _p_mounted(recent, "n" * 50 + "yy") == pytest.approx(0.5)
 
 
 def test_delivery_zeroes_empty(small: Problem) -> None:

@@ -126,6 +126,17 @@ struct Rules {
   // return of looking on to the depth limit, with only the worker simulated (what
   // AgrModel::dead_end_return computes), instead of running the rollout policy there.
   bool dead_end_rollouts = false;
+  // PERCEIVE evidence of a part is a net count (readings "mounted" − "not mounted")
+  // held within ±(n* + 1), n* the readings one estimate needs to pass the entropy test:
+  // the estimate follows a part that gets mounted (or taken off) within a few looks, and
+  // stray readings no longer pile up. Why: with growing counts and clamp_assembled, two
+  // stray "mounted" readings among a score of "not mounted" ones, or any mounting after
+  // three looks, leave both likelihoods at the floor: P = 0.5, unreliable for good. A
+  // long episode's missing part then could never be brought "informed"; in a RAGE
+  // search from the workshop's prior, rollouts stalled that way to the depth limit
+  // (with the rule: 7.9 % → 4.1 % of rollouts, 60 % → 32 % of rollout steps).
+  // README, "Decision quality", change 9.
+  bool recent_assembled_evidence = false;
   // Reinvigoration moves weigh a changed fact by the particle's own evidence counts
   // (Metropolis–Hastings) instead of proposing any fact uniformly (spec §7 moves).
   bool evidence_moves = false;
@@ -183,6 +194,8 @@ inline constexpr RuleInfo kRuleTable[] = {
      "RAGE's rollout trials score the robot's own effect, not the worker's moves during the action (assist)"},
     {"dead_end_rollouts", &Rules::dead_end_rollouts,
      "a rollout at a dead end (a part of the true type nowhere) ends with the return of looking on (assist)"},
+    {"recent_assembled_evidence", &Rules::recent_assembled_evidence,
+     "PERCEIVE evidence of a part is a net count held within the readings one estimate needs, plus one (assist)"},
     {"evidence_moves", &Rules::evidence_moves,
      "reinvigoration moves weigh a changed fact by the particle's evidence (assist)"},
     {"explain_last_observation", &Rules::explain_last_observation,
@@ -206,6 +219,7 @@ inline Rules rules_for(Profile profile) {
     r.reward_aware_rollouts = true;
     r.own_effect_rollouts = true;
     r.dead_end_rollouts = true;
+    r.recent_assembled_evidence = true;
     r.evidence_moves = true;
     r.explain_last_observation = true;
     r.timed_steps = true;
@@ -611,6 +625,7 @@ class AgrModel {
   std::vector<double> phi_;  // Φ by phi_index
   // Reliability of the PERCEIVE estimate of a part by its counts (yes, no), both < kSmallCounts.
   static constexpr int kSmallCounts = 64;
+  int assembled_window_ = 0;  // rule recent_assembled_evidence: |net count| ≤ this (0: rule off)
   std::array<bool, kSmallCounts * kSmallCounts> assembled_reliable_{};
   // Reliability thresholds derived once from α and ε.
   int inv_threshold_ = 0;   // reliable iff |evidence| >= this (0: never reliable)

@@ -15,9 +15,11 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "agr/agr_model.hpp"
@@ -49,6 +51,16 @@ class BeliefPlanner {
   // of those (the search picks which) and does not look: no reading can change what
   // such a delivery is worth, and the search's value of a look is biased upward (the
   // best of many young observation nodes), so it kept looking while the worker waited.
+  // (3) a delivery that only rule (1)'s doubt keeps from being sure (P(useful) +
+  // P(already there) ≥ 1 − ρ) stays open to the search, and when the search picks it,
+  // the robot takes the look that settles it instead: PERCEIVE where most of the doubt
+  // is "mounted", INSPECT_INVENTORY where it is "at hand". Why: with such a delivery
+  // simply removed from the root, the search (which knows rule (1) only at the root)
+  // saw every look followed by that delivery inside its tree, so the looks differed
+  // only in cost and noise; it chose INSPECT_TYPE, which cannot change the doubt, and
+  // the next root held the delivery back again. Traced: archetypal-sensor-0.8,
+  // seed 4 — P(yellow mounted) = 0.02 after one misread inventory answer, 400 steps of
+  // looks (mostly INSPECT_TYPE) while the worker waited for yellow.
   // Why the timed model only: untimed, a look costs a step like a delivery, and at
   // α = 0.5 no reading ever settles rule (1).
   void set_doubt(double rho) { doubt_ = rho; }
@@ -72,10 +84,16 @@ class BeliefPlanner {
       if (posterior_type_) belief_->type_estimate_from_posterior();
       belief_->sample(static_cast<size_t>(std::max(1L, count)), rng_, roots_);
       if (doubt_ > 0.0 && m_.description().rules.timed_steps) {
-        search_.set_particles(roots_, root_mask());
-      } else {
-        search_.set_particles(roots_);
+        const RootRules rules = root_rules();
+        search_.set_particles(roots_, rules.allowed | rules.held);
+        const int action = search_.plan(simulations, time_limit, diag);
+        const int part = AgrModel::bring_part(action);
+        if (part < 0 || !((rules.held >> action) & 1u)) return action;
+        const int look = rules.settle[static_cast<size_t>(part)];
+        if (diag) diag->action = look;
+        return look;
       }
+      search_.set_particles(roots_);
     }
     return search_.plan(simulations, time_limit, diag);
   }
@@ -89,30 +107,53 @@ class BeliefPlanner {
     return true;
   }
 
-  // The root actions the delivery rules leave (see set_doubt), from the exact posterior.
-  uint64_t root_mask() const {
+  // What the delivery rules (see set_doubt) make of the root, from the exact posterior:
+  // the actions left, the deliveries held back by rule (3), and the look that settles each.
+  struct RootRules {
+    uint64_t allowed = 0;
+    uint64_t held = 0;
+    std::array<int, kMaxParts> settle{};
+  };
+  RootRules root_rules() const {
+    if (!belief_) throw std::logic_error("root rules: the exact belief only");
     const int n = m_.num_parts();
-    std::vector<double> redundant(static_cast<size_t>(n), 0.0), useful(static_cast<size_t>(n), 0.0);
+    const auto parts = static_cast<size_t>(n);
+    std::vector<double> mounted(parts, 0.0), at_hand(parts, 0.0), useful(parts, 0.0);
     for (size_t i = 0; i < belief_->size(); ++i) {
       const HiddenWorld h = belief_->world(i);
       const double p = belief_->probability(i);
       const uint32_t used = m_.type_mask(h.type) & ~h.assembled & ~h.available;
       for (int part = 0; part < n; ++part) {
         const uint32_t b = 1u << part;
-        if ((h.assembled | h.available) & b) redundant[static_cast<size_t>(part)] += p;
-        if (used & b) useful[static_cast<size_t>(part)] += p;
+        const auto j = static_cast<size_t>(part);
+        if (h.assembled & b) mounted[j] += p;
+        else if (h.available & b) at_hand[j] += p;
+        if (used & b) useful[j] += p;
       }
     }
+    const uint64_t legal = m_.legal_actions(belief_->estimates());  // the deliveries: every root alike
+    RootRules out;
     uint64_t sure = 0, allowed = 0;
     for (int part = 0; part < n; ++part) {
+      const auto j = static_cast<size_t>(part);
       const uint64_t a = uint64_t{1} << (kFirstBring + part);
-      if (useful[static_cast<size_t>(part)] >= 1.0 - doubt_) sure |= a;
-      if (redundant[static_cast<size_t>(part)] <= doubt_) allowed |= a;
+      const double redundant = mounted[j] + at_hand[j];
+      if (useful[j] >= 1.0 - doubt_) sure |= a;
+      if (redundant <= doubt_) {
+        allowed |= a;
+      } else if ((legal & a) && useful[j] + redundant >= 1.0 - doubt_) {  // rule (3)
+        out.held |= a;
+        out.settle[j] = mounted[j] >= at_hand[j] ? kPerceive : kInspectInventory;
+      }
+    }
+    if (sure & legal) {
+      out.allowed = sure & legal;
+      out.held = 0;
+      return out;
     }
     const uint64_t looks = (uint64_t{1} << kPerceive) | (uint64_t{1} << kInspectType) | (uint64_t{1} << kInspectInventory);
-    const uint64_t legal = m_.legal_actions(roots_.front());
-    if (sure & legal) return sure & legal;
-    return looks | allowed;
+    out.allowed = looks | allowed;
+    return out;
   }
 
   // P(type) of the planner's belief: exact, or the particles' fractions.
