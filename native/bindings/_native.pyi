@@ -228,7 +228,11 @@ class RockSamplePlanner:
     def stop(self) -> None: ...
     def set_threads(self, threads: int) -> None: ...
 
-World = tuple[int, int, int, int, str, int, str, bool]
+# (type, assembled, available, needed, activity, object, result, complete, known):
+# the available bits outside known are fair coins (the lazy exact belief).
+World = tuple[int, int, int, int, str, int, str, bool, int]
+# A world given to ExactBelief.transition: without known, every bit is known.
+WorldIn = World | tuple[int, int, int, int, str, int, str, bool]
 
 class ExactBelief:
     p_type: list[float]
@@ -237,15 +241,23 @@ class ExactBelief:
     p_needed: list[float]
     p_complete: float
     stats: dict[str, Any]
-    def __init__(self, model: AgrModel, max_states: int = ..., floor: float = ...) -> None: ...
+    def __init__(
+        self,
+        model: AgrModel,
+        max_states: int = ...,
+        floor: float = ...,
+        lazy_inventory: bool = True,
+    ) -> None: ...
     @staticmethod
     def supported(model: AgrModel) -> bool: ...
     def reset(self) -> None: ...
     def update(self, action: int, observation: int) -> bool: ...
     def __len__(self) -> int: ...
+    lazy_inventory: bool
     def support(self) -> list[tuple[World, float]]: ...
+    def sample(self, count: int, rng: Rng) -> list[AgrState]: ...
     def transition(
-        self, world: World, action: int, observation: int = 0, weigh: bool = False
+        self, world: WorldIn, action: int, observation: int = 0, weigh: bool = False
     ) -> list[tuple[World, float]]: ...
 
 class BeliefPlanner:

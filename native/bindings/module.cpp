@@ -127,16 +127,19 @@ WorkerResult parse_result(const std::string& name) {
   throw py::value_error("result: unknown '" + name + "' (ok, fail, done)");
 }
 
-// A hidden world as (type, assembled, available, needed, activity, object, result, complete).
+// A hidden world as (type, assembled, available, needed, activity, object, result,
+// complete, known): `available` holds the known bits only, those outside `known` are
+// fair coins (the lazy exact belief).
 py::tuple world_tuple(const HiddenWorld& h) {
-  return py::make_tuple(h.type, h.assembled, h.available, h.needed, activity_name(h.activity),
+  return py::make_tuple(h.type, h.assembled, h.available & h.known, h.needed, activity_name(h.activity),
                         h.object == kNoPart ? -1 : static_cast<int>(h.object), result_name(h.result),
-                        h.complete);
+                        h.complete, h.known);
 }
 
-HiddenWorld world_from(const py::tuple& t) {
-  if (t.size() != 8)
-    throw py::value_error("world: (type, assembled, available, needed, activity, object, result, complete)");
+// The 8-tuple without `known` (every bit known) is accepted as before.
+HiddenWorld world_from(const py::tuple& t, uint32_t all) {
+  if (t.size() != 8 && t.size() != 9)
+    throw py::value_error("world: (type, assembled, available, needed, activity, object, result, complete[, known])");
   HiddenWorld h;
   h.type = t[0].cast<uint8_t>();
   h.assembled = t[1].cast<uint32_t>();
@@ -147,6 +150,8 @@ HiddenWorld world_from(const py::tuple& t) {
   h.object = object < 0 ? kNoPart : static_cast<uint8_t>(object);
   h.result = parse_result(t[6].cast<std::string>());
   h.complete = t[7].cast<bool>();
+  h.known = t.size() == 9 ? t[8].cast<uint32_t>() & all : all;
+  h.available &= h.known;
   return h;
 }
 
@@ -160,6 +165,8 @@ py::dict exact_stats(const ExactBelief& b) {
   d["unexplained"] = st.unexplained;
   d["updates"] = st.updates;
   d["bytes"] = b.bytes();
+  d["peak_bytes"] = st.peak_bytes;
+  d["lazy_inventory"] = b.lazy_inventory();
   return d;
 }
 
@@ -583,9 +590,10 @@ PYBIND11_MODULE(_native, m) {
       py::arg("planner"), "Belief summary of a planner's particles.");
 
   py::class_<ExactBelief>(m, "ExactBelief", "The exact posterior over the hidden world.")
-      .def(py::init<const AgrModel&, size_t, double>(), py::arg("model"),
+      .def(py::init<const AgrModel&, size_t, double, bool>(), py::arg("model"),
            py::arg("max_states") = ExactBelief::kMaxJointStates, py::arg("floor") = 1e-13,
-           py::keep_alive<1, 2>())
+           py::arg("lazy_inventory") = true, py::keep_alive<1, 2>(),
+           "lazy_inventory=False: every inventory set enumerated from the start (for comparisons).")
       .def_static("supported", &ExactBelief::supported, py::arg("model"))
       .def("reset", &ExactBelief::reset)
       .def(
@@ -610,17 +618,27 @@ PYBIND11_MODULE(_native, m) {
              return out;
            },
            "[(world, probability)], world = (type, assembled, available, needed, activity, "
-           "object, result, complete).")
+           "object, result, complete, known); available bits outside known are fair coins.")
       .def("transition",
            [](const ExactBelief& self, const py::tuple& world, int action, uint64_t observation, bool weigh) {
              std::vector<std::pair<HiddenWorld, double>> out;
-             self.transition(world_from(world), action, observation, weigh, out);
+             self.transition(world_from(world, self.model().part_mask()), action, observation, weigh, out);
              py::list rows;
              for (const auto& [h, p] : out) rows.append(py::make_tuple(world_tuple(h), p));
              return rows;
            },
            py::arg("world"), py::arg("action"), py::arg("observation") = 0, py::arg("weigh") = false,
            "The enumerated step of one hidden world: [(world, probability)].")
+      .def(
+          "sample",
+          [](const ExactBelief& self, size_t count, Rng& rng) {
+            std::vector<AgrState> out;
+            self.sample(count, rng, out);
+            return out;
+          },
+          py::arg("count"), py::arg("rng"),
+          "Root states drawn from the posterior (unknown inventory bits as fair coins).")
+      .def_property_readonly("lazy_inventory", &ExactBelief::lazy_inventory)
       .def_property_readonly("stats", &exact_stats);
 
   py::class_<BeliefPlanner>(m, "BeliefPlanner", "RAGE's search from the exact belief.")

@@ -5,11 +5,13 @@
 // worker's next part in closed form (up to m + 1 draws with replacement from a type of
 // m parts of which u are not mounted: none with probability q^(m+1), q = (m − u)/m,
 // each free part with (1 − q^(m+1))/u), and the delivery. tests/native/test_exact_belief.py
-// checks it against sampled steps of the model and against an independent enumeration.
+// checks it against sampled steps of the model and against an independent enumeration,
+// and the lazy inventory bits (resolve, weigh_inventory) against the eager enumeration.
 #include "agr/exact_belief.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
@@ -23,16 +25,17 @@ constexpr uint8_t kNoObject = 31;  // packed "no object"
 }  // namespace
 
 bool ExactBelief::supported(const AgrModel& model) {
-  const int n = model.num_parts();
-  if (n > 16) return false;
-  const double joint = static_cast<double>(model.num_types()) * std::ldexp(1.0, 2 * n);
-  return joint <= static_cast<double>(kMaxJointStates);
+  // The packed world: 16 bits per part set, 3 bits of type. The support itself is
+  // bounded by max_states, not by the joint space.
+  return model.num_parts() <= 16 && model.num_types() <= 8;
 }
 
-ExactBelief::ExactBelief(const AgrModel& model, size_t max_states, double floor)
-    : m_(model), max_states_(max_states), floor_(floor) {
+ExactBelief::ExactBelief(const AgrModel& model, size_t max_states, double floor, bool lazy_inventory)
+    : m_(model), max_states_(max_states), floor_(floor), lazy_(lazy_inventory) {
   if (model.num_parts() > 16)
     throw std::invalid_argument("exact belief: at most 16 parts (the packed hidden state)");
+  if (model.num_types() > 8)
+    throw std::invalid_argument("exact belief: at most 8 types (the packed hidden state)");
   if (max_states_ < 1) throw std::invalid_argument("exact belief: max_states must be at least 1");
   const Timing& tm = m_.description().timing;
   timed_ = tm.pace > 0.0;
@@ -47,16 +50,23 @@ ExactBelief::ExactBelief(const AgrModel& model, size_t max_states, double floor)
   reset();
 }
 
-uint64_t ExactBelief::pack(const HiddenWorld& h) const {
+ExactBelief::Key ExactBelief::pack(const HiddenWorld& h) const {
+  // An unknown bit is stored as 0, so that equal worlds have equal keys.
+  const uint32_t known = h.known & m_.part_mask();
   const uint64_t object = h.object == kNoPart ? kNoObject : h.object;
-  return static_cast<uint64_t>(h.assembled & 0xFFFFu) | (static_cast<uint64_t>(h.available & 0xFFFFu) << 16) |
+  Key k;
+  k.lo = static_cast<uint64_t>(h.assembled & 0xFFFFu) | (static_cast<uint64_t>(h.available & known & 0xFFFFu) << 16) |
          (static_cast<uint64_t>(h.needed & 0xFFFFu) << 32) | (static_cast<uint64_t>(h.type & 7u) << 48) |
          (static_cast<uint64_t>(h.activity) << 51) | (static_cast<uint64_t>(h.result) << 53) |
          (static_cast<uint64_t>(h.complete) << 55) | (object << 56);
+  k.hi = known;
+  return k;
 }
 
-HiddenWorld ExactBelief::unpack(uint64_t key) const {
+HiddenWorld ExactBelief::unpack(const Key& k) const {
+  const uint64_t key = k.lo;
   HiddenWorld h;
+  h.known = static_cast<uint32_t>(k.hi);
   h.assembled = static_cast<uint32_t>(key & 0xFFFFu);
   h.available = static_cast<uint32_t>((key >> 16) & 0xFFFFu);
   h.needed = static_cast<uint32_t>((key >> 32) & 0xFFFFu);
@@ -88,22 +98,101 @@ void ExactBelief::reset() {
   const int n = m_.num_parts(), k = m_.num_types();
   keys_.clear();
   probs_.clear();
-  const double p = 1.0 / (static_cast<double>(k) * std::ldexp(1.0, n));
-  for (int t = 0; t < k; ++t) {
-    for (uint32_t available = 0; available < (1u << n); ++available) {
+  if (lazy_) {
+    // Each type with every inventory bit an unresolved fair coin.
+    for (int t = 0; t < k; ++t) {
       HiddenWorld h;
       h.type = static_cast<uint8_t>(t);
-      h.available = available;
+      h.known = 0;
       keys_.push_back(pack(h));
-      probs_.push_back(p);
+      probs_.push_back(1.0 / k);
+    }
+  } else {
+    const double p = 1.0 / (static_cast<double>(k) * std::ldexp(1.0, n));
+    for (int t = 0; t < k; ++t) {
+      for (uint32_t available = 0; available < (1u << n); ++available) {
+        HiddenWorld h;
+        h.type = static_cast<uint8_t>(t);
+        h.available = available;
+        h.known = m_.part_mask();
+        keys_.push_back(pack(h));
+        probs_.push_back(p);
+      }
     }
   }
+  std::sort(keys_.begin(), keys_.end());  // all equal probabilities: the order of update()
   stats_ = ExactBeliefStats{};
   stats_.states = stats_.peak_states = keys_.size();
   rebuild_cumulative();
+  stats_.peak_bytes = bytes();
+}
+
+double ExactBelief::bits_likelihood(int wrong, bool robust) const {
+  // AgrModel::observation_likelihood of a bit vector `wrong` bits away from the
+  // observation; robust: the fallback's one factor per wrong bit beyond one.
+  const double a = m_.description().accuracy;
+  const double one = (1.0 - a) / m_.num_parts();
+  if (wrong == 0) return a;
+  if (wrong == 1) return one;
+  return robust ? std::pow(std::max(one, 1e-6), wrong) : 0.0;
+}
+
+template <class F>
+void ExactBelief::resolve(const HiddenWorld& h, double p, int part, F&& f) const {
+  const uint32_t b = bit(part);
+  if (h.known & b) {
+    f(h, p);
+    return;
+  }
+  // An untouched bit is a fair coin whatever else is known (see the header).
+  HiddenWorld one = h, zero = h;
+  one.known |= b;
+  one.available |= b;
+  zero.known |= b;
+  zero.available &= ~b;
+  f(one, 0.5 * p);
+  f(zero, 0.5 * p);
+}
+
+template <class Emit>
+void ExactBelief::weigh_inventory(const HiddenWorld& h, double p, uint64_t observation, Emit& emit) const {
+  // The completions v of the world's unknown bits, each of prior 2^-u, weighed by the
+  // likelihood of the observation o given v, which depends on the number of bits where
+  // v and o differ: `base` among the known bits, plus those among the unknown ones. A
+  // completion agreeing with o on the unknown bits, or differing in one of them, is
+  // emitted as a fully known world; the exact likelihood is 0 beyond one wrong bit, so
+  // nothing else has weight. The robust fallback weighs those too: their weight is
+  // added to cut_ (pruned mass). With every bit known this is the eager likelihood.
+  const uint32_t all = m_.part_mask();
+  const uint32_t o = m_.decode(observation) & all;
+  const uint32_t unknown = ~h.known & all;
+  const int u = __builtin_popcount(unknown);
+  const int base = __builtin_popcount((o ^ h.available) & h.known & all);
+  const double prior = p * std::ldexp(1.0, -u);
+  HiddenWorld v = h;
+  v.known = all;
+  v.available = (h.available & h.known) | (o & unknown);
+  const double same = prior * bits_likelihood(base, robust_);
+  if (same > 0.0) emit(v, same);
+  if (u == 0) return;
+  const double flipped = prior * bits_likelihood(base + 1, robust_);
+  if (flipped > 0.0) {
+    for (uint32_t m = unknown; m; m &= m - 1) {
+      HiddenWorld w = v;
+      w.available ^= m & (~m + 1);
+      emit(w, flipped);
+    }
+  }
+  if (!robust_) return;
+  double choose = static_cast<double>(u) * (u - 1) / 2.0;  // C(u, k) from k = 2
+  for (int k = 2; k <= u; ++k) {
+    cut_ += prior * choose * bits_likelihood(base + k, true);
+    choose = choose * (u - k) / (k + 1);
+  }
 }
 
 double ExactBelief::likelihood(const HiddenWorld& h, int action, uint64_t observation, bool robust) const {
+  // Every action but INSPECT_INVENTORY (weigh_inventory): they read no inventory bit.
   AgrState s;
   s.assembled = h.assembled;
   s.available = h.available;
@@ -143,20 +232,24 @@ void ExactBelief::draw(const HiddenWorld& h, double p, Emit& emit, bool timed) c
       HiddenWorld n = h;
       const uint32_t b = bit(part);
       n.object = static_cast<uint8_t>(part);
-      if (timed) {
-        if (n.available & b) {
-          n.available &= ~b;
-          n.assembled |= b;
-          n.activity = Activity::Assemble;
-        } else {
-          n.activity = Activity::Wait;
-          n.result = WorkerResult::Fail;
-          n.needed |= b;
-        }
-      } else {
-        n.activity = Activity::Assemble;
+      if (!timed) {
+        n.activity = Activity::Assemble;  // the attempt is the next step's outcome
+        emit(n, each);
+        continue;
       }
-      emit(n, each);
+      // The mount attempt reads the part's inventory bit.
+      resolve(n, each, part, [&](HiddenWorld m, double q) {
+        if (m.available & b) {
+          m.available &= ~b;
+          m.assembled |= b;
+          m.activity = Activity::Assemble;
+        } else {
+          m.activity = Activity::Wait;
+          m.result = WorkerResult::Fail;
+          m.needed |= b;
+        }
+        emit(m, q);
+      });
     }
   }
 }
@@ -164,6 +257,12 @@ void ExactBelief::draw(const HiddenWorld& h, double p, Emit& emit, bool timed) c
 template <class Emit>
 void ExactBelief::worker_decision(const HiddenWorld& h, double p, Emit& emit) const {
   // AgrModel::worker_decision, branch by branch.
+  if (h.activity == Activity::Wait && h.object != kNoPart && !(h.known & bit(h.object))) {
+    // Whether the part arrived reads its bit (known in every world this class makes:
+    // a wait follows a failed attempt; kept general for transition()'s callers).
+    resolve(h, p, h.object, [&](const HiddenWorld& m, double q) { worker_decision(m, q, emit); });
+    return;
+  }
   const double e = m_.description().expertise, pause = m_.description().pause;
   const uint32_t required = m_.type_mask(h.type);
   const uint32_t wrong = h.assembled & ~required;
@@ -183,6 +282,7 @@ void ExactBelief::worker_decision(const HiddenWorld& h, double p, Emit& emit) co
     HiddenWorld r = n;
     r.assembled &= ~bit(part);
     r.available |= bit(part);
+    r.known |= bit(part);
     r.activity = Activity::Remove;
     r.object = static_cast<uint8_t>(part);
     if (e > 0.0) emit(r, p * e);
@@ -213,18 +313,24 @@ void ExactBelief::worker_step(const HiddenWorld& h, double p, Emit& emit) const 
       n.result = WorkerResult::Done;
     } else if (n.activity == Activity::Assemble) {
       const uint32_t b = bit(n.object);
-      if (n.available & b) {
-        n.available &= ~b;
-        n.assembled |= b;
-      } else {
-        n.result = WorkerResult::Fail;
-        n.needed |= b;
-      }
+      // The attempt reads the part's inventory bit.
+      resolve(n, q, n.object, [&](HiddenWorld m, double r) {
+        if (m.available & b) {
+          m.available &= ~b;
+          m.assembled |= b;
+        } else {
+          m.result = WorkerResult::Fail;
+          m.needed |= b;
+        }
+        emit(m, r);
+      });
+      return;
     } else if (n.activity == Activity::Remove) {
       const uint32_t b = bit(n.object);
       if (n.assembled & b) {
         n.assembled &= ~b;
         n.available |= b;
+        n.known |= b;
       } else {
         n.result = WorkerResult::Fail;
       }
@@ -273,12 +379,35 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
   const double success = m_.description().bring_success;
   Distribution cur;
   cur.reserve(in.size() * 2);
-  for (const auto& [key, p] : in) {
-    const HiddenWorld h = unpack(key);
-    if (h.complete) continue;
-    const double w = (part < 0 && weigh) ? p * likelihood(h, action, observation, robust_) : p;
-    if (w > 0.0) cur[key] += w;
+  size_t work = 0;  // the largest map of this step, for stats().peak_bytes
+  auto account = [&](const Distribution& d) { work = std::max(work, map_bytes(d)); };
+  // A map that outgrows twice the cap is cut back to the cap at once (the smallest
+  // weights dropped into cut_), so that a step's memory and time stay bounded; it
+  // never happens below the cap, where the step is exact.
+  auto grown = [&](Distribution& d) {
+    if (d.size() > 2 * max_states_) {
+      account(d);
+      trim(d);
+    }
+  };
+  if (weigh && action == kInspectInventory) {
+    auto emit = [&](const HiddenWorld& n, double q) {
+      cur[pack(n)] += q;
+      grown(cur);
+    };
+    for (const auto& [key, p] : in) {
+      const HiddenWorld h = unpack(key);
+      if (!h.complete) weigh_inventory(h, p, observation, emit);
+    }
+  } else {
+    for (const auto& [key, p] : in) {
+      const HiddenWorld h = unpack(key);
+      if (h.complete) continue;
+      const double w = (part < 0 && weigh) ? p * likelihood(h, action, observation, robust_) : p;
+      if (w > 0.0) cur[key] += w;
+    }
   }
+  account(cur);
   const double lost = m_.description().bring_lost;
   auto delivered = [&](const Distribution& d) {
     // AgrModel::bring: the box lost on the way (kBringLost, nothing changes in the
@@ -291,12 +420,21 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
       const HiddenWorld h = unpack(key);
       HiddenWorld got = h;
       got.available |= bit(part);
+      got.known |= bit(part);
       got.needed &= ~bit(part);
       if (kept * success > 0.0 && (!weigh || observation == kBringDelivered)) out[pack(got)] += p * kept * success;
       if (kept * (1.0 - success) > 0.0 && (!weigh || observation == kBringFailed))
         out[pack(h)] += p * kept * (1.0 - success);
       if (lost > 0.0 && (!weigh || observation == kBringLost)) out[pack(h)] += p * lost;
     }
+    // The weight cut earlier would have met the same factor (it is the same in every world).
+    double factor = 0.0;
+    if (!weigh || observation == kBringDelivered) factor += kept * success;
+    if (!weigh || observation == kBringFailed) factor += kept * (1.0 - success);
+    if (!weigh || observation == kBringLost) factor += lost;
+    cut_ *= factor;
+    account(out);
+    grown(out);
     return out;
   };
   if (!timed_) {
@@ -304,9 +442,13 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
     Distribution out;
     out.reserve(robot.size() * 4);
     auto emit = [&](const HiddenWorld& n, double q) {
-      if (q > 0.0) out[pack(n)] += q;
+      if (!(q > 0.0)) return;
+      out[pack(n)] += q;
+      grown(out);
     };
     for (const auto& [key, p] : robot) worker_step(unpack(key), p, emit);
+    account(out);
+    work_bytes_ = std::max(work_bytes_, work);
     return out;
   }
   auto decide = [&](const Distribution& d) {
@@ -321,6 +463,7 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
         n.result = n.complete ? WorkerResult::Done : WorkerResult::Ok;
       }
       out[pack(n)] += q;
+      grown(out);
     };
     for (const auto& [key, p] : d) {
       const HiddenWorld h = unpack(key);
@@ -330,17 +473,54 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
         worker_decision(h, p, emit);
       }
     }
+    account(out);
     return out;
   };
   const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
   const double frac = decisions_frac_[kind];
   for (int i = 0; i < decisions_whole_[kind]; ++i) cur = decide(cur);
   if (frac > 0.0) {
+    const double before = cut_;
     Distribution more = decide(cur);
+    cut_ = before + frac * (cut_ - before);  // what `more` lost weighs frac in the mixture
     for (auto& kv : cur) kv.second *= 1.0 - frac;
     for (const auto& [key, p] : more) cur[key] += p * frac;
+    account(cur);
+    grown(cur);
   }
-  return delivered(cur);
+  Distribution out = delivered(cur);
+  work_bytes_ = std::max(work_bytes_, work);
+  return out;
+}
+
+void ExactBelief::trim(Distribution& d) const {
+  // Keep the max_states_ largest weights (ties at the threshold in the map's order).
+  if (d.size() <= max_states_) return;
+  std::vector<double> w;
+  w.reserve(d.size());
+  for (const auto& kv : d) w.push_back(kv.second);
+  const auto nth = w.begin() + static_cast<long>(max_states_ - 1);
+  std::nth_element(w.begin(), nth, w.end(), std::greater<double>());
+  const double threshold = *nth;
+  size_t above = 0;
+  for (double x : w) above += x > threshold;
+  size_t ties = max_states_ - above;  // entries equal to the threshold that stay
+  for (auto it = d.begin(); it != d.end();) {
+    const bool keep = it->second > threshold || (it->second == threshold && ties > 0 && ties-- > 0);
+    if (keep) {
+      ++it;
+    } else {
+      cut_ += it->second;
+      it = d.erase(it);
+    }
+  }
+}
+
+size_t ExactBelief::map_bytes(const Distribution& d) const {
+  // libstdc++'s node: the next pointer, the key and value, the cached hash; plus the
+  // bucket array.
+  constexpr size_t node = sizeof(void*) + sizeof(std::pair<const Key, double>) + sizeof(size_t);
+  return d.size() * node + d.bucket_count() * sizeof(void*);
 }
 
 void ExactBelief::transition(const HiddenWorld& world, int action, uint64_t observation, bool weigh,
@@ -350,11 +530,11 @@ void ExactBelief::transition(const HiddenWorld& world, int action, uint64_t obse
   Distribution in;
   in[pack(world)] = 1.0;
   const Distribution next = propagate(in, action, observation, weigh);
-  std::vector<uint64_t> keys;
+  std::vector<Key> keys;
   for (const auto& kv : next)
     if (kv.second > 0.0) keys.push_back(kv.first);
   std::sort(keys.begin(), keys.end());
-  for (uint64_t k : keys) out.emplace_back(unpack(k), next.at(k));
+  for (const Key& k : keys) out.emplace_back(unpack(k), next.at(k));
 }
 
 bool ExactBelief::update(int action, uint64_t observation) {
@@ -363,10 +543,14 @@ bool ExactBelief::update(int action, uint64_t observation) {
   Distribution in;
   in.reserve(keys_.size());
   for (size_t i = 0; i < keys_.size(); ++i) in.emplace(keys_[i], probs_[i]);
+  work_bytes_ = map_bytes(in);
+  double cut = 0.0;  // the weight propagate left out (unnormalised, as the result's)
   auto run = [&](bool robust) {
     robust_ = robust;
+    cut_ = 0.0;
     Distribution out = propagate(in, action, observation, true);
     robust_ = false;
+    cut = cut_;
     return out;
   };
   auto mass = [](const Distribution& d) {
@@ -375,12 +559,12 @@ bool ExactBelief::update(int action, uint64_t observation) {
     return total;
   };
   Distribution next = run(false);
-  double total = mass(next);
+  double total = mass(next) + cut;
   const bool explained = total > 0.0;
   if (!explained) {
     ++stats_.unexplained;
     next = run(true);
-    total = mass(next);
+    total = mass(next) + cut;
   }
   // The common estimates follow the real observation (as AgrModel::step applies it).
   const int part = AgrModel::bring_part(action);
@@ -390,9 +574,9 @@ bool ExactBelief::update(int action, uint64_t observation) {
   if (part >= 0 && observation == kBringDelivered) m_.deliver(base_, part);
   if (part >= 0 && observation == kBringLost) base_.stocked &= ~bit(part);  // out of stock
   if (!(total > 0.0)) return false;  // only terminal worlds: keep the last belief
-  std::vector<std::pair<uint64_t, double>> entries;
+  std::vector<std::pair<Key, double>> entries;
   entries.reserve(next.size());
-  double dropped = 0.0;
+  double dropped = cut / total;
   for (const auto& kv : next) {
     const double q = kv.second / total;
     if (q < floor_) {
@@ -419,6 +603,9 @@ bool ExactBelief::update(int action, uint64_t observation) {
   stats_.states = keys_.size();
   stats_.peak_states = std::max(stats_.peak_states, keys_.size());
   rebuild_cumulative();
+  // The maps of the step and the new support are alive at once at the end.
+  stats_.peak_bytes = std::max(stats_.peak_bytes, work_bytes_ + map_bytes(next) + bytes() +
+                                                      entries.capacity() * sizeof(entries[0]));
   return explained;
 }
 
@@ -431,7 +618,13 @@ AgrState ExactBelief::sample(Rng& rng) const {
   const double u = rng.uniform() * cumulative_.back();
   auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), u);
   if (it == cumulative_.end()) --it;
-  return compose(unpack(keys_[static_cast<size_t>(it - cumulative_.begin())]));
+  HiddenWorld h = unpack(keys_[static_cast<size_t>(it - cumulative_.begin())]);
+  const uint32_t unknown = ~h.known & m_.part_mask();
+  if (unknown) {  // the unresolved bits: fair coins (no draw when all are known)
+    h.available |= static_cast<uint32_t>(rng.next()) & unknown;
+    h.known = m_.part_mask();
+  }
+  return compose(h);
 }
 
 void ExactBelief::sample(size_t count, Rng& rng, std::vector<AgrState>& out) const {
@@ -448,14 +641,18 @@ std::vector<double> ExactBelief::p_type() const {
 }
 
 namespace {
-template <class F>
-std::vector<double> part_marginal(int n, const std::vector<uint64_t>& keys, const std::vector<double>& probs,
+// Each world adds its probability to the parts of mask_of's first mask and half of it
+// to those of the second (the inventory bits that are fair coins).
+template <class K, class F>
+std::vector<double> part_marginal(int n, const std::vector<K>& keys, const std::vector<double>& probs,
                                   F&& mask_of) {
   std::vector<double> out(static_cast<size_t>(n), 0.0);
   for (size_t i = 0; i < keys.size(); ++i) {
-    const uint32_t m = mask_of(keys[i]);
-    for (int p = 0; p < n; ++p)
+    const auto [m, half] = mask_of(keys[i]);
+    for (int p = 0; p < n; ++p) {
       if (m & (1u << p)) out[static_cast<size_t>(p)] += probs[i];
+      if (half & (1u << p)) out[static_cast<size_t>(p)] += 0.5 * probs[i];
+    }
   }
   for (auto& x : out) x = std::min(1.0, std::max(0.0, x));  // rounding of the sums
   return out;
@@ -463,16 +660,21 @@ std::vector<double> part_marginal(int n, const std::vector<uint64_t>& keys, cons
 }  // namespace
 
 std::vector<double> ExactBelief::p_assembled() const {
-  return part_marginal(m_.num_parts(), keys_, probs_, [this](uint64_t k) { return unpack(k).assembled; });
+  return part_marginal(m_.num_parts(), keys_, probs_,
+                       [this](const Key& k) { return std::pair<uint32_t, uint32_t>(unpack(k).assembled, 0u); });
 }
 
 std::vector<double> ExactBelief::p_empty() const {
-  return part_marginal(m_.num_parts(), keys_, probs_,
-                       [this](uint64_t k) { return ~unpack(k).available & m_.part_mask(); });
+  return part_marginal(m_.num_parts(), keys_, probs_, [this](const Key& k) {
+    const HiddenWorld h = unpack(k);
+    const uint32_t all = m_.part_mask();
+    return std::pair<uint32_t, uint32_t>(~h.available & h.known & all, ~h.known & all);
+  });
 }
 
 std::vector<double> ExactBelief::p_needed() const {
-  return part_marginal(m_.num_parts(), keys_, probs_, [this](uint64_t k) { return unpack(k).needed; });
+  return part_marginal(m_.num_parts(), keys_, probs_,
+                       [this](const Key& k) { return std::pair<uint32_t, uint32_t>(unpack(k).needed, 0u); });
 }
 
 double ExactBelief::p_complete() const {

@@ -382,10 +382,16 @@ def test_support_and_memory_stay_bounded(workshop: Problem) -> None:
     assert sum(p for _w, p in native.support()) == pytest.approx(1.0)
 
 
-def test_large_worlds_are_not_supported() -> None:
+def test_every_valid_world_up_to_16_parts_is_supported() -> None:
+    """The lazy inventory bits hold any 16 parts and 8 types; 17 parts do not pack."""
     problem = load_problem("small_hotel")
     assert _native.ExactBelief.supported(problem.model)
     d = _native.HotelDescription()
-    d.part_names = [f"p{i}" for i in range(12)]
-    d.types = [list(range(6)), list(range(6, 12))]
+    d.part_names = [f"p{i}" for i in range(16)]
+    d.types = [[0, 1, 2, 3, 4 + 2 * t, 5 + 2 * t] for t in range(6)] + [[0, 1], [2, 3]]
+    large = _native.AgrModel(d)
+    assert _native.ExactBelief.supported(large)
+    assert len(_native.ExactBelief(large)) == 8  # one world per type, no bit known
+    d.part_names = [f"p{i}" for i in range(17)]
+    d.types = [list(range(9)), list(range(8, 17))]
     assert not _native.ExactBelief.supported(_native.AgrModel(d))

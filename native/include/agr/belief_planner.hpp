@@ -6,8 +6,9 @@
 // contradicting INSPECT_TYPE answer could flip the type, and a wrong-type delivery
 // followed. Drawing each decision's root states from the exact posterior
 // (ExactBelief) removes that error source; the search itself stays the native POMCP /
-// RAGE code (no Python in the hot loop). Where the model is too large for the exact
-// belief, the planner keeps RAGE's particles and says so (`exact() == false`).
+// RAGE code (no Python in the hot loop). The exact belief holds every world the
+// validation allows (≤ 16 parts, ≤ 8 types); beyond it, or with exact = false, the
+// planner keeps RAGE's particles and says so (`exact() == false`).
 //
 // Also here: whole episodes of this planner against the model, with the counts the
 // decision-quality targets are about (redundant and wrong-type deliveries, and
@@ -96,11 +97,15 @@ class BeliefPlanner {
     for (size_t i = 0; i < belief_->size(); ++i) {
       const HiddenWorld h = belief_->world(i);
       const double p = belief_->probability(i);
+      // An inventory bit outside h.known is a fair coin: at hand with probability 1/2.
+      const uint32_t unknown = ~h.known & ~h.assembled;
       const uint32_t used = m_.type_mask(h.type) & ~h.assembled & ~h.available;
       for (int part = 0; part < n; ++part) {
         const uint32_t b = 1u << part;
+        const double half = (unknown & b) ? 0.5 * p : 0.0;
         if ((h.assembled | h.available) & b) redundant[static_cast<size_t>(part)] += p;
-        if (used & b) useful[static_cast<size_t>(part)] += p;
+        redundant[static_cast<size_t>(part)] += half;
+        if (used & b) useful[static_cast<size_t>(part)] += (unknown & b) ? half : p;
       }
     }
     uint64_t sure = 0, allowed = 0;

@@ -10,13 +10,30 @@
 // robot's running estimates are a function of the action–observation history alone,
 // so they are the same in every hidden state and are kept once, in a template state.
 //
-// When: the joint space type × 2^N × 2^N must fit 2^20 states (the workshop is
-// 2 × 2^8 × 2^8 = 131 072); `supported()` says so, and the planners fall back to
-// particles otherwise. The support is capped at `max_states` (the smallest
-// probabilities are dropped and their mass reported), so memory stays below
-// ~64 MB at the cap. An observation that no state explains (a sensor error outside
-// the model, e.g. two wrong bits) does not empty the belief: every bit vector then
-// counts as possible with one factor (1 − α)/N per wrong bit, and the event is counted.
+// The inventory bits are resolved lazily (exactly, not approximately). Each bit of
+// `available` starts as a fair coin, and only four things read or write one bit p: a
+// mount attempt of p (the worker's draw never reads `available`), a worker waiting for
+// p, a delivery or removal of p (writes it), and INSPECT_INVENTORY (reads them all).
+// So, given the rest of a hidden world, the bits nothing has read are still i.i.d.
+// fair coins, and a world carries a `known` mask instead of one copy per inventory: a
+// bit outside `known` is such a coin (stored as 0). A transition that reads an unknown
+// bit splits the world into its two values with half the probability each; a write
+// makes the bit known; an inventory look resolves every unknown bit against the
+// observation (the observation itself and its one-bit flips, the only vectors of
+// positive likelihood). The initial belief is then K worlds (one per type), not
+// K × 2^N, and every world the validation allows (≤ 16 parts, ≤ 8 types) is
+// supported. `lazy_inventory = false` keeps the eager enumeration (every bit known
+// from the start), only so tests can compare the two.
+//
+// The support is capped at `max_states` (the smallest probabilities are dropped and
+// their mass reported), so memory stays below ~100 MB at the default cap (bytes()
+// counts the held support; stats().peak_bytes adds the update's hash maps). An
+// observation that no state explains (a sensor error outside the model, e.g. two
+// wrong bits) does not empty the belief: every bit vector then counts as possible
+// with one factor (1 − α)/N per wrong bit, and the event is counted. With unknown
+// bits that robust look keeps the completions with at most one unknown bit differing
+// from the observation, and counts the rest (relative weight ≤ C(u, 2)·((1 − α)/N)²)
+// as pruned mass.
 #pragma once
 
 #include <cstddef>
@@ -33,7 +50,8 @@ namespace agr {
 // The facts of a state that the robot does not see directly.
 struct HiddenWorld {
   uint32_t assembled = 0;
-  uint32_t available = 0;
+  uint32_t available = 0;  // the known bits' values (0 outside `known`)
+  uint32_t known = ~0u;    // bits of `available` resolved; the others are fair coins
   uint32_t needed = 0;
   uint8_t type = 0;
   Activity activity = Activity::None;
@@ -48,19 +66,24 @@ struct ExactBeliefStats {
   double pruned_mass = 0.0;     // probability dropped by the cap and the floor, in total
   int unexplained = 0;          // observations no state explained (robust weighting used)
   int updates = 0;
+  size_t peak_bytes = 0;        // the most memory held during an update (support + hash maps)
 };
 
 class ExactBelief {
  public:
   static constexpr size_t kMaxJointStates = size_t{1} << 20;
 
-  // Whether this model's joint space type × 2^N × 2^N fits kMaxJointStates.
+  // Whether the packed hidden world holds this model: at most 16 parts and 8 types
+  // (every world the validation allows). The cap max_states bounds the support.
   static bool supported(const AgrModel& model);
 
+  // lazy_inventory = false: the eager enumeration (every inventory set held from the
+  // start), for tests that compare it with the lazy one.
   explicit ExactBelief(const AgrModel& model, size_t max_states = kMaxJointStates,
-                       double floor = 1e-13);
+                       double floor = 1e-13, bool lazy_inventory = true);
 
-  // The initial belief (spec §2): type uniform, each part in the inventory a fair coin.
+  // The initial belief (spec §2): type uniform, each part in the inventory a fair coin
+  // (lazy: K worlds with no bit known; eager: K × 2^N worlds).
   void reset();
   // Bayes' rule after the real action and its observation, given that the step was not
   // terminal. Returns false when no state explained the observation.
@@ -77,30 +100,67 @@ class ExactBelief {
   // Marginals of the posterior.
   std::vector<double> p_type() const;
   std::vector<double> p_assembled() const;
-  std::vector<double> p_empty() const;
+  std::vector<double> p_empty() const;  // an unknown bit counts 0.5
   std::vector<double> p_needed() const;
   double p_complete() const;
 
   // The support, for tests and diagnostics: hidden facts and their probabilities.
   size_t size() const { return keys_.size(); }
+  // world(i).available holds the known bits only: the others are fair coins.
   HiddenWorld world(size_t i) const { return unpack(keys_[i]); }
   double probability(size_t i) const { return probs_[i]; }
   const AgrState& estimates() const { return base_; }
   const ExactBeliefStats& stats() const { return stats_; }
-  size_t bytes() const { return keys_.capacity() * sizeof(uint64_t) + probs_.capacity() * 2 * sizeof(double); }
+  bool lazy_inventory() const { return lazy_; }
+  const AgrModel& model() const { return m_; }
+  // The memory the support holds now (keys, probabilities, cumulative sums).
+  size_t bytes() const {
+    return keys_.capacity() * sizeof(Key) + probs_.capacity() * sizeof(double) +
+           cumulative_.capacity() * sizeof(double);
+  }
 
   // The hidden facts' distribution after one step of `action` from `world`, with the
   // observation's likelihood applied (observation ignored when `weigh` is false): the
   // model's transition, enumerated. Exposed so a test can compare it with sampled steps.
-  // A complete world yields nothing (its step is terminal).
+  // A complete world yields nothing (its step is terminal). `world.known` may leave bits
+  // unresolved; the result resolves what the step reads.
   void transition(const HiddenWorld& world, int action, uint64_t observation, bool weigh,
                   std::vector<std::pair<HiddenWorld, double>>& out) const;
 
  private:
-  uint64_t pack(const HiddenWorld& h) const;
-  HiddenWorld unpack(uint64_t key) const;
+  // A packed hidden world: lo the facts (61 bits, as before), hi the `known` mask.
+  struct Key {
+    uint64_t lo = 0;
+    uint64_t hi = 0;
+    bool operator==(const Key& o) const { return lo == o.lo && hi == o.hi; }
+    bool operator<(const Key& o) const { return lo != o.lo ? lo < o.lo : hi < o.hi; }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      // splitmix64's finaliser over both words: the low bits of lo are the assembled
+      // set, so an identity hash would crowd the buckets.
+      uint64_t z = k.lo ^ (k.hi * 0x9E3779B97F4A7C15ull);
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      return static_cast<size_t>(z ^ (z >> 31));
+    }
+  };
+  Key pack(const HiddenWorld& h) const;
+  HiddenWorld unpack(const Key& key) const;
   AgrState compose(const HiddenWorld& h) const;
-  using Distribution = std::unordered_map<uint64_t, double>;
+  using Distribution = std::unordered_map<Key, double, KeyHash>;
+  // Call f(world, probability) for each value of inventory bit `part` (split in half
+  // when it is unknown, marked known either way).
+  template <class F>
+  void resolve(const HiddenWorld& h, double p, int part, F&& f) const;
+  // The inventory look's likelihood applied to one world, resolving its unknown bits:
+  // emits the completions it keeps, adds the robust look's left-out weight to cut_.
+  template <class Emit>
+  void weigh_inventory(const HiddenWorld& h, double p, uint64_t observation, Emit& emit) const;
+  double bits_likelihood(int wrong, bool robust) const;
+  size_t map_bytes(const Distribution& d) const;
+  // Cut a map back to the max_states_ largest weights, the rest added to cut_.
+  void trim(Distribution& d) const;
   // One step of every world of `in` (unnormalised; observation weighed if `weigh`).
   Distribution propagate(const Distribution& in, int action, uint64_t observation, bool weigh) const;
   template <class Emit>
@@ -119,10 +179,13 @@ class ExactBelief {
   int decisions_whole_[4] = {0, 0, 0, 0};
   double decisions_frac_[4] = {0, 0, 0, 0};
   AgrState base_;               // the common running estimates and storage
-  std::vector<uint64_t> keys_;  // packed hidden worlds
+  bool lazy_ = true;
+  std::vector<Key> keys_;       // packed hidden worlds
   std::vector<double> probs_;   // their probabilities (sum 1)
   std::vector<double> cumulative_;
   mutable bool robust_ = false;  // during an update: weigh with the robust likelihood
+  mutable double cut_ = 0.0;     // during an update: weight left out (robust look, the cap)
+  mutable size_t work_bytes_ = 0;  // during an update: the largest hash map's memory
   ExactBeliefStats stats_;
 };
 
