@@ -228,11 +228,16 @@ class RockSamplePlanner:
     def stop(self) -> None: ...
     def set_threads(self, threads: int) -> None: ...
 
-# (type, assembled, available, needed, activity, object, result, complete, known):
-# the available bits outside known are fair coins (the lazy exact belief).
-World = tuple[int, int, int, int, str, int, str, bool, int]
+# (type, assembled, available, needed, activity, object, result, complete, known, flip):
+# the available bits outside known are fair coins, and exactly one bit of a non-empty
+# flip set differs from available (the lazy exact belief).
+World = tuple[int, int, int, int, str, int, str, bool, int, int]
 # A world given to ExactBelief.transition: without known, every bit is known.
-WorldIn = World | tuple[int, int, int, int, str, int, str, bool]
+WorldIn = (
+    World
+    | tuple[int, int, int, int, str, int, str, bool, int]
+    | tuple[int, int, int, int, str, int, str, bool]
+)
 
 class ExactBelief:
     p_type: list[float]

@@ -128,18 +128,20 @@ WorkerResult parse_result(const std::string& name) {
 }
 
 // A hidden world as (type, assembled, available, needed, activity, object, result,
-// complete, known): `available` holds the known bits only, those outside `known` are
-// fair coins (the lazy exact belief).
+// complete, known, flip) (the lazy exact belief): `available` holds the known bits,
+// those outside `known` are fair coins, and exactly one bit of a non-empty `flip` set,
+// uniformly chosen, differs from `available`.
 py::tuple world_tuple(const HiddenWorld& h) {
   return py::make_tuple(h.type, h.assembled, h.available & h.known, h.needed, activity_name(h.activity),
                         h.object == kNoPart ? -1 : static_cast<int>(h.object), result_name(h.result),
-                        h.complete, h.known);
+                        h.complete, h.known, h.flip);
 }
 
 // The 8-tuple without `known` (every bit known) is accepted as before.
 HiddenWorld world_from(const py::tuple& t, uint32_t all) {
-  if (t.size() != 8 && t.size() != 9)
-    throw py::value_error("world: (type, assembled, available, needed, activity, object, result, complete[, known])");
+  if (t.size() < 8 || t.size() > 10)
+    throw py::value_error(
+        "world: (type, assembled, available, needed, activity, object, result, complete[, known[, flip]])");
   HiddenWorld h;
   h.type = t[0].cast<uint8_t>();
   h.assembled = t[1].cast<uint32_t>();
@@ -150,8 +152,11 @@ HiddenWorld world_from(const py::tuple& t, uint32_t all) {
   h.object = object < 0 ? kNoPart : static_cast<uint8_t>(object);
   h.result = parse_result(t[6].cast<std::string>());
   h.complete = t[7].cast<bool>();
-  h.known = t.size() == 9 ? t[8].cast<uint32_t>() & all : all;
+  h.known = t.size() >= 9 ? t[8].cast<uint32_t>() & all : all;
   h.available &= h.known;
+  h.flip = t.size() == 10 ? t[9].cast<uint32_t>() & h.known : 0;
+  if (h.flip && (__builtin_popcount(h.flip) < 2 || h.known != all))
+    throw py::value_error("world: a flip set has at least two bits, all of them and every other bit known");
   return h;
 }
 
@@ -618,7 +623,8 @@ PYBIND11_MODULE(_native, m) {
              return out;
            },
            "[(world, probability)], world = (type, assembled, available, needed, activity, "
-           "object, result, complete, known); available bits outside known are fair coins.")
+           "object, result, complete, known, flip); available bits outside known are fair coins, "
+           "and exactly one bit of a non-empty flip set differs from available.")
       .def("transition",
            [](const ExactBelief& self, const py::tuple& world, int action, uint64_t observation, bool weigh) {
              std::vector<std::pair<HiddenWorld, double>> out;

@@ -59,14 +59,15 @@ ExactBelief::Key ExactBelief::pack(const HiddenWorld& h) const {
          (static_cast<uint64_t>(h.needed & 0xFFFFu) << 32) | (static_cast<uint64_t>(h.type & 7u) << 48) |
          (static_cast<uint64_t>(h.activity) << 51) | (static_cast<uint64_t>(h.result) << 53) |
          (static_cast<uint64_t>(h.complete) << 55) | (object << 56);
-  k.hi = known;
+  k.hi = known | (static_cast<uint64_t>(h.flip & known) << 32);
   return k;
 }
 
 HiddenWorld ExactBelief::unpack(const Key& k) const {
   const uint64_t key = k.lo;
   HiddenWorld h;
-  h.known = static_cast<uint32_t>(k.hi);
+  h.known = static_cast<uint32_t>(k.hi & 0xFFFFFFFFu);
+  h.flip = static_cast<uint32_t>(k.hi >> 32);
   h.assembled = static_cast<uint32_t>(key & 0xFFFFu);
   h.available = static_cast<uint32_t>((key >> 16) & 0xFFFFu);
   h.needed = static_cast<uint32_t>((key >> 32) & 0xFFFFu);
@@ -140,6 +141,21 @@ double ExactBelief::bits_likelihood(int wrong, bool robust) const {
 template <class F>
 void ExactBelief::resolve(const HiddenWorld& h, double p, int part, F&& f) const {
   const uint32_t b = bit(part);
+  if (h.flip & b) {
+    // One bit of the flip set is wrong: this one with probability 1/|flip|.
+    const int n = __builtin_popcount(h.flip);
+    HiddenWorld wrong = h, right = h;
+    wrong.available ^= b;
+    wrong.flip = 0;
+    right.flip &= ~b;
+    if (n == 2) {  // then the other one is wrong for sure
+      right.available ^= right.flip;
+      right.flip = 0;
+    }
+    f(wrong, p / n);
+    f(right, p * (n - 1) / n);
+    return;
+  }
   if (h.known & b) {
     f(h, p);
     return;
@@ -156,16 +172,48 @@ void ExactBelief::resolve(const HiddenWorld& h, double p, int part, F&& f) const
 
 template <class Emit>
 void ExactBelief::weigh_inventory(const HiddenWorld& h, double p, uint64_t observation, Emit& emit) const {
-  // The completions v of the world's unknown bits, each of prior 2^-u, weighed by the
-  // likelihood of the observation o given v, which depends on the number of bits where
-  // v and o differ: `base` among the known bits, plus those among the unknown ones. A
-  // completion agreeing with o on the unknown bits, or differing in one of them, is
-  // emitted as a fully known world; the exact likelihood is 0 beyond one wrong bit, so
-  // nothing else has weight. The robust fallback weighs those too: their weight is
-  // added to cut_ (pruned mass). With every bit known this is the eager likelihood.
+  // The likelihood of the observation o given a full vector v depends on the number of
+  // bits where they differ (bits_likelihood). The world stands for several vectors:
   const uint32_t all = m_.part_mask();
   const uint32_t o = m_.decode(observation) & all;
   const uint32_t unknown = ~h.known & all;
+  if (h.flip) {
+    // (a) The stored bits with one bit of `flip` wrong, each 1/|flip| (a world an earlier
+    // look left; every bit is known then). With d the stored bits that differ from o,
+    // flipping j ∈ d leaves |d| − 1 wrong bits (a fully known world each), flipping
+    // j ∉ d makes |d| + 1, the same for every such j: one world with the flip set
+    // flip \ d. Exact for the robust likelihood too.
+    if (unknown) throw std::logic_error("exact belief: a flip set with unknown bits");
+    const uint32_t d = (o ^ h.available) & all;
+    const int wrong = __builtin_popcount(d), n = __builtin_popcount(h.flip);
+    for (uint32_t m = h.flip & d; m; m &= m - 1) {
+      const double q = p / n * bits_likelihood(wrong - 1, robust_);
+      if (!(q > 0.0)) break;
+      HiddenWorld v = h;
+      v.available ^= m & (~m + 1);
+      v.flip = 0;
+      emit(v, q);
+    }
+    const uint32_t rest = h.flip & ~d;
+    const int r = __builtin_popcount(rest);
+    const double q = p * r / n * bits_likelihood(wrong + 1, robust_);
+    if (r > 0 && q > 0.0) {
+      HiddenWorld v = h;
+      v.flip = rest;
+      if (r == 1) {
+        v.available ^= rest;
+        v.flip = 0;
+      }
+      emit(v, q);
+    }
+    return;
+  }
+  // (b) The completions of the unknown bits, each of prior 2^-u: `base` wrong bits among
+  // the known ones, plus those among the unknown. The completion agreeing with o on
+  // the unknown bits is one world; the u completions with one unknown bit wrong all
+  // weigh the same and make one world whose flip set is the unknown bits; the exact
+  // likelihood is 0 beyond, and the robust fallback's weight there is added to cut_
+  // (pruned mass). With every bit known this is the eager likelihood.
   const int u = __builtin_popcount(unknown);
   const int base = __builtin_popcount((o ^ h.available) & h.known & all);
   const double prior = p * std::ldexp(1.0, -u);
@@ -175,13 +223,15 @@ void ExactBelief::weigh_inventory(const HiddenWorld& h, double p, uint64_t obser
   const double same = prior * bits_likelihood(base, robust_);
   if (same > 0.0) emit(v, same);
   if (u == 0) return;
-  const double flipped = prior * bits_likelihood(base + 1, robust_);
+  const double flipped = prior * u * bits_likelihood(base + 1, robust_);
   if (flipped > 0.0) {
-    for (uint32_t m = unknown; m; m &= m - 1) {
-      HiddenWorld w = v;
-      w.available ^= m & (~m + 1);
-      emit(w, flipped);
+    HiddenWorld w = v;
+    if (u == 1) {
+      w.available ^= unknown;
+    } else {
+      w.flip = unknown;
     }
+    emit(w, flipped);
   }
   if (!robust_) return;
   double choose = static_cast<double>(u) * (u - 1) / 2.0;  // C(u, k) from k = 2
@@ -257,7 +307,8 @@ void ExactBelief::draw(const HiddenWorld& h, double p, Emit& emit, bool timed) c
 template <class Emit>
 void ExactBelief::worker_decision(const HiddenWorld& h, double p, Emit& emit) const {
   // AgrModel::worker_decision, branch by branch.
-  if (h.activity == Activity::Wait && h.object != kNoPart && !(h.known & bit(h.object))) {
+  if (h.activity == Activity::Wait && h.object != kNoPart &&
+      (!(h.known & bit(h.object)) || (h.flip & bit(h.object)))) {
     // Whether the part arrived reads its bit (known in every world this class makes:
     // a wait follows a failed attempt; kept general for transition()'s callers).
     resolve(h, p, h.object, [&](const HiddenWorld& m, double q) { worker_decision(m, q, emit); });
@@ -281,11 +332,15 @@ void ExactBelief::worker_decision(const HiddenWorld& h, double p, Emit& emit) co
     const int part = __builtin_ctz(wrong);
     HiddenWorld r = n;
     r.assembled &= ~bit(part);
-    r.available |= bit(part);
-    r.known |= bit(part);
     r.activity = Activity::Remove;
     r.object = static_cast<uint8_t>(part);
-    if (e > 0.0) emit(r, p * e);
+    // The removed part goes to hand: its bit is written (resolved first, so that a flip
+    // set keeps its meaning; an unknown bit's two halves merge again).
+    if (e > 0.0)
+      resolve(r, p * e, part, [&](HiddenWorld m, double q) {
+        m.available |= bit(part);
+        emit(m, q);
+      });
     p *= 1.0 - e;
     if (p <= 0.0) return;
   }
@@ -329,11 +384,13 @@ void ExactBelief::worker_step(const HiddenWorld& h, double p, Emit& emit) const 
       const uint32_t b = bit(n.object);
       if (n.assembled & b) {
         n.assembled &= ~b;
-        n.available |= b;
-        n.known |= b;
-      } else {
-        n.result = WorkerResult::Fail;
+        resolve(n, q, n.object, [&](HiddenWorld m, double r) {
+          m.available |= b;
+          emit(m, r);
+        });
+        return;
       }
+      n.result = WorkerResult::Fail;
     }
     emit(n, q);
   };
@@ -418,11 +475,13 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
     const double kept = 1.0 - lost;
     for (const auto& [key, p] : d) {
       const HiddenWorld h = unpack(key);
-      HiddenWorld got = h;
-      got.available |= bit(part);
-      got.known |= bit(part);
-      got.needed &= ~bit(part);
-      if (kept * success > 0.0 && (!weigh || observation == kBringDelivered)) out[pack(got)] += p * kept * success;
+      if (kept * success > 0.0 && (!weigh || observation == kBringDelivered)) {
+        resolve(h, p * kept * success, part, [&](HiddenWorld got, double q) {
+          got.available |= bit(part);
+          got.needed &= ~bit(part);
+          out[pack(got)] += q;
+        });
+      }
       if (kept * (1.0 - success) > 0.0 && (!weigh || observation == kBringFailed))
         out[pack(h)] += p * kept * (1.0 - success);
       if (lost > 0.0 && (!weigh || observation == kBringLost)) out[pack(h)] += p * lost;
@@ -624,6 +683,10 @@ AgrState ExactBelief::sample(Rng& rng) const {
     h.available |= static_cast<uint32_t>(rng.next()) & unknown;
     h.known = m_.part_mask();
   }
+  if (h.flip) {  // the one wrong bit of the flip set
+    h.available ^= bit(nth_bit(h.flip, rng.below(static_cast<uint32_t>(__builtin_popcount(h.flip)))));
+    h.flip = 0;
+  }
   return compose(h);
 }
 
@@ -642,7 +705,7 @@ std::vector<double> ExactBelief::p_type() const {
 
 namespace {
 // Each world adds its probability to the parts of mask_of's first mask and half of it
-// to those of the second (the inventory bits that are fair coins).
+// to those of the second.
 template <class K, class F>
 std::vector<double> part_marginal(int n, const std::vector<K>& keys, const std::vector<double>& probs,
                                   F&& mask_of) {
@@ -665,11 +728,14 @@ std::vector<double> ExactBelief::p_assembled() const {
 }
 
 std::vector<double> ExactBelief::p_empty() const {
-  return part_marginal(m_.num_parts(), keys_, probs_, [this](const Key& k) {
-    const HiddenWorld h = unpack(k);
-    const uint32_t all = m_.part_mask();
-    return std::pair<uint32_t, uint32_t>(~h.available & h.known & all, ~h.known & all);
-  });
+  const int n = m_.num_parts();
+  std::vector<double> out(static_cast<size_t>(n), 0.0);
+  for (size_t i = 0; i < keys_.size(); ++i) {
+    const HiddenWorld h = unpack(keys_[i]);
+    for (int p = 0; p < n; ++p) out[static_cast<size_t>(p)] += probs_[i] * (1.0 - h.p_at_hand(p));
+  }
+  for (auto& x : out) x = std::min(1.0, std::max(0.0, x));  // rounding of the sums
+  return out;
 }
 
 std::vector<double> ExactBelief::p_needed() const {

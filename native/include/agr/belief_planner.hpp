@@ -97,15 +97,12 @@ class BeliefPlanner {
     for (size_t i = 0; i < belief_->size(); ++i) {
       const HiddenWorld h = belief_->world(i);
       const double p = belief_->probability(i);
-      // An inventory bit outside h.known is a fair coin: at hand with probability 1/2.
-      const uint32_t unknown = ~h.known & ~h.assembled;
-      const uint32_t used = m_.type_mask(h.type) & ~h.assembled & ~h.available;
+      // The lazy belief's inventory bits are probabilities (HiddenWorld::p_at_hand).
       for (int part = 0; part < n; ++part) {
         const uint32_t b = 1u << part;
-        const double half = (unknown & b) ? 0.5 * p : 0.0;
-        if ((h.assembled | h.available) & b) redundant[static_cast<size_t>(part)] += p;
-        redundant[static_cast<size_t>(part)] += half;
-        if (used & b) useful[static_cast<size_t>(part)] += (unknown & b) ? half : p;
+        const double hand = (h.assembled & b) ? 1.0 : h.p_at_hand(part);
+        redundant[static_cast<size_t>(part)] += p * hand;
+        if (m_.type_mask(h.type) & b) useful[static_cast<size_t>(part)] += p * (1.0 - hand);
       }
     }
     uint64_t sure = 0, allowed = 0;

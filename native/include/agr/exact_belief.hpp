@@ -19,8 +19,10 @@
 // bit outside `known` is such a coin (stored as 0). A transition that reads an unknown
 // bit splits the world into its two values with half the probability each; a write
 // makes the bit known; an inventory look resolves every unknown bit against the
-// observation (the observation itself and its one-bit flips, the only vectors of
-// positive likelihood). The initial belief is then K worlds (one per type), not
+// observation: the observation itself, or it with one of the unknown bits flipped,
+// the only vectors of positive likelihood. Those flips are kept as one world whose
+// `flip` mask says "exactly one of these bits is wrong, uniformly" (all u of them have
+// the same weight), resolved in turn when a bit of it is read. The initial belief is then K worlds (one per type), not
 // K × 2^N, and every world the validation allows (≤ 16 parts, ≤ 8 types) is
 // supported. `lazy_inventory = false` keeps the eager enumeration (every bit known
 // from the start), only so tests can compare the two.
@@ -52,12 +54,25 @@ struct HiddenWorld {
   uint32_t assembled = 0;
   uint32_t available = 0;  // the known bits' values (0 outside `known`)
   uint32_t known = ~0u;    // bits of `available` resolved; the others are fair coins
+  // Empty, or at least two known bits of which exactly one, uniformly chosen, differs
+  // from `available`: what an inventory look leaves of its one-bit sensor error.
+  uint32_t flip = 0;
   uint32_t needed = 0;
   uint8_t type = 0;
   Activity activity = Activity::None;
   uint8_t object = kNoPart;
   WorkerResult result = WorkerResult::Ok;
   bool complete = false;
+
+  // P(part p at hand) in this world.
+  double p_at_hand(int p) const {
+    const uint32_t b = 1u << p;
+    if (!(known & b)) return 0.5;
+    const bool stored = (available & b) != 0;
+    if (!(flip & b)) return stored ? 1.0 : 0.0;
+    const double one = 1.0 / __builtin_popcount(flip);
+    return stored ? 1.0 - one : one;
+  }
 };
 
 struct ExactBeliefStats {
@@ -128,7 +143,8 @@ class ExactBelief {
                   std::vector<std::pair<HiddenWorld, double>>& out) const;
 
  private:
-  // A packed hidden world: lo the facts (61 bits, as before), hi the `known` mask.
+  // A packed hidden world: lo the facts (61 bits, as before), hi the `known` and
+  // `flip` masks.
   struct Key {
     uint64_t lo = 0;
     uint64_t hi = 0;
@@ -149,8 +165,9 @@ class ExactBelief {
   HiddenWorld unpack(const Key& key) const;
   AgrState compose(const HiddenWorld& h) const;
   using Distribution = std::unordered_map<Key, double, KeyHash>;
-  // Call f(world, probability) for each value of inventory bit `part` (split in half
-  // when it is unknown, marked known either way).
+  // Call f(world, probability) for each value of inventory bit `part`: split in half
+  // when it is unknown, by 1/|flip| when it is in the flip set; known and out of the
+  // flip set in every world f sees.
   template <class F>
   void resolve(const HiddenWorld& h, double p, int part, F&& f) const;
   // The inventory look's likelihood applied to one world, resolving its unknown bits:
