@@ -16,6 +16,7 @@
 
 #include "agr/agr_model.hpp"
 #include "agr/episodes.hpp"
+#include "agr/exact_belief.hpp"
 #include "agr/pomcp.hpp"
 #include "agr/rocksample.hpp"
 #include "workshop_fixture.hpp"
@@ -233,7 +234,59 @@ void test_grouped_policy() {
   }
 }
 
+// The exact belief's lazy inventory bits (split, flip sets, the robust look, the cap
+// inside a step) against the eager enumeration, on the timed workshop and the
+// published chain.
+void test_exact_belief() {
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (std::fabs(a[i] - b[i]) > 1e-12) return false;
+    return true;
+  };
+  for (const HotelDescription& d : {tools::workshop_description(), tools::small_hotel_description()}) {
+    const AgrModel model(d);
+    check(ExactBelief::supported(model), "exact belief: the fixtures are supported");
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      ExactBelief lazy(model, ExactBelief::kMaxJointStates, 0.0, true);
+      ExactBelief eager(model, ExactBelief::kMaxJointStates, 0.0, false);
+      ExactBelief capped(model, 64, 1e-13, true);
+      Rng rng(seed), pick(seed + 100);
+      AgrState truth;
+      model.sample_initial(truth, rng);
+      bool ok = true;
+      for (int t = 0; t < 20; ++t) {
+        const int r = static_cast<int>(pick.below(10));
+        const int action = r < 4   ? kPerceive
+                           : r < 6 ? kInspectInventory
+                           : r < 8 ? kInspectType
+                                   : kFirstBring + static_cast<int>(pick.below(static_cast<uint32_t>(model.num_parts())));
+        const StepResult step = model.step(truth, action, rng);
+        if (step.terminal) break;
+        lazy.update(action, step.observation);
+        eager.update(action, step.observation);
+        capped.update(action, step.observation);
+        ok = ok && same(lazy.p_type(), eager.p_type()) && same(lazy.p_empty(), eager.p_empty()) &&
+             same(lazy.p_assembled(), eager.p_assembled()) && same(lazy.p_needed(), eager.p_needed());
+        ok = ok && capped.size() <= 64;
+      }
+      check(ok, "exact belief: lazy and eager marginals agree, the cap holds");
+      std::vector<AgrState> roots;
+      capped.sample(100, rng, roots);
+      check(roots.size() == 100, "exact belief: samples from a capped belief");
+    }
+    // A look no world explains (every part seen at hand right after a look saw none):
+    // the robust fallback, with unknown bits on the published chain's first steps.
+    ExactBelief lazy(model);
+    lazy.update(kPerceive, model.encode(0));
+    lazy.update(kInspectInventory, model.encode(0));
+    const bool explained = lazy.update(kInspectInventory, model.encode(model.part_mask()));
+    check(!explained && lazy.size() > 0, "exact belief: an unexplained look keeps a belief");
+  }
+}
+
 int main() {
+  test_exact_belief();
   test_fast_paths();
   test_models_and_threads();
   test_stop_request();

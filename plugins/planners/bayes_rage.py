@@ -57,8 +57,12 @@ quality"; timed models only, where a look is ~2 s and a delivery ~49 s):
   is biased upward (the best of many young observation nodes), and it kept looking for
   10–15 s while the worker waited for that part.
 
-Where a world is too large for the exact belief (type × 2^N × 2^N above 2^20 states)
-the planner keeps RAGE's particle belief and says so in its diagnostics.
+The exact belief holds every world of up to 16 parts and 8 types: an inventory bit
+nothing has read yet stays an unresolved fair coin instead of one copy of the world
+per inventory set (README, "Decision quality"), and its support is capped at 2^20
+worlds (the mass the cap drops is in the diagnostics, ``belief_pruned_mass``). With
+more parts, or ``exact=False``, the planner keeps RAGE's particle belief and says so in
+its diagnostics (``belief``: ``"particles"``).
 """
 
 from __future__ import annotations

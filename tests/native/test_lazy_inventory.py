@@ -152,7 +152,9 @@ def test_samples_fill_the_unknown_bits_with_fair_coins(workshop: Problem) -> Non
     assert_samples_follow_p_empty(2)
     # a look resolves every bit
     lazy.update(_native.INSPECT_INVENTORY, m.encode(0b101))
-    assert all(w[8] == (1 << m.num_parts) - 1 for w, _p in lazy.support())
+    support = lazy.support()
+    assert all(w[8] == (1 << m.num_parts) - 1 for w, _p in support)
+    assert any(w[9] != 0 for w, _p in support)  # the look's one-bit errors, as flip sets
     assert_samples_follow_p_empty(3)
 
 

@@ -51,6 +51,24 @@ def test_a_bad_root_rule_is_refused() -> None:
         BayesRagePlanner(root="best")  # type: ignore[arg-type]
 
 
+def test_a_16_part_world_plans_from_the_exact_belief() -> None:
+    """Beyond the old 2^20 joint space (6 types × 2^16 × 2^16): the lazy exact belief."""
+    from pathlib import Path
+
+    from agr.plugins.pomdp import load_problem
+
+    problem = load_problem(Path(__file__).parent.parent / "data" / "hotel_16parts.yaml")
+    assert problem.num_parts == 16
+    planner = BayesRagePlanner()
+    planner.reset(problem, seed=5, particles=128)
+    for action, obs in [(_native.PERCEIVE, 0), (_native.INSPECT_INVENTORY, 0b1111)]:
+        planner.update(action, problem.model.encode(obs))
+        decision = planner.plan(Budget(simulations=128))
+        assert decision.extra["belief"] == "exact"
+        assert 0 < decision.extra["belief_states"] <= 2**20
+        assert 0 <= decision.action < problem.num_actions
+
+
 def test_without_the_exact_belief_it_keeps_rage_particles() -> None:
     from agr.plugins.pomdp import load_problem
 

@@ -6,9 +6,9 @@
 // contradicting INSPECT_TYPE answer could flip the type, and a wrong-type delivery
 // followed. Drawing each decision's root states from the exact posterior
 // (ExactBelief) removes that error source; the search itself stays the native POMCP /
-// RAGE code (no Python in the hot loop). The exact belief holds every world the
-// validation allows (≤ 16 parts, ≤ 8 types); beyond it, or with exact = false, the
-// planner keeps RAGE's particles and says so (`exact() == false`).
+// RAGE code (no Python in the hot loop). The exact belief holds every world of up to
+// 16 parts and 8 types; with more parts (the validation allows 32), or with
+// exact = false, the planner keeps RAGE's particles and says so (`exact() == false`).
 //
 // Also here: whole episodes of this planner against the model, with the counts the
 // decision-quality targets are about (redundant and wrong-type deliveries, and

@@ -22,19 +22,22 @@
 // observation: the observation itself, or it with one of the unknown bits flipped,
 // the only vectors of positive likelihood. Those flips are kept as one world whose
 // `flip` mask says "exactly one of these bits is wrong, uniformly" (all u of them have
-// the same weight), resolved in turn when a bit of it is read. The initial belief is then K worlds (one per type), not
-// K × 2^N, and every world the validation allows (≤ 16 parts, ≤ 8 types) is
-// supported. `lazy_inventory = false` keeps the eager enumeration (every bit known
-// from the start), only so tests can compare the two.
+// the same weight), resolved in turn when a bit of it is read. The initial belief is
+// then K worlds (one per type), not K × 2^N, and every world of up to 16 parts and 8
+// types is supported (the packed key; the validation allows 32 parts, and beyond 16
+// the planners keep particles). `lazy_inventory = false` keeps the eager enumeration
+// (every bit known from the start), only so tests can compare the two.
 //
 // The support is capped at `max_states` (the smallest probabilities are dropped and
-// their mass reported), so memory stays below ~100 MB at the default cap (bytes()
-// counts the held support; stats().peak_bytes adds the update's hash maps). An
+// their mass reported); a map inside a step that outgrows twice the cap is cut back
+// at once, so the cap bounds the step as well. At the default cap 2^20 the support
+// holds 32 MB (bytes()) and an update's hash maps peak at ~320 MB (stats().peak_bytes,
+// measured on a 16-part, 6-type world; the workshop stays below 10 MB). An
 // observation that no state explains (a sensor error outside the model, e.g. two
 // wrong bits) does not empty the belief: every bit vector then counts as possible
 // with one factor (1 − α)/N per wrong bit, and the event is counted. With unknown
 // bits that robust look keeps the completions with at most one unknown bit differing
-// from the observation, and counts the rest (relative weight ≤ C(u, 2)·((1 − α)/N)²)
+// from the observation, and counts the rest (relative weight about C(u, 2)·((1 − α)/N)²)
 // as pruned mass.
 #pragma once
 
@@ -86,10 +89,11 @@ struct ExactBeliefStats {
 
 class ExactBelief {
  public:
+  // The default cap on the support (the name is from when it bounded the joint space).
   static constexpr size_t kMaxJointStates = size_t{1} << 20;
 
   // Whether the packed hidden world holds this model: at most 16 parts and 8 types
-  // (every world the validation allows). The cap max_states bounds the support.
+  // (the validation allows 32 parts). The cap max_states bounds the support.
   static bool supported(const AgrModel& model);
 
   // lazy_inventory = false: the eager enumeration (every inventory set held from the
