@@ -14,7 +14,6 @@
 #include <functional>
 #include <numeric>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace agr {
 namespace {
@@ -435,7 +434,7 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
   const int part = AgrModel::bring_part(action);
   const double success = m_.description().bring_success;
   Distribution cur;
-  cur.reserve(in.size() * 2);
+  cur.reserve(in.size());
   size_t work = 0;  // the largest map of this step, for stats().peak_bytes
   auto account = [&](const Distribution& d) { work = std::max(work, map_bytes(d)); };
   // A map that outgrows twice the cap is cut back to the cap at once (the smallest
@@ -471,7 +470,7 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
     // world), else delivered with probability bring_success, else failed.
     if (part < 0) return d;
     Distribution out;
-    out.reserve(d.size() * 2);
+    out.reserve(d.size());
     const double kept = 1.0 - lost;
     for (const auto& [key, p] : d) {
       const HiddenWorld h = unpack(key);
@@ -499,7 +498,7 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
   if (!timed_) {
     const Distribution robot = delivered(cur);
     Distribution out;
-    out.reserve(robot.size() * 4);
+    out.reserve(robot.size());
     auto emit = [&](const HiddenWorld& n, double q) {
       if (!(q > 0.0)) return;
       out[pack(n)] += q;
@@ -512,7 +511,7 @@ ExactBelief::Distribution ExactBelief::propagate(const Distribution& in, int act
   }
   auto decide = [&](const Distribution& d) {
     Distribution out;
-    out.reserve(d.size() * 4);
+    out.reserve(d.size());
     auto emit = [&](HiddenWorld n, double q) {
       if (!(q > 0.0)) return;
       // Only a waiting worker's object matters to the timed chain's future.
@@ -564,22 +563,22 @@ void ExactBelief::trim(Distribution& d) const {
   size_t above = 0;
   for (double x : w) above += x > threshold;
   size_t ties = max_states_ - above;  // entries equal to the threshold that stay
-  for (auto it = d.begin(); it != d.end();) {
-    const bool keep = it->second > threshold || (it->second == threshold && ties > 0 && ties-- > 0);
-    if (keep) {
-      ++it;
+  std::vector<Distribution::Entry> kept;
+  kept.reserve(max_states_);
+  for (const auto& kv : d) {
+    if (kv.second > threshold || (kv.second == threshold && ties > 0 && ties-- > 0)) {
+      kept.push_back(kv);
     } else {
-      cut_ += it->second;
-      it = d.erase(it);
+      cut_ += kv.second;
     }
   }
+  d.clear();
+  d.reserve(kept.size());
+  for (const auto& kv : kept) d[kv.first] = kv.second;
 }
 
 size_t ExactBelief::map_bytes(const Distribution& d) const {
-  // libstdc++'s node: the next pointer, the key and value, the cached hash; plus the
-  // bucket array.
-  constexpr size_t node = sizeof(void*) + sizeof(std::pair<const Key, double>) + sizeof(size_t);
-  return d.size() * node + d.bucket_count() * sizeof(void*);
+  return d.capacity() * sizeof(Distribution::Entry);
 }
 
 void ExactBelief::transition(const HiddenWorld& world, int action, uint64_t observation, bool weigh,
@@ -593,7 +592,7 @@ void ExactBelief::transition(const HiddenWorld& world, int action, uint64_t obse
   for (const auto& kv : next)
     if (kv.second > 0.0) keys.push_back(kv.first);
   std::sort(keys.begin(), keys.end());
-  for (const Key& k : keys) out.emplace_back(unpack(k), next.at(k));
+  for (const Key& k : keys) out.emplace_back(unpack(k), next.find(k)->second);
 }
 
 bool ExactBelief::update(int action, uint64_t observation) {
@@ -601,7 +600,7 @@ bool ExactBelief::update(int action, uint64_t observation) {
   ++stats_.updates;
   Distribution in;
   in.reserve(keys_.size());
-  for (size_t i = 0; i < keys_.size(); ++i) in.emplace(keys_[i], probs_[i]);
+  for (size_t i = 0; i < keys_.size(); ++i) in[keys_[i]] = probs_[i];
   work_bytes_ = map_bytes(in);
   double cut = 0.0;  // the weight propagate left out (unnormalised, as the result's)
   auto run = [&](bool robust) {

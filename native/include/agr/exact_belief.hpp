@@ -31,7 +31,7 @@
 // The support is capped at `max_states` (the smallest probabilities are dropped and
 // their mass reported); a map inside a step that outgrows twice the cap is cut back
 // at once, so the cap bounds the step as well. At the default cap 2^20 the support
-// holds 32 MB (bytes()) and an update's hash maps peak at ~320 MB (stats().peak_bytes,
+// holds 32 MB (bytes()) and an update's hash maps peak at ~360 MB (stats().peak_bytes,
 // measured on a 16-part, 6-type world; the workshop stays below 10 MB). An
 // observation that no state explains (a sensor error outside the model, e.g. two
 // wrong bits) does not empty the belief: every bit vector then counts as possible
@@ -43,7 +43,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -168,7 +167,89 @@ class ExactBelief {
   Key pack(const HiddenWorld& h) const;
   HiddenWorld unpack(const Key& key) const;
   AgrState compose(const HiddenWorld& h) const;
-  using Distribution = std::unordered_map<Key, double, KeyHash>;
+  // The weights of a step's worlds: open addressing with linear probing, load ≤ 1/2
+  // (std::unordered_map spent half the update walking its bucket chains). The
+  // entries read as pairs: `first` the key, `second` the weight.
+  class Distribution {
+   public:
+    struct Entry {
+      Key first;
+      double second = 0.0;
+    };
+    template <class E>
+    class Iter {
+     public:
+      Iter(E* p, E* end) : p_(p), end_(end) { skip(); }
+      E& operator*() const { return *p_; }
+      E* operator->() const { return p_; }
+      Iter& operator++() {
+        ++p_;
+        skip();
+        return *this;
+      }
+      bool operator!=(const Iter& o) const { return p_ != o.p_; }
+      bool operator==(const Iter& o) const { return p_ == o.p_; }
+
+     private:
+      void skip() {
+        while (p_ != end_ && p_->first.lo == kEmpty) ++p_;
+      }
+      E* p_;
+      E* end_;
+    };
+    size_t size() const { return size_; }
+    size_t capacity() const { return slots_.size(); }
+    void reserve(size_t n) {
+      if (2 * n > slots_.size()) rehash(n);
+    }
+    double& operator[](const Key& k) {
+      if (2 * (size_ + 1) > slots_.size()) rehash(size_ + 1);
+      Entry* e = probe(k);
+      if (e->first.lo == kEmpty) {
+        e->first = k;
+        e->second = 0.0;
+        ++size_;
+      }
+      return e->second;
+    }
+    const Entry* find(const Key& k) const {
+      if (slots_.empty()) return nullptr;
+      const Entry* e = const_cast<Distribution*>(this)->probe(k);
+      return e->first.lo == kEmpty ? nullptr : e;
+    }
+    void clear() {
+      slots_.clear();
+      size_ = 0;
+    }
+    Iter<Entry> begin() { return {slots_.data(), slots_.data() + slots_.size()}; }
+    Iter<Entry> end() { return {slots_.data() + slots_.size(), slots_.data() + slots_.size()}; }
+    Iter<const Entry> begin() const { return {slots_.data(), slots_.data() + slots_.size()}; }
+    Iter<const Entry> end() const { return {slots_.data() + slots_.size(), slots_.data() + slots_.size()}; }
+
+   private:
+    // No world packs to this: its unused top bits are set.
+    static constexpr uint64_t kEmpty = ~uint64_t{0};
+    Entry* probe(const Key& k) {
+      const size_t mask = slots_.size() - 1;
+      for (size_t i = KeyHash{}(k) & mask;; i = (i + 1) & mask) {
+        Entry& e = slots_[i];
+        if (e.first.lo == kEmpty || e.first == k) return &e;
+      }
+    }
+    void rehash(size_t n) {
+      size_t cap = 16;
+      while (cap < 2 * n) cap *= 2;
+      std::vector<Entry> old(cap);
+      for (Entry& e : old) e.first.lo = kEmpty;
+      old.swap(slots_);
+      for (const Entry& e : old) {
+        if (e.first.lo == kEmpty) continue;
+        *probe(e.first) = e;
+      }
+    }
+    std::vector<Entry> slots_;
+    size_t size_ = 0;
+  };
   // Call f(world, probability) for each value of inventory bit `part`: split in half
   // when it is unknown, by 1/|flip| when it is in the flip set; known and out of the
   // flip set in every world f sees.
