@@ -6,8 +6,9 @@
 // contradicting INSPECT_TYPE answer could flip the type, and a wrong-type delivery
 // followed. Drawing each decision's root states from the exact posterior
 // (ExactBelief) removes that error source; the search itself stays the native POMCP /
-// RAGE code (no Python in the hot loop). Where the model is too large for the exact
-// belief, the planner keeps RAGE's particles and says so (`exact() == false`).
+// RAGE code (no Python in the hot loop). The exact belief holds every world of up to
+// 16 parts and 8 types; with more parts (the validation allows 32), or with
+// exact = false, the planner keeps RAGE's particles and says so (`exact() == false`).
 //
 // Also here: whole episodes of this planner against the model, with the counts the
 // decision-quality targets are about (redundant and wrong-type deliveries, and
@@ -122,13 +123,14 @@ class BeliefPlanner {
     for (size_t i = 0; i < belief_->size(); ++i) {
       const HiddenWorld h = belief_->world(i);
       const double p = belief_->probability(i);
-      const uint32_t used = m_.type_mask(h.type) & ~h.assembled & ~h.available;
+      // The lazy belief's inventory bits are probabilities (HiddenWorld::p_at_hand).
       for (int part = 0; part < n; ++part) {
         const uint32_t b = 1u << part;
         const auto j = static_cast<size_t>(part);
+        const double hand = (h.assembled & b) ? 0.0 : h.p_at_hand(part);
         if (h.assembled & b) mounted[j] += p;
-        else if (h.available & b) at_hand[j] += p;
-        if (used & b) useful[j] += p;
+        at_hand[j] += p * hand;
+        if ((m_.type_mask(h.type) & b) && !(h.assembled & b)) useful[j] += p * (1.0 - hand);
       }
     }
     const uint64_t legal = m_.legal_actions(belief_->estimates());  // the deliveries: every root alike
