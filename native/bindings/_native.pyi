@@ -268,6 +268,7 @@ class ExactBelief:
 
 class BeliefPlanner:
     exact: bool
+    fell_back: bool
     out_of_particles: bool
     doubt: float
     def __init__(
@@ -277,6 +278,7 @@ class BeliefPlanner:
         seed: int,
         exact: bool = True,
         posterior_type: bool = False,
+        max_states: int = 131072,
     ) -> None: ...
     def reset(self, particles: int) -> None: ...
     def plan(self, simulations: int = 0, time_limit: float = 0.0) -> dict[str, Any]: ...

@@ -59,6 +59,7 @@ py::dict diagnostics_dict(const Diagnostics& d) {
   out["simulations"] = d.simulations;
   out["seconds"] = d.seconds;
   out["tree_nodes"] = d.tree_nodes;
+  out["particle_capacity"] = d.particle_capacity;
   out["max_tree_depth"] = d.max_tree_depth;
   out["particles"] = d.particles;
   out["relevance"] = d.relevance;
@@ -648,9 +649,9 @@ PYBIND11_MODULE(_native, m) {
       .def_property_readonly("stats", &exact_stats);
 
   py::class_<BeliefPlanner>(m, "BeliefPlanner", "RAGE's search from the exact belief.")
-      .def(py::init<const AgrModel&, SearchParams, uint64_t, bool, bool>(), py::arg("model"),
+      .def(py::init<const AgrModel&, SearchParams, uint64_t, bool, bool, size_t>(), py::arg("model"),
            py::arg("params"), py::arg("seed"), py::arg("exact") = true, py::arg("posterior_type") = false,
-           py::keep_alive<1, 2>())
+           py::arg("max_states") = size_t{1} << 17, py::keep_alive<1, 2>())
       .def("reset", &BeliefPlanner::reset, py::arg("particles"))
       .def(
           "plan",
@@ -676,6 +677,8 @@ PYBIND11_MODULE(_native, m) {
                     "likely than this to be redundant; bring a delivery useful with at least 1 - doubt "
                     "instead of looking.")
       .def_property_readonly("exact", &BeliefPlanner::exact)
+      .def_property_readonly("fell_back", &BeliefPlanner::fell_back,
+                             "The exact belief outgrew its real-time cap and the planner took particles.")
       .def(
           "root_rules",
           [](const BeliefPlanner& self) {

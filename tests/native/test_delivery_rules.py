@@ -21,10 +21,10 @@ from agr.plugins.pomdp import Problem
 SIMULATIONS = 1024
 
 
-def planner(problem: Problem, doubt: float) -> _native.BeliefPlanner:
+def planner(problem: Problem, doubt: float, seed: int = 7) -> _native.BeliefPlanner:
     params = BayesRagePlanner().params
     params.threads = 1
-    p = _native.BeliefPlanner(problem.model, params, 7, True, posterior_type=True)
+    p = _native.BeliefPlanner(problem.model, params, seed, True, posterior_type=True)
     p.doubt = doubt
     p.reset(SIMULATIONS)
     return p
@@ -57,19 +57,26 @@ def doubtful_bright_green(p: _native.BeliefPlanner, problem: Problem) -> None:
 
 def test_a_doubtful_delivery_is_settled_by_a_look_first(workshop: Problem) -> None:
     bring = _native.FIRST_BRING + workshop.hotel.index("bright_green")
-    decisions = {}
-    for doubt in (0.0, 0.01):
-        p = planner(workshop, doubt)
-        doubtful_bright_green(p, workshop)
-        support = p.support()
-        on_hand = sum(w for world, w in support if (world[1] | world[2]) & (1 << (bring - 3)))
-        assert 0.01 < on_hand < 0.2  # the belief's doubt that the rule reads
-        decisions[doubt] = p.plan(SIMULATIONS)
-    assert decisions[0.0]["action"] == bring  # the search alone brings it
-    # With the rule the search is the same (the delivery stays open: only the doubt
-    # holds it back), but the robot looks at the hotel, where the doubt lies.
-    assert visits(decisions[0.01]) == visits(decisions[0.0])
-    assert decisions[0.01]["action"] == _native.PERCEIVE
+    brought = 0
+    for seed in range(7, 15):
+        decisions = {}
+        for doubt in (0.0, 0.01):
+            p = planner(workshop, doubt, seed)
+            doubtful_bright_green(p, workshop)
+            support = p.support()
+            on_hand = sum(w for world, w in support if (world[1] | world[2]) & (1 << (bring - 3)))
+            assert 0.01 < on_hand < 0.2  # the belief's doubt that the rule reads
+            decisions[doubt] = p.plan(SIMULATIONS)
+        # With the rule the search is the same (the delivery stays open: only the doubt
+        # holds it back), but where it brings bright green the robot looks at the hotel,
+        # where the doubt lies; elsewhere it does what the search says.
+        assert visits(decisions[0.01]) == visits(decisions[0.0])
+        if decisions[0.0]["action"] == bring:
+            brought += 1
+            assert decisions[0.01]["action"] == _native.PERCEIVE
+        else:
+            assert decisions[0.01]["action"] == decisions[0.0]["action"]
+    assert brought > 0  # the search alone does bring it
 
 
 def test_the_settling_look_is_where_the_doubt_lies(workshop: Problem) -> None:

@@ -37,11 +37,12 @@ class BeliefPlanner {
   // exact posterior over the type (AgrModel::set_type_posterior), so the rewards call a
   // type-specific delivery informed once the belief, not only the INSPECT_TYPE answers,
   // is sure of the type; false: the published estimate from the answers alone.
+  // max_states: the exact belief's cap (see update: past it, particles).
   BeliefPlanner(const AgrModel& model, SearchParams params, uint64_t seed, bool exact = true,
-                bool posterior_type = false)
+                bool posterior_type = false, size_t max_states = kRealTimeStates)
       : m_(model), search_(model, params, seed), rng_(seed ^ 0xB5AD4ECEDA1CE2A9ull),
-        posterior_type_(posterior_type) {
-    if (exact && ExactBelief::supported(model)) belief_ = std::make_unique<ExactBelief>(model);
+        posterior_type_(posterior_type), max_states_(max_states) {
+    if (exact && ExactBelief::supported(model)) belief_ = std::make_unique<ExactBelief>(model, max_states_);
   }
 
   // The root's delivery rules (exact belief, timed model only; 0: off). With doubt ρ:
@@ -75,6 +76,8 @@ class BeliefPlanner {
     search_.reset(particles);
     particles_ = particles;
     if (belief_) belief_->reset();
+    if (fell_back_) belief_ = std::make_unique<ExactBelief>(m_, max_states_);  // a new episode
+    fell_back_ = false;
   }
 
   int plan(long simulations, double time_limit, Diagnostics* diag) {
@@ -104,9 +107,20 @@ class BeliefPlanner {
 
   bool update(int action, uint64_t observation) {
     if (!belief_) return search_.update(action, observation);
+    const double pruned = belief_->stats().pruned_mass;
     belief_->update(action, observation);
-    return true;
+    if (belief_->stats().pruned_mass - pruned <= kMaxPrunedMass) return true;
+    // The posterior no longer fits the real-time cap: from here on RAGE's particles,
+    // which the last search (run from the exact belief's draws) collected for this
+    // action and observation. Why: on a 16-part world the exact update at 2^20 states
+    // took 40–60 s; at this cap the first inventory look alone prunes more than this.
+    belief_.reset();
+    fell_back_ = true;
+    return search_.update(action, observation);
   }
+
+  // The exact belief was given up for particles (see update).
+  bool fell_back() const { return fell_back_; }
 
   // What the delivery rules (see set_doubt) make of the root, from the exact posterior:
   // the actions left, the deliveries held back by rule (3), and the look that settles each.
@@ -177,6 +191,12 @@ class BeliefPlanner {
   bool posterior_type_ = false;
   double doubt_ = 0.0;
   static constexpr long kMaxRoots = 1L << 18;
+  // The exact belief's cap while it plans in real time (the workshop peaks at 8 000–
+  // 59 000 worlds), and the mass one update may drop before the planner takes particles.
+  static constexpr size_t kRealTimeStates = size_t{1} << 17;
+  static constexpr double kMaxPrunedMass = 1e-4;
+  size_t max_states_ = kRealTimeStates;
+  bool fell_back_ = false;
 };
 
 struct QualityEpisode {

@@ -50,6 +50,7 @@ struct Diagnostics {
   int threads = 1;
   double seconds = 0.0;
   size_t tree_nodes = 0;
+  size_t particle_capacity = 0;   // states the trees' depth-1 particle sets hold storage for
   int max_tree_depth = 0;
   size_t particles = 0;
   std::vector<double> relevance;  // IRE group values (empty when IRE is off)
@@ -182,6 +183,7 @@ class Pomcp {
       out.simulations += done[i];
       out.stopped = out.stopped || stopped[i];
       out.tree_nodes += trees_[i].nodes();
+      out.particle_capacity += trees_[i].particle_capacity();
       out.max_tree_depth = std::max(out.max_tree_depth, trees_[i].max_depth());
     }
     last_simulations_ = out.simulations;

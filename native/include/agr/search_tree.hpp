@@ -110,8 +110,7 @@ class alignas(64) SearchTree {
     vnodes_.clear();
     qnodes_.clear();
     edges_.clear();
-    for (auto& set : depth1_) set.clear();
-    depth1_used_ = 0;
+    recycle_depth1();
     vnodes_[new_vnode()].legal = root_legal;
   }
 
@@ -150,8 +149,7 @@ class alignas(64) SearchTree {
     vnodes_ = std::move(vnodes);
     qnodes_ = std::move(qnodes);
     edges_ = std::move(edges);
-    for (auto& set : depth1_) set.clear();
-    depth1_used_ = 0;
+    recycle_depth1();
     return vnodes_[0].visits;
   }
 
@@ -220,6 +218,12 @@ class alignas(64) SearchTree {
   uint32_t root_visits() const { return vnodes_[0].visits; }
   uint64_t root_legal() const { return vnodes_[0].legal; }
   size_t nodes() const { return vnodes_.size(); }
+  // States the depth-1 particle sets can hold without allocating (their storage).
+  size_t particle_capacity() const {
+    size_t total = 0;
+    for (const auto& set : depth1_) total += set.capacity();
+    return total;
+  }
   int max_depth() const { return max_depth_; }
   Rng& rng() { return rng_; }
 
@@ -284,6 +288,20 @@ class alignas(64) SearchTree {
     edges_.push_back({observation, node, qnodes_[q].children});
     qnodes_[q].children = static_cast<uint32_t>(edges_.size() - 1);
     return node;
+  }
+
+  // Empty the depth-1 particle sets for the next search, keeping a set's storage only
+  // up to about twice what the last search put in it. Why: a slot goes to whichever
+  // node first takes a particle, so without this every slot kept the largest capacity
+  // it ever held, and over an episode the search's memory only grew (bayes-rage: +15 MB
+  // a decision at 65 536 simulations; 15 GB over a real run at 262 144).
+  void recycle_depth1() {
+    for (auto& set : depth1_) {
+      const size_t used = set.size();
+      set.clear();
+      if (set.capacity() > 2 * used + 64) std::vector<State>().swap(set);
+    }
+    depth1_used_ = 0;
   }
 
   void add_sample(uint32_t v, const State& s) {
