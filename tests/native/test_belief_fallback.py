@@ -15,7 +15,9 @@ from agr.plugins.pomdp import Problem
 SIMULATIONS = 1024
 
 
-def episode(problem: Problem, max_states: int, steps: int) -> tuple[_native.BeliefPlanner, list[bool]]:
+def episode(
+    problem: Problem, max_states: int, steps: int
+) -> tuple[_native.BeliefPlanner, list[bool]]:
     """`steps` decisions against a world sampled from the model; exact() after each."""
     bayes = BayesRagePlanner()
     params = bayes.params
