@@ -65,7 +65,7 @@ def test_a_16_part_world_plans_from_the_exact_belief() -> None:
         planner.update(action, problem.model.encode(obs))
         decision = planner.plan(Budget(simulations=128))
         assert decision.extra["belief"] == "exact"
-        assert 0 < decision.extra["belief_states"] <= 2**20
+        assert 0 < decision.extra["belief_states"] <= 2**17  # the real-time cap
         assert 0 <= decision.action < problem.num_actions
 
 

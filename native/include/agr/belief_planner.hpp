@@ -111,12 +111,15 @@ class BeliefPlanner {
     belief_->update(action, observation);
     if (belief_->stats().pruned_mass - pruned <= kMaxPrunedMass) return true;
     // The posterior no longer fits the real-time cap: from here on RAGE's particles,
-    // which the last search (run from the exact belief's draws) collected for this
-    // action and observation. Why: on a 16-part world the exact update at 2^20 states
-    // took 40–60 s; at this cap the first inventory look alone prunes more than this.
+    // drawn from what the capped belief still holds. Why: on a 16-part world the exact
+    // update at 2^20 states took 40–60 s; at this cap the first inventory look alone
+    // prunes more than this.
+    if (posterior_type_) belief_->type_estimate_from_posterior();
+    belief_->sample(static_cast<size_t>(std::max(1L, std::min(particles_, kMaxRoots))), rng_, roots_);
+    search_.set_particles(roots_);
     belief_.reset();
     fell_back_ = true;
-    return search_.update(action, observation);
+    return true;
   }
 
   // The exact belief was given up for particles (see update).
