@@ -17,19 +17,10 @@ import argparse
 import statistics
 import time
 
+from model_walks import random_look_or_delivery
+
 from agr import _native
 from agr.plugins.pomdp import load_problem
-
-
-def action_of(model: _native.AgrModel, pick: _native.Rng) -> int:
-    r = pick.below(10)
-    if r < 4:
-        return _native.PERCEIVE
-    if r < 6:
-        return _native.INSPECT_INVENTORY
-    if r < 8:
-        return _native.INSPECT_TYPE
-    return _native.FIRST_BRING + pick.below(model.num_parts)
 
 
 def spread(belief: _native.ExactBelief, left: float = 1e-4) -> int:
@@ -54,7 +45,7 @@ def episode(
     truth = model.sample_initial(rng)
     times: list[list[float]] = [[] for _ in beliefs]
     for _ in range(steps):
-        action = action_of(model, pick)
+        action = random_look_or_delivery(model, pick)
         obs, _reward, terminal = model.step(truth, action, rng)
         if terminal:
             break

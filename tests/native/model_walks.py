@@ -27,3 +27,15 @@ def states_along(
             if step % every == every - 1:
                 states.append(state.copy())
     return states
+
+
+def random_look_or_delivery(model: _native.AgrModel, pick: _native.Rng) -> int:
+    """Looks most of the time (as a robot does), a delivery of any part now and then."""
+    r = pick.below(10)
+    if r < 4:
+        return _native.PERCEIVE
+    if r < 6:
+        return _native.INSPECT_INVENTORY
+    if r < 8:
+        return _native.INSPECT_TYPE
+    return _native.FIRST_BRING + pick.below(model.num_parts)

@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 
 import pytest
+from model_walks import random_look_or_delivery
 
 from agr import _native
 from agr.plugins.pomdp import Problem, load_problem
@@ -27,18 +28,6 @@ def large() -> Problem:
     return load_problem(LARGE)
 
 
-def random_action(model: _native.AgrModel, pick: _native.Rng) -> int:
-    """Looks most of the time (as a robot does), a delivery of any part now and then."""
-    r = pick.below(10)
-    if r < 4:
-        return _native.PERCEIVE
-    if r < 6:
-        return _native.INSPECT_INVENTORY
-    if r < 8:
-        return _native.INSPECT_TYPE
-    return _native.FIRST_BRING + pick.below(model.num_parts)
-
-
 def history(
     model: _native.AgrModel, seed: int, steps: int
 ) -> tuple[_native.AgrState, list[tuple[int, int]]]:
@@ -48,7 +37,7 @@ def history(
     truth = model.sample_initial(rng)
     out = []
     for _ in range(steps):
-        action = random_action(model, pick)
+        action = random_look_or_delivery(model, pick)
         obs, _reward, terminal = model.step(truth, action, rng)
         if terminal:
             break
