@@ -59,10 +59,12 @@ quality"; timed models only, where a look is ~2 s and a delivery ~49 s):
 
 The exact belief holds every world of up to 16 parts and 8 types: an inventory bit
 nothing has read yet stays an unresolved fair coin instead of one copy of the world
-per inventory set (README, "Decision quality"), and its support is capped at 2^20
-worlds (the mass the cap drops is in the diagnostics, ``belief_pruned_mass``). With
-more parts, or ``exact=False``, the planner keeps RAGE's particle belief and says so in
-its diagnostics (``belief``: ``"particles"``).
+per inventory set (README, "Decision quality"). The planner caps its support at 2^17
+worlds, enough for the workshop's whole episode (the mass the cap drops is in the
+diagnostics, ``belief_pruned_mass``); once an update drops more than 1e-4 it goes on
+with RAGE's particles, drawn from the capped belief, until the next episode. With more
+parts, or ``exact=False``, it keeps RAGE's particle belief from the start; either way
+its diagnostics say so (``belief``: ``"particles"``).
 """
 
 from __future__ import annotations

@@ -112,8 +112,8 @@ class BeliefPlanner {
     if (belief_->stats().pruned_mass - pruned <= kMaxPrunedMass) return true;
     // The posterior no longer fits the real-time cap: from here on RAGE's particles,
     // drawn from what the capped belief still holds. Why: on a 16-part world the exact
-    // update at 2^20 states took 40–60 s; at this cap the first inventory look alone
-    // prunes more than this.
+    // update at 2^20 states took 40–60 s, and its posterior is wide from the first looks
+    // (244 676 worlds after three looks and an inventory look).
     if (posterior_type_) belief_->type_estimate_from_posterior();
     belief_->sample(static_cast<size_t>(std::max(1L, std::min(particles_, kMaxRoots))), rng_, roots_);
     search_.set_particles(roots_);
