@@ -672,6 +672,8 @@ PYBIND11_MODULE(_native, m) {
           },
           py::arg("action"), py::arg("observation"))
       .def("stop", &BeliefPlanner::stop, "End a plan in progress after its current simulation.")
+      .def("set_threads", &BeliefPlanner::set_threads, py::arg("threads"),
+           "Search on this many threads from now on (0: every core); a new count clears the trees.")
       .def_property("doubt", &BeliefPlanner::doubt, &BeliefPlanner::set_doubt,
                     "The root's delivery rules (exact belief, timed model; 0: off): no delivery more "
                     "likely than this to be redundant; bring a delivery useful with at least 1 - doubt "

@@ -166,6 +166,7 @@ class BayesRagePlanner(NativePlanner):
 
     def _plan(self, budget: Budget) -> Decision:
         planner = self.belief_planner
+        planner.set_threads(budget.threads or 0)
         with self._guard:
             self._planning = True
         try:

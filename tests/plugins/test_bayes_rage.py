@@ -131,3 +131,19 @@ def test_where_no_reading_can_tell_the_type_it_guesses_instead_of_looking_foreve
 def test_a_bad_doubt_is_refused() -> None:
     with pytest.raises(ValueError, match="doubt"):
         BayesRagePlanner(doubt=0.7)
+
+
+def test_it_searches_on_the_budgets_threads(workshop: Problem) -> None:
+    """Budget.threads is the search's thread count (it once searched on every core
+    whatever the budget said), and a count repeats its decision for a seed."""
+
+    def root(threads: int) -> tuple[int, tuple[tuple[int, float], ...]]:
+        planner = BayesRagePlanner()
+        planner.reset(workshop, seed=4, particles=1024)
+        decision = planner.plan(Budget(simulations=1024, threads=threads))
+        assert decision.extra["threads"] == threads
+        return decision.action, tuple((a.visits, a.value) for a in decision.actions)
+
+    assert root(1) == root(1)
+    assert root(2) == root(2)
+    assert root(1) != root(2)  # two trees, other streams: other statistics

@@ -68,6 +68,9 @@ class BeliefPlanner {
   void set_doubt(double rho) { doubt_ = rho; }
   double doubt() const { return doubt_; }
 
+  // Search on `requested` threads from now on (0: every core), as Pomcp::set_threads.
+  void set_threads(int requested) { search_.set_threads(requested); }
+
   bool exact() const { return belief_ != nullptr; }
   const ExactBelief* belief() const { return belief_.get(); }
   const Pomcp<AgrModel>& search() const { return search_; }
