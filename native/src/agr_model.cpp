@@ -230,6 +230,15 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
       assembled_log_likelihoods(yes, no, la, lna);
       assembled_reliable_[static_cast<size_t>(yes * kSmallCounts + no)] = std::fabs(la - lna) >= logit_threshold_;
     }
+  // Rule recent_assembled_evidence: the counts are a net count in [−w, w], so the
+  // reliability is read by that count (the PERCEIVE update runs at every look).
+  window_reliable_.assign(static_cast<size_t>(2 * assembled_window_ + 1), 0);
+  for (int net = -assembled_window_; net <= assembled_window_; ++net) {
+    State probe{};
+    probe.asm_present[0] = static_cast<uint16_t>(std::max(net, 0));
+    probe.asm_absent[0] = static_cast<uint16_t>(std::max(-net, 0));
+    window_reliable_[static_cast<size_t>(net + assembled_window_)] = assembled_reliable(probe, 0) ? 1 : 0;
+  }
 }
 
 bool AgrModel::entropy_reliable(double p) const {
@@ -341,16 +350,23 @@ bool AgrModel::assembled_reliable(const State& s, int p) const {
 void AgrModel::update_assembled(State& s, uint64_t obs) const {
   const uint32_t seen = decode(obs);
   uint32_t reliable = 0;
+  if (assembled_window_ > 0) {  // rule recent_assembled_evidence: keep the net count only
+    const int w = assembled_window_;
+    for (int p = 0; p < n_; ++p) {
+      const auto i = static_cast<size_t>(p);
+      const int reading = (seen & bit(p)) ? 1 : -1;
+      const int net = std::clamp(static_cast<int>(s.asm_present[i]) - static_cast<int>(s.asm_absent[i]) + reading, -w, w);
+      s.asm_present[i] = static_cast<uint16_t>(std::max(net, 0));
+      s.asm_absent[i] = static_cast<uint16_t>(std::max(-net, 0));
+      if (window_reliable_[static_cast<size_t>(net + w)]) reliable |= bit(p);
+    }
+    s.asm_reliable = reliable;
+    return;
+  }
   for (int p = 0; p < n_; ++p) {
     const auto i = static_cast<size_t>(p);
     auto& counter = (seen & bit(p)) ? s.asm_present[i] : s.asm_absent[i];
     if (counter < std::numeric_limits<uint16_t>::max()) ++counter;
-    if (assembled_window_ > 0) {  // rule recent_assembled_evidence: keep the net count only
-      const int net = std::clamp(static_cast<int>(s.asm_present[i]) - static_cast<int>(s.asm_absent[i]),
-                                 -assembled_window_, assembled_window_);
-      s.asm_present[i] = static_cast<uint16_t>(std::max(net, 0));
-      s.asm_absent[i] = static_cast<uint16_t>(std::max(-net, 0));
-    }
     if (assembled_reliable(s, p)) reliable |= bit(p);
   }
   s.asm_reliable = reliable;

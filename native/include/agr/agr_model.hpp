@@ -626,6 +626,7 @@ class AgrModel {
   // Reliability of the PERCEIVE estimate of a part by its counts (yes, no), both < kSmallCounts.
   static constexpr int kSmallCounts = 64;
   int assembled_window_ = 0;  // rule recent_assembled_evidence: |net count| ≤ this (0: rule off)
+  std::vector<uint8_t> window_reliable_;  // reliable by net count + window (the rule on)
   std::array<bool, kSmallCounts * kSmallCounts> assembled_reliable_{};
   // Reliability thresholds derived once from α and ε.
   int inv_threshold_ = 0;   // reliable iff |evidence| >= this (0: never reliable)
