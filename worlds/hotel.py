@@ -182,6 +182,11 @@ class RulesSpec:
         "looking on (assist)",
         default=None,
     )
+    stalled_rollouts: bool | None = spec(
+        "a RAGE rollout that can only look on (what the type lacks is a guess it never "
+        "makes) ends with that tail (assist)",
+        default=None,
+    )
     recent_assembled_evidence: bool | None = spec(
         "PERCEIVE evidence of a part is a net count held within the readings one estimate "
         "needs, plus one (assist)",

@@ -512,6 +512,17 @@ PYBIND11_MODULE(_native, m) {
           },
           py::arg("state"), py::arg("steps"), py::arg("shaped"), py::arg("rng"),
           "A rollout's tail at a dead end: the discounted return of `steps` looks (state advanced).")
+      .def("stalled", &AgrModel::stalled, py::arg("state"),
+           "Rule stalled_rollouts: RAGE's rollout policy can only look on from this state.")
+      .def(
+          "stalled_return",
+          [](const AgrModel& self, AgrState& s, int steps, bool shaped, Rng& rng) {
+            if (steps < 0) throw py::value_error("steps: must be >= 0");
+            return self.stalled_return(s, steps, shaped, rng);
+          },
+          py::arg("state"), py::arg("steps"), py::arg("shaped"), py::arg("rng"),
+          "A stalled rollout's tail: the look-on return plus the potential its inventory looks still "
+          "earn (state advanced).")
       .def(
           "rollout_score",
           [](const AgrModel& self, const AgrState& before, const AgrState& after, int action,

@@ -207,6 +207,19 @@ AgrModel::AgrModel(HotelDescription description) : d_(std::move(description)) {
     }
   }
   dead_end_rollouts_ = d_.rules.dead_end_rollouts && timed_;
+  {
+    // Rule stalled_rollouts holds where a stalled delivery scores below every look: the
+    // reward-aware, own-effect trials of the exact Δ, with the usual signs.
+    const auto& rw = d_.rewards;
+    const auto& sh = d_.shaping;
+    const double cheapest_look = std::min({rw.perceive, rw.inspect_inventory});
+    const double stalled_delivery = rw.bring_uninformed + std::max(rw.bring_unused, 0.0) +
+                                    sh.weight * (-sh.not_goal + sh.uncertain);
+    stalled_rollouts_ = d_.rules.stalled_rollouts && timed_ && d_.rules.reward_aware_rollouts &&
+                        d_.rules.own_effect_rollouts && !d_.rules.published_delta && sh.weight >= 0.0 &&
+                        sh.uncertain <= 0.0 && sh.not_goal <= 0.0 && rw.perceive == rw.inspect_inventory &&
+                        stalled_delivery < cheapest_look && d_.bring_success >= 1.0;
+  }
   t_accuracy_ = Rng::threshold(d_.accuracy);
   t_mistake_ = Rng::threshold(1.0 - d_.expertise);
   t_expertise_ = Rng::threshold(d_.expertise);
@@ -820,6 +833,24 @@ double AgrModel::dead_end_return(State& s, int steps, bool shaped, Rng& rng) con
     total += std::pow(gamma, i) * reward;
   }
   return total;
+}
+
+bool AgrModel::stalled(const State& s) const {
+  if (!stalled_rollouts_ || s.complete) return false;
+  // The type estimate cannot change: assumed (INSPECT_TYPE is no longer a candidate), or
+  // no type-specific part mounted or at hand, and none can come to hand but by a delivery.
+  if (!s.type_assumed && (specific_ & (s.assembled | s.available))) return false;
+  const uint32_t lacking = type_mask_[s.type] & ~(s.assembled | s.available) & all_;
+  const uint32_t guesses = specific_ & ~type_informed_parts(s) & s.inv_reliable;
+  if (lacking == 0 || (lacking & ~guesses) != 0) return false;
+  // And no other delivery can beat a look now (a part at hand flagged needed, say).
+  return bound_of_deliveries(s, s.stocked & all_) < d_.rewards.perceive;
+}
+
+double AgrModel::stalled_return(State& s, int steps, bool shaped, Rng& rng) const {
+  const double looks = dead_end_return(s, steps, shaped, rng);
+  if (!shaped || steps == 0) return looks;
+  return looks - d_.shaping.weight * d_.shaping.uncertain * unreliable_containers(s);
 }
 
 void AgrModel::worker_decision(State& s, Rng& rng, double& reward) const {

@@ -41,6 +41,7 @@ def test_profiles_are_presets_of_rules() -> None:
         "reward_aware_rollouts",
         "own_effect_rollouts",
         "dead_end_rollouts",
+        "stalled_rollouts",
         "recent_assembled_evidence",
         "evidence_moves",
         "explain_last_observation",

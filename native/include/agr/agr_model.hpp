@@ -126,6 +126,17 @@ struct Rules {
   // return of looking on to the depth limit, with only the worker simulated (what
   // AgrModel::dead_end_return computes), instead of running the rollout policy there.
   bool dead_end_rollouts = false;
+  // Timed model, RAGE's reward-aware, own-effect rollouts with the exact Δ: a rollout
+  // stalled where that policy can never deliver what the true type still lacks ends with
+  // the same look-on tail, plus the Φ its inventory looks still earn (AgrModel::stalled,
+  // stalled_return). Stalled: every part the true type lacks is a type-specific part
+  // whose delivery the type test calls a guess, with its container's estimate reliable,
+  // and the type estimate can no longer change (assumed, which is sticky, or nothing on
+  // the hotel or the table that could tell it). Such a delivery then scores
+  // bring_uninformed + α·(½ of a needed part) ≤ −5 against a look's −0.1, so the policy
+  // only looks, to the depth limit: from the workshop's prior 26–41 % of RAGE's rollout
+  // steps (README, "Speed of the deployed model", session 8).
+  bool stalled_rollouts = false;
   // PERCEIVE evidence of a part is a net count (readings "mounted" − "not mounted")
   // held within ±(n* + 1), n* the readings one estimate needs to pass the entropy test:
   // the estimate follows a part that gets mounted (or taken off) within a few looks, and
@@ -194,6 +205,8 @@ inline constexpr RuleInfo kRuleTable[] = {
      "RAGE's rollout trials score the robot's own effect, not the worker's moves during the action (assist)"},
     {"dead_end_rollouts", &Rules::dead_end_rollouts,
      "a rollout at a dead end (a part of the true type nowhere) ends with the return of looking on (assist)"},
+    {"stalled_rollouts", &Rules::stalled_rollouts,
+     "a RAGE rollout that can only look on (what the type lacks is a guess it never makes) ends with that tail (assist)"},
     {"recent_assembled_evidence", &Rules::recent_assembled_evidence,
      "PERCEIVE evidence of a part is a net count held within the readings one estimate needs, plus one (assist)"},
     {"evidence_moves", &Rules::evidence_moves,
@@ -219,6 +232,7 @@ inline Rules rules_for(Profile profile) {
     r.reward_aware_rollouts = true;
     r.own_effect_rollouts = true;
     r.dead_end_rollouts = true;
+    r.stalled_rollouts = true;
     r.recent_assembled_evidence = true;
     r.evidence_moves = true;
     r.explain_last_observation = true;
@@ -484,6 +498,18 @@ class AgrModel {
   // the rewards of a look nor Φ read, so skipping it leaves the return's distribution
   // that of stepping the model (tests/native/test_dead_end.py compares the two).
   double dead_end_return(State& s, int steps, bool shaped, Rng& rng) const;
+  // Rule stalled_rollouts: RAGE's rollout policy can only look on from s (see the rule).
+  // The type estimate is frozen, so the type test stays failed for every part the true
+  // type lacks; each such delivery, its container reliable, scores at most
+  // bring_uninformed + α·(−not_goal + uncertain) (one needed part fewer, its container
+  // unreliable after the delivery), below the cheapest look's reward.
+  bool stalled(const State& s) const;
+  // The stalled rollout's tail: dead_end_return, plus α·(−uncertain) for each container
+  // that is unreliable now. The policy's inventory looks make those reliable within a
+  // few steps and keep them so, while its looks cost what PERCEIVE costs; the worker's
+  // moves are simulated as at a dead end. tests/native/test_stalled_rollouts.py checks
+  // the tail against stepping the model with the policy itself.
+  double stalled_return(State& s, int steps, bool shaped, Rng& rng) const;
   // The guided rollout policy (guided_rollout.cpp): what a robot that knew this
   // sampled world would do next, given the running estimates the rewards read.
   int guided_action(const State& s, Rng& rng) const;
@@ -612,6 +638,7 @@ class AgrModel {
   // Timing: worker decisions per action kind (perceive, type, inventory, bring).
   bool timed_ = false;
   bool dead_end_rollouts_ = false;  // rule dead_end_rollouts, on a timed model
+  bool stalled_rollouts_ = false;   // rule stalled_rollouts, where its bound holds (see stalled)
   std::array<int, 4> decisions_whole_{};
   std::array<double, 4> decisions_frac_{};
   std::array<double, 4> discount_{};

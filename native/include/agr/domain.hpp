@@ -19,7 +19,8 @@
 // shaping_weight), RAGE's rollout policy (rollout_policy: only the domain knows
 // which parts of its one-step trials the candidates may share) and IRE's groups
 // (num_groups / all_groups), and a rollout's tail where nothing can finish the task
-// (dead_end / dead_end_return). The planners are templates over the domain, so the hot
+// (dead_end / dead_end_return) or where RAGE's policy can only look on (stalled /
+// stalled_return). The planners are templates over the domain, so the hot
 // loop has no virtual calls; nothing domain-specific is left in the search.
 #pragma once
 

@@ -425,6 +425,11 @@ class alignas(64) SearchTree {
           total += discount * d_->dead_end_return(s, p_->max_depth - depth, p_->shaping, rng_);
           break;
         }
+        // RAGE's rollout policy stalled: it can only look on (rule stalled_rollouts).
+        if (p_->pgs_rollouts && !p_->guided_rollouts && d_->stalled(s)) {
+          total += discount * d_->stalled_return(s, p_->max_depth - depth, p_->shaping, rng_);
+          break;
+        }
       }
       const int action = rollout_action(s);
       const StepResult r = shaped_step(s, action);
