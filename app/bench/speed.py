@@ -97,6 +97,8 @@ class Row:
     simulations_per_cpu_second: float
     latency_ms_mean: float
     latency_ms_p95: float
+    latency_ms_max: float
+    update_ms_max: float  # the slowest belief update between two decisions
     reused_fraction: float
 
 
@@ -132,6 +134,7 @@ def measure(
     budget = Budget(simulations=simulations, threads=threads or None)
     rng = _native.Rng(seed)
     latencies: list[float] = []
+    updates: list[float] = []  # a robot waits for these too before its next decision
     taken: list[int] = []
     cpu = 0.0
     total_sims = 0
@@ -156,18 +159,26 @@ def measure(
                 break
             observation, _, terminal = model.step(world, action, rng)
             seen = problem.observation(action, observation)  # typed for the plugin
+            wall = time.perf_counter()
             planner.update(seen.action, seen, terminal)
+            updates.append(time.perf_counter() - wall)
             if terminal:
                 break
     # the first decision has nothing to reuse
     reuse = statistics.fmean(reused[1:]) if len(reused) > 1 else 0.0
-    return _row(simulations, latencies, total_sims, cpu, reuse), taken
+    return _row(simulations, latencies, total_sims, cpu, reuse, updates), taken
 
 
 def _row(
-    simulations: int, latencies: list[float], total_sims: int, cpu: float, reused: float
+    simulations: int,
+    latencies: list[float],
+    total_sims: int,
+    cpu: float,
+    reused: float,
+    updates: list[float],
 ) -> dict[str, Any]:
-    """One row of the table from the decisions' wall latencies and the CPU they took."""
+    """One row of the table from the decisions' wall latencies, the CPU they took and
+    the belief updates' wall times between them (a robot's decision cycle is both)."""
     seconds = sum(latencies)
     ordered = sorted(latencies)
     return {
@@ -177,6 +188,8 @@ def _row(
         "simulations_per_cpu_second": total_sims / cpu if cpu > 0 else 0.0,
         "latency_ms_mean": 1000 * statistics.fmean(latencies),
         "latency_ms_p95": 1000 * ordered[int(0.95 * (len(ordered) - 1))],
+        "latency_ms_max": 1000 * ordered[-1],
+        "update_ms_max": 1000 * max(updates, default=0.0),
         "reused_fraction": reused,
     }
 
@@ -189,6 +202,7 @@ def measure_rocksample(simulations: int, threads: int, decisions: int, seed: int
     native = _native.RockSamplePlanner(model, params, seed)
     rng = _native.Rng(seed)
     latencies: list[float] = []
+    updates: list[float] = []
     cpu = 0.0
     total_sims = 0
     while len(latencies) < decisions:
@@ -203,9 +217,14 @@ def measure_rocksample(simulations: int, threads: int, decisions: int, seed: int
             if len(latencies) >= decisions:
                 break
             observation, _, terminal = model.step(world, d["action"], rng)
-            if terminal or not native.update(d["action"], observation):
+            if terminal:
                 break
-    return _row(simulations, latencies, total_sims, cpu, 0.0)
+            wall = time.perf_counter()
+            kept = native.update(d["action"], observation)
+            updates.append(time.perf_counter() - wall)
+            if not kept:
+                break
+    return _row(simulations, latencies, total_sims, cpu, 0.0, updates)
 
 
 def _peak_memory(world: str, planner: str, simulations: int, threads: int, seed: int) -> Any:
@@ -283,6 +302,8 @@ def render(result: dict[str, Any]) -> str:
             "speed-up",
             "latency mean ms",
             "latency p95 ms",
+            "latency max ms",
+            "update max ms",
             "reused",
         ],
         [
@@ -296,6 +317,8 @@ def render(result: dict[str, Any]) -> str:
                 "—" if r["speedup"] is None else f"{r['speedup']:.2f}×",
                 f"{r['latency_ms_mean']:.2f}",
                 f"{r['latency_ms_p95']:.2f}",
+                f"{r['latency_ms_max']:.2f}",
+                f"{r['update_ms_max']:.2f}",
                 f"{r['reused_fraction']:.0%}",
             ]
             for r in result["rows"]

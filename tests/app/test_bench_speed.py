@@ -26,6 +26,8 @@ def test_speed_json(capsys: pytest.CaptureFixture[str]) -> None:
         assert row["simulations_per_second"] > 1000 and row["decisions"] == 4
         assert row["simulations_per_cpu_second"] > 0 and 0 <= row["reused_fraction"] < 1
         assert row["speedup"] > 0 and (row["threads"] > 1 or row["speedup"] == 1.0)
+        assert max(row["latency_ms_mean"], row["latency_ms_p95"]) <= row["latency_ms_max"]
+        assert row["latency_ms_max"] > 0 and row["update_ms_max"] > 0  # updates were timed
     assert set(result["peak_memory_mb"]) == {
         f"{w}/{p}" for w in ("small_hotel", "workshop") for p in ("pomcp", "rage")
     }
