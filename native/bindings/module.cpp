@@ -80,6 +80,13 @@ py::dict episode_dict(const EpisodeResult& e) {
 }
 
 // The belief over the true world, from the particles: fractions, which sum to 1 over types.
+// A rollout tail of the model (dead_end_return, stalled_return), its step count checked.
+template <double (AgrModel::*Tail)(AgrState&, int, bool, Rng&) const>
+double checked_tail(const AgrModel& self, AgrState& s, int steps, bool shaped, Rng& rng) {
+  if (steps < 0) throw py::value_error("steps: must be >= 0");
+  return (self.*Tail)(s, steps, shaped, rng);
+}
+
 py::dict agr_belief(const AgrModel& model, const std::vector<AgrState>& particles) {
   const int n = model.num_parts(), k = model.num_types();
   std::vector<double> type(static_cast<size_t>(k)), assembled(static_cast<size_t>(n)),
@@ -504,25 +511,15 @@ PYBIND11_MODULE(_native, m) {
            "The guided rollout policy's action in this sampled world (SearchParams.guided_rollouts).")
       .def("dead_end", &AgrModel::dead_end, py::arg("state"),
            "Rule dead_end_rollouts: a part of the true type is nowhere, so the hotel can never be finished.")
-      .def(
-          "dead_end_return",
-          [](const AgrModel& self, AgrState& s, int steps, bool shaped, Rng& rng) {
-            if (steps < 0) throw py::value_error("steps: must be >= 0");
-            return self.dead_end_return(s, steps, shaped, rng);
-          },
-          py::arg("state"), py::arg("steps"), py::arg("shaped"), py::arg("rng"),
-          "A rollout's tail at a dead end: the discounted return of `steps` looks (state advanced).")
+      .def("dead_end_return", &checked_tail<&AgrModel::dead_end_return>, py::arg("state"), py::arg("steps"),
+           py::arg("shaped"), py::arg("rng"),
+           "A rollout's tail at a dead end: the discounted return of `steps` looks (state advanced).")
       .def("stalled", &AgrModel::stalled, py::arg("state"),
            "Rule stalled_rollouts: RAGE's rollout policy can only look on from this state.")
-      .def(
-          "stalled_return",
-          [](const AgrModel& self, AgrState& s, int steps, bool shaped, Rng& rng) {
-            if (steps < 0) throw py::value_error("steps: must be >= 0");
-            return self.stalled_return(s, steps, shaped, rng);
-          },
-          py::arg("state"), py::arg("steps"), py::arg("shaped"), py::arg("rng"),
-          "A stalled rollout's tail: the look-on return plus the potential its inventory looks still "
-          "earn (state advanced).")
+      .def("stalled_return", &checked_tail<&AgrModel::stalled_return>, py::arg("state"), py::arg("steps"),
+           py::arg("shaped"), py::arg("rng"),
+           "A stalled rollout's tail: the look-on return plus the potential its inventory looks still "
+           "earn (state advanced).")
       .def(
           "rollout_score",
           [](const AgrModel& self, const AgrState& before, const AgrState& after, int action,
