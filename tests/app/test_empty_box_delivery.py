@@ -33,7 +33,8 @@ class _KnockOut:
         gripper = self.run.robot.gripper
         if self.part is None and gripper.held is not None and gripper.held_part:
             self.part = gripper.held_part
-            (body,) = self.run.scene.part_bodies(self.part)
+            # the copy in the carried box (a part may also lie on the table already)
+            (body,) = set(self.run.scene.part_bodies(self.part)) & gripper.held.riders
             self.run.scene.set_body_pose(body, Pose3D(FLOOR_SPOT))
 
 
