@@ -200,7 +200,13 @@ def test_a_real_run_live_in_a_browser_then_replayed(
             # next decision and pauses there; Resume goes on.
             _click_button(page, "Pause")
             _until(lambda: control.paused, what="pause")
-            time.sleep(0.5)
+
+            # The page shows the paused clock once its last update has arrived (on a
+            # busy machine that took longer than half a second), and then it stays.
+            def shown() -> bool:  # the clock as the page prints it, to 0.1 s
+                return _sim_time(page) == round(dash._live.t, 1)
+
+            _until(shown, 10, "the page to show the pause")
             t_paused, page_paused = dash._live.t, _sim_time(page)
             time.sleep(1.0)
             assert dash._live.t == t_paused and _sim_time(page) == page_paused
