@@ -260,6 +260,7 @@ class DecisionState:
         self.job: PlanJob | None = None
         self.stopping: PlanJob | None = None
         self._awaiting_stop = False
+        self._held_finished: PlanJob | None = None  # see holds_clock
         self.left_behind: list[threading.Thread] = []
         self.disabled: str | None = None
         self.history: list[tuple[Action, Observation]] = []
@@ -383,14 +384,24 @@ class DecisionState:
         """Whether the simulation must wait (wall time) for planning before it steps on.
 
         True while a plan is due but not finished, and while an abandoned plan is being
-        stopped; the runner then calls :meth:`wait` instead of stepping the clock.
+        stopped; the runner then calls :meth:`wait` instead of stepping the clock. A due
+        plan that finished after this tick's :meth:`poll` looked (the planner thread
+        races the tick) holds the clock once more, so that the re-tick takes it at the
+        same simulated time; without that the decision slipped a tick on a busy machine
+        and a seed no longer fixed the run. Once only: a tree that does not tick the
+        decision again must not stall the clock.
         """
         if self._awaiting_stop and self.stopping is not None:
             return not self.stopping.done.is_set()
         job = self.job
-        if job is None or job.done.is_set():
+        if job is None or now - job.sim_started < self._due(job):
             return False
-        return now - job.sim_started >= self._due(job)
+        if not job.done.is_set():
+            return True
+        if self._held_finished is job:
+            return False
+        self._held_finished = job
+        return True
 
     def wait(self, timeout: float) -> None:
         """Block the caller (the runner, never a tick) until planning moved on or

@@ -145,6 +145,47 @@ def test_a_fixed_charge_is_due_in_simulated_time_only(small: Problem, clock: Any
     assert clock.t == pytest.approx(2.0, abs=0.11)  # however long the plan took in wall time
 
 
+class Gated(RagePlanner):
+    """Plans once its gate opens: the test decides when the planner thread finishes."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.gate = threading.Event()
+
+    def _plan(self, budget: Budget) -> Decision:
+        assert self.gate.wait(10)
+        return super()._plan(budget)
+
+
+def test_a_plan_finishing_after_the_ticks_look_is_taken_at_the_same_time(
+    small: Problem, clock: Any
+) -> None:
+    """The planner thread races the tick: a due plan that finished just after the tick
+    looked must still be taken at that simulated time (it once slipped a tick, and a
+    seed no longer fixed the run: tests/app/test_reproducible_runs.py on a busy CI)."""
+    planner = Gated()
+    node, _ = node_with(planner, small, clock, Budget(simulations=64), charge=0.5)
+    assert tick(node) == Status.RUNNING  # the job is handed over
+    state, job = node.state, node.state.job
+    assert job is not None
+    clock.t += 0.5  # the plan is due now ...
+    assert tick(node) == Status.RUNNING  # ... but not finished when the tick looks
+    planner.gate.set()
+    assert job.done.wait(10)  # it finishes before the runner asks whether to hold
+    assert state.holds_clock(clock.t)  # so the clock stays for a re-tick
+    assert tick(node) == Status.SUCCESS  # which takes the decision at the same time
+    assert not state.holds_clock(clock.t)
+    # A tree that never ticks the decision again is held once, not forever.
+    other, _ = node_with(Gated(), small, clock, Budget(simulations=64), charge=0.5)
+    tick(other)
+    other_job = other.state.job
+    assert other_job is not None
+    clock.t += 0.5
+    other.state.planner.gate.set()
+    assert other_job.done.wait(10)
+    assert other.state.holds_clock(clock.t) and not other.state.holds_clock(clock.t)
+
+
 def test_an_outcome_without_observation_does_not_update_the_belief(
     small: Problem, clock: Any
 ) -> None:
