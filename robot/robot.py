@@ -10,10 +10,11 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
 import pybullet as p
 
 from agr.worlds.geometry import Obstacle2D, Pose2D
-from agr.worlds.layout import overlap
+from agr.worlds.layout import overlap, overlaps_any
 
 from .arm_planner import ArmPlanner, Config
 from .base_planner import Bounds2D, FootprintMap
@@ -172,20 +173,26 @@ class Robot:
         rectangle is checked); navigation drives the last stretch straight in. The
         nearest such pose to the robot among the directions that work is returned.
         """
-        obstacles = self.obstacles()
         here = self.model.base_pose()
-        best: tuple[float, float, Pose2D] | None = None
         steps = int((reach[1] - reach[0]) / 0.02) + 1
-        for k in range(32):
-            a = math.pi * (k / 16 - 1)
-            for i in range(steps):
-                d = reach[0] + i * 0.02 + ARM_MOUNT_X
-                pose = Pose2D(target[0] - d * math.cos(a), target[1] - d * math.sin(a), a)
-                if self.rect_free(pose, obstacles):
-                    key = (round(d, 3), here.distance_to(pose))
-                    if best is None or key < best[:2]:
-                        best = (*key, pose)
-                    break
+        yaw = np.pi * (np.arange(32) / 16 - 1)  # (32,) directions
+        cos, sin = np.array([math.cos(a) for a in yaw]), np.array([math.sin(a) for a in yaw])
+        d = reach[0] + np.arange(steps) * 0.02 + ARM_MOUNT_X  # (steps,) mount distances
+        xs = target[0] - d[None, :] * cos[:, None]
+        ys = target[1] - d[None, :] * sin[:, None]
+        yaws = np.broadcast_to(yaw[:, None], xs.shape)
+        size = (BASE_LENGTH + 2 * RECT_MARGIN, BASE_WIDTH + 2 * RECT_MARGIN)
+        rects = np.stack(
+            (xs, ys, np.full(xs.shape, size[0]), np.full(xs.shape, size[1]), yaws), axis=-1
+        ).reshape(-1, 5)
+        free = ~overlaps_any(rects, self.obstacles()).reshape(xs.shape)
+        best: tuple[float, float, Pose2D] | None = None
+        for k in np.flatnonzero(free.any(axis=1)):  # each direction's nearest free distance
+            i = int(np.argmax(free[k]))
+            pose = Pose2D(float(xs[k, i]), float(ys[k, i]), float(yaw[k]))
+            key = (round(float(d[i]), 3), here.distance_to(pose))
+            if best is None or key < best[:2]:
+                best = (*key, pose)
         return best[2] if best else None
 
     # --- the arm --------------------------------------------------------------------

@@ -9,7 +9,10 @@ bodies, so a check and the scene it guards can never disagree. Pure Python: no p
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
+
+import numpy as np
 
 from .geometry import Obstacle2D, Pose2D
 
@@ -52,6 +55,46 @@ def overlap(a: Obstacle2D, b: Obstacle2D, tolerance: float = 1e-6) -> bool:
         if max(pa) <= min(pb) + tolerance or max(pb) <= min(pa) + tolerance:
             return False
     return True
+
+
+def _corner_array(rects: np.ndarray) -> np.ndarray:
+    """Corners (n, 4, 2), counter-clockwise, of rectangles given as rows (cx, cy, sx, sy, yaw)."""
+    c, s = np.cos(rects[:, 4:5]), np.sin(rects[:, 4:5])
+    dx = np.array([-0.5, 0.5, 0.5, -0.5]) * rects[:, 2:3]
+    dy = np.array([-0.5, -0.5, 0.5, 0.5]) * rects[:, 3:4]
+    return np.stack((rects[:, 0:1] + c * dx - s * dy, rects[:, 1:2] + s * dx + c * dy), axis=-1)
+
+
+def overlaps_any(
+    rects: np.ndarray, obstacles: Sequence[Obstacle2D], tolerance: float = 1e-6
+) -> np.ndarray:
+    """Whether each rectangle row (cx, cy, sx, sy, yaw) overlaps any obstacle.
+
+    :func:`overlap`'s separating-axis test, on every pair at once: a search over a few hundred
+    candidate poses (a docking pose, chosen on the tick) costs a millisecond, not tens.
+    """
+    n = len(rects)
+    if n == 0 or not obstacles:
+        return np.zeros(n, dtype=bool)
+    obs = np.array([(o.cx, o.cy, o.size_x, o.size_y, o.yaw) for o in obstacles])
+    ca, cb = _corner_array(np.asarray(rects, dtype=float)), _corner_array(obs)
+    yaw_a, yaw_b = rects[:, 4], obs[:, 4]
+    axes_a = np.stack((yaw_a, yaw_a + math.pi / 2), axis=1)  # (n, 2)
+    axes_b = np.stack((yaw_b, yaw_b + math.pi / 2), axis=1)  # (m, 2)
+    separated = np.zeros((n, len(obs)), dtype=bool)
+    for axes, per_rect in ((axes_a, True), (axes_b, False)):
+        ux, uy = np.cos(axes), np.sin(axes)
+        for k in range(2):
+            if per_rect:  # axis of each candidate: shape (n, 1) against all obstacles
+                ax, ay = ux[:, k][:, None, None], uy[:, k][:, None, None]
+            else:  # axis of each obstacle: shape (1, m)
+                ax, ay = ux[:, k][None, :, None], uy[:, k][None, :, None]
+            pa = ca[:, None, :, 0] * ax + ca[:, None, :, 1] * ay  # (n, m|1, 4)
+            pb = cb[None, :, :, 0] * ax + cb[None, :, :, 1] * ay  # (n|1, m, 4)
+            separated |= (pa.max(-1) <= pb.min(-1) + tolerance) | (
+                pb.max(-1) <= pa.min(-1) + tolerance
+            )
+    return np.logical_not(separated).any(axis=1, keepdims=False).astype(bool)
 
 
 def inside(inner: Obstacle2D, outer: Obstacle2D, tolerance: float = 1e-6) -> bool:

@@ -11,6 +11,7 @@ import pytest
 from robot_helpers import START_POSES, World
 
 from agr.robot.faults import FaultInjector, SkillFaults
+from agr.robot.model import ARM_MOUNT_X
 from agr.robot.outcome import FailureReason
 from agr.robot.skills import run_skill
 from agr.robot.skills.navigate import NavigateTo
@@ -133,3 +134,39 @@ def test_leaves_a_docked_start_forwards_or_backwards(world: World) -> None:
         first = nav.trace[1][1]
         assert first.y < 1.78 and abs(first.x - 1.0) < 1e-9  # straight out, away from it
         p.removeBody(robot.model.body, physicsClientId=world.scene.client)
+
+
+def test_the_approach_pose_is_the_nearest_free_pose_of_an_exhaustive_search(
+    world: World,
+) -> None:
+    """Each direction's closest free mount distance, then the nearest to the robot: the
+    same choice a pose-by-pose search with ``rect_free`` makes, for every box and drop."""
+    robot = world.robot()
+    scene = world.scene
+
+    def exhaustive(target: tuple[float, float], reach: tuple[float, float]) -> Pose2D | None:
+        here, best = robot.model.base_pose(), None
+        for k in range(32):
+            a = math.pi * (k / 16 - 1)
+            for i in range(int((reach[1] - reach[0]) / 0.02) + 1):
+                d = reach[0] + i * 0.02 + ARM_MOUNT_X
+                pose = Pose2D(target[0] - d * math.cos(a), target[1] - d * math.sin(a), a)
+                if robot.rect_free(pose):
+                    key = (round(d, 3), here.distance_to(pose))
+                    if best is None or key < best[0]:
+                        best = (key, pose)
+                    break
+        return best[1] if best else None
+
+    targets = [
+        p.getBasePositionAndOrientation(scene.box_body(part), physicsClientId=scene.client)[0]
+        for part in scene.box_parts()
+    ] + [(0.0, 0.0), (9.0, 9.0)]
+    for target in targets:
+        for reach in ((0.45, 0.7), robot.floor_reach):
+            want = exhaustive((target[0], target[1]), reach)
+            got = robot.approach_pose((target[0], target[1]), reach)
+            assert (got is None) == (want is None)
+            if got is not None and want is not None:
+                assert math.isclose(got.x, want.x, abs_tol=1e-9)
+                assert math.isclose(got.y, want.y, abs_tol=1e-9) and got.yaw == want.yaw
