@@ -249,7 +249,10 @@ void bind_planner(py::module_& m, const char* name, const char* doc) {
       .def_property_readonly("threads", [](const P& self) { return self.params().threads; })
       .def("set_threads", &P::set_threads, py::arg("threads"),
            "Search on this many threads from now on (0: every core); a change clears the trees.")
-      .def_property_readonly("particle_count", [](const P& self) { return self.particles().size(); });
+      .def_property_readonly("particle_count", [](const P& self) { return self.particles().size(); })
+      .def(
+          "particles", [](const P& self) { return self.particles(); },
+          "Copies of the belief's particles (for tests and diagnostics: a list of states).");
   if constexpr (D::kHasShaping) {
     cls.def("set_active_parts", &P::set_active_groups, py::arg("parts"),
             "IRE told the truth: only deliveries of these parts (bit p = part p) from now on, "
@@ -438,6 +441,9 @@ PYBIND11_MODULE(_native, m) {
            "Apply a perception observation to the state's running estimates (spec §4).")
       .def("local_move", &AgrModel::local_move, py::arg("state"), py::arg("last_action"),
            py::arg("last_observation"), py::arg("rng"))
+      .def("may_explain", &AgrModel::may_explain, py::arg("state"), py::arg("last_action"),
+           py::arg("last_observation"),
+           "False when no step with the action and local move can explain the observation.")
       .def("legal_actions", &AgrModel::legal_actions, py::arg("state"),
            "Bit mask of the actions legal in this state (bit a: action a); a delivery "
            "needs a box left in storage.")

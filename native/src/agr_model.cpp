@@ -962,6 +962,23 @@ bool AgrModel::local_move(State& s, int last_action, uint64_t last_obs, Rng& rng
   }
 }
 
+int AgrModel::max_worker_decisions(int action) const {
+  if (!timed_) return 1;  // worker_step: at most one activity ends or starts
+  const auto kind = static_cast<size_t>(std::min(action, static_cast<int>(kFirstBring)));
+  return decisions_whole_[kind] + (decisions_frac_[kind] > 0.0 ? 1 : 0);
+}
+
+bool AgrModel::may_explain(const State& s, int last_action, uint64_t last_obs) const {
+  if (!d_.rules.explain_last_observation) return true;  // moves that check nothing accept
+  if (last_action != kPerceive && last_action != kInspectInventory) return true;
+  // The regenerated reading is the stepped, moved state's mask with at most one bit
+  // flipped (noisy_bits). A worker decision moves one part between inventory and hotel,
+  // a local move one more, so a mask further than that from the reading cannot match.
+  const uint32_t truth = last_action == kPerceive ? s.assembled : s.available;
+  const int apart = __builtin_popcount((decode(last_obs) ^ truth) & all_);
+  return apart <= max_worker_decisions(last_action) + 2;
+}
+
 bool AgrModel::perturb(State& s, int last_action, uint64_t last_obs, Rng& rng) const {
   const auto n = static_cast<uint32_t>(n_);
   switch (rng.below(3)) {

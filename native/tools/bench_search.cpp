@@ -85,7 +85,12 @@ int main(int argc, char** argv) {
     std::printf("decision %d: action %d, %ld simulations (%ld root visits reused), %zu nodes, %.3f s\n",
                 t, action, d.simulations, d.reused_visits, d.tree_nodes, d.seconds);
     const StepResult r = model.step(truth, action, env);
-    if (r.terminal || !search.update(action, r.observation)) break;
+    if (r.terminal) break;
+    const auto update_start = std::chrono::steady_clock::now();
+    const bool kept = search.update(action, r.observation);
+    std::printf("  update: %zu particles, %.3f s\n", search.particles().size(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start).count());
+    if (!kept) break;
   }
   std::printf("%s %s: %.0f simulations/s, %.0f simulations per CPU second\n", world.c_str(),
               planner.c_str(), total / seconds, total / cpu);

@@ -421,6 +421,13 @@ class AgrModel {
   void sample_initial(State& s, Rng& rng) const;
   StepResult step(State& s, int action, Rng& rng) const;
   bool local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
+  // Whether `s`, stepped with `last_action` and moved by local_move, can still explain
+  // `last_obs` (rule explain_last_observation; false: certainly not, see domain.hpp).
+  // After an inventory look from the prior about 2 in 3 particles cannot, and each
+  // transform takes ~400 attempts: skipping their steps makes RAGE's update ~2× faster.
+  bool may_explain(const State& s, int last_action, uint64_t last_obs) const;
+  // The most worker decisions a step with this action can hold.
+  int max_worker_decisions(int action) const;
   // Every action is legal but a delivery from an empty storage place.
   uint64_t legal_actions(const State& s) const {
     return ((1ull << kFirstBring) - 1) | (static_cast<uint64_t>(s.stocked & all_) << kFirstBring);

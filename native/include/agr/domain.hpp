@@ -9,6 +9,10 @@
 //   // Reinvigoration: perturb a particle that has just been stepped with the real
 //   // action; return false to reject it (spec §7 "local moves").
 //   bool local_move(State&, int last_action, uint64_t last_obs, Rng&) const;
+//   // False only when no step of `s` with the real action followed by a local move
+//   // can be accepted for that observation: the transform skips the step (an exact
+//   // shortcut, the accepted particles' distribution is unchanged).
+//   bool may_explain(const State& s, int last_action, uint64_t last_obs) const;
 //   // Actions a uniformly random rollout draws from in this state, and the same
 //   // set as a bit mask for the search tree (at most 64 actions).
 //   int rollout_actions(const State&, int* out) const;

@@ -209,16 +209,7 @@ class Pomcp {
       // A floor for a belief that must last (the robot's planners): a thin set of
       // depth-1 particles is refilled up to min_particles, each try a transform.
       wanted = std::max(wanted, static_cast<long>(p_.min_particles) - static_cast<long>(next.size()));
-      for (long i = 0; i < wanted; ++i) {
-        for (int attempt = 0; attempt < p_.transform_attempts; ++attempt) {
-          State s = particles_[rng_.below(static_cast<uint32_t>(particles_.size()))];
-          d_.step(s, action, rng_);
-          if (d_.local_move(s, action, observation, rng_)) {
-            next.push_back(s);
-            break;
-          }
-        }
-      }
+      reinvigorate(action, observation, wanted, next);
     }
     if (p_.ire) update_relevance();
     particles_ = std::move(next);
@@ -294,6 +285,57 @@ class Pomcp {
     for (auto& w : workers) w.join();
     for (auto& e : errors)
       if (e) std::rethrow_exception(e);
+  }
+
+  // Add `wanted` transforms of the previous root's particles to `next` (spec §7). With
+  // several trees the transforms are split among as many threads, each on its own
+  // stream forked from the planner's, and appended in thread order: the same seed and
+  // thread count give the same belief. After an inventory look from the prior a
+  // transform takes ~400 attempts (2 s for 16 384 of them on one thread before this).
+  void reinvigorate(int action, uint64_t observation, long wanted, std::vector<State>& next) {
+    // The particles that may explain the observation at all (domain.hpp, may_explain):
+    // an attempt that draws any other is rejected whatever its step, so an attempt
+    // draws a candidate with probability q and the failures before one are geometric.
+    // Skipping them by one draw leaves each transform's distribution as it was (and,
+    // when every particle is a candidate, its random numbers too).
+    std::vector<uint32_t> candidates;
+    candidates.reserve(particles_.size());
+    for (size_t i = 0; i < particles_.size(); ++i)
+      if (d_.may_explain(particles_[i], action, observation)) candidates.push_back(static_cast<uint32_t>(i));
+    if (candidates.empty()) return;  // no attempt can succeed
+    const auto count = static_cast<uint32_t>(candidates.size());
+    const double q = static_cast<double>(count) / static_cast<double>(particles_.size());
+    const double log_miss = q < 1.0 ? std::log1p(-q) : 0.0;
+    auto transform = [&](Rng& rng, std::vector<State>& out) {
+      for (long left = p_.transform_attempts; left > 0; --left) {
+        if (q < 1.0) {
+          const double skipped = std::floor(std::log(1.0 - rng.uniform()) / log_miss);
+          if (skipped >= static_cast<double>(left)) return;  // every attempt left fails
+          left -= static_cast<long>(skipped);
+        }
+        State s = particles_[candidates[rng.below(count)]];
+        d_.step(s, action, rng);
+        if (d_.local_move(s, action, observation, rng)) {
+          out.push_back(s);
+          return;
+        }
+      }
+    };
+    const auto threads = static_cast<long>(trees_.size());
+    if (threads == 1 || wanted < 2 * threads) {
+      for (long i = 0; i < wanted; ++i) transform(rng_, next);
+      return;
+    }
+    std::vector<Rng> streams;
+    for (long t = 0; t < threads; ++t) streams.emplace_back(rng_.fork());
+    std::vector<std::vector<State>> found(static_cast<size_t>(threads));
+    for_each_tree([&](size_t t) {
+      const long begin = wanted * static_cast<long>(t) / threads;
+      const long end = wanted * static_cast<long>(t + 1) / threads;
+      found[t].reserve(static_cast<size_t>(end - begin));
+      for (long i = begin; i < end; ++i) transform(streams[t], found[t]);
+    });
+    for (const auto& part : found) next.insert(next.end(), part.begin(), part.end());
   }
 
   // Sequential halving over the root's legal (IRE: active) actions on the merged root

@@ -45,6 +45,8 @@ class RockSample {
   void sample_initial(State& s, Rng& rng) const;
   StepResult step(State& s, int action, Rng& rng) const;
   bool local_move(State& s, int last_action, uint64_t last_obs, Rng& rng) const;
+  // Every particle may: a rock's check answer is noisy at any distance.
+  bool may_explain(const State&, int, uint64_t) const { return true; }
   int rollout_actions(const State& s, int* out) const;  // the legal actions
   uint64_t legal_actions(const State& s) const;
   static int action_group(int) { return -1; }  // no relevance estimation (IRE)
