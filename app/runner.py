@@ -40,6 +40,7 @@ from agr.app.timeline import draw_timeline
 from agr.app.tree.context import BuildContext
 from agr.app.tree.loader import LoadedTree, build_tree, load_tree
 from agr.app.tree.render import describe_nodes
+from agr.app.workclock import WorkTimer
 from agr.plugins.pomdp import TrueState, make_problem, world_storage
 from agr.worlds.yamlio import ConfigError
 
@@ -49,11 +50,24 @@ if TYPE_CHECKING:
 
 Progress = Callable[[str], None]
 
-FREEZE = "once a simulated second"
-"""How often the loop moves every live object out of the collector's reach
-(``gc.freeze``). A run keeps its whole event history alive, so without it each full
-collection walks all of it: pauses of 0.2-0.6 s that land in a tick. Frozen objects are
-never collected; those of a run live until its end anyway.
+FREEZE = "before the first tick, then once a simulated second"
+"""When the loop moves every live object out of the collector's reach (``gc.freeze``).
+A run keeps its whole event history alive, so without it each full collection walks
+all of it: pauses of 0.2-0.6 s that land in a tick. Frozen objects are never
+collected; those of a run live until its end anyway. The first freeze comes after one
+full collection, before the first tick: a process that ran other runs before (a sweep's
+worker, a test session) holds their objects again once each ended (``gc.unfreeze``),
+and the first full collection of the new run walked them all, 60-80 ms of CPU in the
+decision node's first tick (sweeps of two jobs, two of 40 runs).
+"""
+
+COLLECTOR = "off during a tick"
+"""The collector never runs inside a tick of the tree: a collection runs in whichever
+thread's allocation triggers it and walks every young object, the planner thread's
+too (a decision's diagnostics), so one triggered by a leaf's allocation cost that tick
+40-80 ms of CPU on a busy machine. Between ticks it runs as usual; a tick lasts
+milliseconds, so nothing piles up meanwhile. (Runs stay reproducible: the collector
+frees only unreachable objects, whenever it runs.)
 """
 
 HOLD_WAIT = 0.005
@@ -152,6 +166,10 @@ class ScenarioRun:
         """The slowest tick of the tree in wall seconds (includes being preempted)."""
         self.max_tick_cpu_seconds = 0.0
         """The slowest tick in CPU seconds of the runner thread: the work the tick did."""
+        self.max_tick_work_seconds = 0.0
+        """The same net of the VM's steal meanwhile (:mod:`agr.app.workclock`)."""
+        self.max_tick_work_at = 0.0
+        """Simulated second of that tick, to find it among the run's events."""
         self.off_tick = offtick.OffTick()
         """Renders and inference the leaves hand over, done between ticks (see _loop)."""
         self._reload_warning: str | None = None
@@ -485,6 +503,8 @@ class ScenarioRun:
             )
             tree = self._load()
             self._publish_tree(tree)
+            gc.collect()  # see FREEZE: what earlier runs left is collected here, off the tick
+            gc.freeze()
             self._loop(tree)
         except Exception as exc:
             # The run log keeps the reason, whatever went wrong; the caller still sees it.
@@ -518,10 +538,15 @@ class ScenarioRun:
             "planner": next((st.name for st in states), self.planner_override),
             "max_tick_seconds": self.max_tick_seconds,
             "max_tick_cpu_seconds": self.max_tick_cpu_seconds,
+            "max_tick_work_seconds": self.max_tick_work_seconds,
+            "max_tick_work_at": self.max_tick_work_at,
             "off_tick_jobs": self.off_tick.jobs_run,
             "max_decision_tick_seconds": max((st.max_update_seconds for st in states), default=0.0),
             "max_decision_tick_cpu_seconds": max(
                 (st.max_update_cpu_seconds for st in states), default=0.0
+            ),
+            "max_decision_tick_work_seconds": max(
+                (st.max_update_work_seconds for st in states), default=0.0
             ),
             "max_plan_seconds": max(plans) if plans else None,
             "planner_warnings": sum(len(st.warnings) for st in states),
@@ -557,11 +582,20 @@ class ScenarioRun:
                     )
                 break
             if step % tick_every == 0:
-                started, cpu = time.perf_counter(), time.thread_time()
-                for _ in tree.root.tick():
-                    pass
+                collector = gc.isenabled()
+                gc.disable()  # see COLLECTOR
+                started, timer = time.perf_counter(), WorkTimer()
+                try:
+                    for _ in tree.root.tick():
+                        pass
+                finally:
+                    if collector:
+                        gc.enable()
                 self.max_tick_seconds = max(self.max_tick_seconds, time.perf_counter() - started)
-                self.max_tick_cpu_seconds = max(self.max_tick_cpu_seconds, time.thread_time() - cpu)
+                tick_cpu, tick_work = timer.stop()
+                self.max_tick_cpu_seconds = max(self.max_tick_cpu_seconds, tick_cpu)
+                if tick_work > self.max_tick_work_seconds:
+                    self.max_tick_work_seconds, self.max_tick_work_at = tick_work, self.clock.now
                 statuses = _statuses(tree.root)
                 changes = {k: v for k, v in statuses.items() if last_status.get(k) != v}
                 if changes:
@@ -597,7 +631,7 @@ class ScenarioRun:
                     self._ended = "physics_fault"
                     break
                 self._watch(tree, pending)
-                gc.freeze()  # see FREEZE below
+                gc.freeze()  # see FREEZE
             if pending and self._safe_point(tree):
                 tree.root.stop(Status.INVALID)
                 tree = pending.pop()

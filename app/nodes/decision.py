@@ -56,6 +56,7 @@ from agr.app import events
 from agr.app.tasks import TASK_KINDS, Task, TaskOutcome
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
+from agr.app.workclock import WorkTimer
 from agr.plugins.api import (
     PLANNER_GROUP,
     BeliefSummary,
@@ -278,6 +279,8 @@ class DecisionState:
         """The longest update() of the node in wall seconds (includes being preempted)."""
         self.max_update_cpu_seconds = 0.0
         """The longest update() in CPU seconds of the tick thread (the work it did)."""
+        self.max_update_work_seconds = 0.0
+        """The same net of the VM's steal meanwhile (:mod:`agr.app.workclock`)."""
 
     # --- reporting ---------------------------------------------------------------
     def publish(self, event: events.Event) -> None:
@@ -693,13 +696,15 @@ class AgrDecision(py_trees.behaviour.Behaviour):
         self.bb.register_key("task_outcome", access=Access.READ)
 
     def update(self) -> Status:
-        started, cpu = time.perf_counter(), time.thread_time()
+        started, timer = time.perf_counter(), WorkTimer()
         try:
             return self._update(self.now())
         finally:
             s = self.state
+            cpu, work = timer.stop()
             s.max_update_seconds = max(s.max_update_seconds, time.perf_counter() - started)
-            s.max_update_cpu_seconds = max(s.max_update_cpu_seconds, time.thread_time() - cpu)
+            s.max_update_cpu_seconds = max(s.max_update_cpu_seconds, cpu)
+            s.max_update_work_seconds = max(s.max_update_work_seconds, work)
 
     def _update(self, now: float) -> Status:
         s = self.state

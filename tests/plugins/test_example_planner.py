@@ -49,9 +49,10 @@ def test_the_example_runs_a_scenario(tmp_path: Path) -> None:
     assert summary["reference"] is False  # an ordinary planner: not a reference run
     assert summary["fallbacks"] == 0 and summary["belief_updates"] >= summary["decisions"] - 1
     # The decision node never does more than 50 ms of work in a tick (CPU time of the
-    # tick thread: the wall time of a tick on a shared machine includes preemption).
-    assert summary["max_decision_tick_cpu_seconds"] < 0.05
-    assert summary["max_tick_cpu_seconds"] <= 0.05  # and the whole tree's
+    # tick thread net of the VM's steal: the wall time of a tick on a shared machine
+    # includes preemption, see agr.app.workclock).
+    assert summary["max_decision_tick_work_seconds"] < 0.05
+    assert summary["max_tick_work_seconds"] <= 0.05  # and the whole tree's
 
 
 def test_the_readme_shows_the_file() -> None:

@@ -44,10 +44,10 @@ def test_four_hundred_decisions_keep_one_belief(tmp_path: Path) -> None:
     assert summary["decisions"] >= 400, summary["decisions"]
     assert summary["fallbacks"] == 0 and summary["belief_resets"] == 0
     assert summary["belief_updates"] >= 399
-    # The decision node's own work in a tick stays under 50 ms over the whole run
-    # (CPU time of the tick thread; a collector pause would count, see runner.FREEZE).
-    assert summary["max_decision_tick_cpu_seconds"] < 0.05
-    assert summary["max_tick_cpu_seconds"] <= 0.05  # the whole tree too (renders off the tick)
+    # The decision node's own work in a tick stays under 50 ms over the whole run (CPU
+    # time of the tick thread net of the VM's steal, see agr.app.workclock).
+    assert summary["max_decision_tick_work_seconds"] < 0.05
+    assert summary["max_tick_work_seconds"] <= 0.05  # the whole tree too (renders off the tick)
     events = list(read_events(out / "events.jsonl"))
     entropy = [float(e.data["entropy"]) for e in events if e.kind == "belief"]
     assert len(entropy) >= 399

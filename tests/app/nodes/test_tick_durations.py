@@ -1,12 +1,15 @@
 """No tick of the tree takes more than 50 ms: renders, classification and the skills'
 planning are done between ticks, and the simulated run does not change for it.
 
-The figure checked is the runner's ``max_tick_cpu_seconds``: the CPU time of the runner
-thread over one tick of the whole tree (``time.thread_time``), the slowest of the run.
+The figure checked is the runner's ``max_tick_work_seconds``: the CPU time of the
+runner thread over one tick of the whole tree (``time.thread_time``) less the steal
+the VM's kernel counted meanwhile (``agr.app.workclock``), the slowest of the run.
 CPU time, not wall time, because CI runs these tests two at a time on shared cores,
-where a tick that does 3 ms of work can wait 100 ms for a core; the work a tick does
-is what ``update()`` must keep short. The wall figure (``max_tick_seconds``) is in the
-summary too, for a look on an idle machine.
+where a tick that does 3 ms of work can wait 100 ms for a core; net of steal because
+this VM's kernel charges the time its host takes away to the thread that was
+running (spikes of 60-100 ms on 1 ms of work). The work a tick does is what
+``update()`` must keep short. The raw CPU and wall figures (``max_tick_cpu_seconds``,
+``max_tick_seconds``) are in the summary too.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import pytest
 
 from agr.app.cli import main
 from agr.app.events import read_events
+from agr.app.nodes.decision import AgrDecision
 from agr.worlds.hotel import builtin_world
 
 TICK_CPU_LIMIT = 0.05
@@ -64,7 +68,7 @@ def test_no_tick_of_a_short_scenario_takes_more_than_50_ms(tmp_path: Path) -> No
     assert any(o["action"] == "workspace" for o in seen)
     assert any(e.kind == "camera" for e in summary["events"])
     assert summary["off_tick_jobs"] >= 5  # each of them was done between ticks
-    assert 0 < summary["max_tick_cpu_seconds"] <= TICK_CPU_LIMIT, summary["max_tick_cpu_seconds"]
+    assert 0 < summary["max_tick_work_seconds"] <= TICK_CPU_LIMIT, summary["max_tick_work_seconds"]
 
 
 @pytest.mark.slow
@@ -77,4 +81,31 @@ def test_with_a_camera_plugin_no_tick_takes_more_than_50_ms(tmp_path: Path) -> N
     # the box's part is read with the confidence find_box needs, so it is fetched
     assert any(o["action"] == "find_box" and o["ok"] for o in seen)
     assert "pick_box" in skills_run(summary)
-    assert 0 < summary["max_tick_cpu_seconds"] <= TICK_CPU_LIMIT, summary["max_tick_cpu_seconds"]
+    assert 0 < summary["max_tick_work_seconds"] <= TICK_CPU_LIMIT, summary["max_tick_work_seconds"]
+
+
+def test_the_collector_never_runs_inside_a_tick_and_starts_frozen(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A collection runs in the thread whose allocation triggers it and walks every
+    young object, the planner thread's too; and a process that ran runs before holds
+    their objects again (each unfreezes them at its end), which the first full
+    collection walks (80 ms of CPU in a decision's first tick in a sweep). So the
+    runner collects and freezes before the first tick, and turns the collector off
+    during each tick (``runner.COLLECTOR``, ``runner.FREEZE``)."""
+    import gc
+
+    seen: list[tuple[bool, int]] = []
+    update = AgrDecision.update
+
+    def probed(self: AgrDecision) -> Any:
+        seen.append((gc.isenabled(), gc.get_freeze_count()))
+        return update(self)
+
+    gc.unfreeze()  # as a run before this one leaves the process
+    monkeypatch.setattr(AgrDecision, "update", probed)
+    summary = run(tmp_path, seconds=5)
+    assert summary["decisions"] >= 1 and len(seen) >= 10
+    assert not any(enabled for enabled, _ in seen)
+    assert seen[0][1] > 0  # the first tick already finds the earlier objects frozen
+    assert gc.isenabled()  # and the collector is back on after the run
