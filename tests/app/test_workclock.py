@@ -24,11 +24,15 @@ def busy(seconds: float) -> None:
         pass
 
 
-def test_the_work_figure_subtracts_the_steal_counted_meanwhile(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    stat = tmp_path / "stat"
-    monkeypatch.setattr(workclock, "_STAT", str(stat))
+@pytest.fixture
+def stat(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A stand-in for /proc/stat that the test writes the steal counter into."""
+    path = tmp_path / "stat"
+    monkeypatch.setattr(workclock, "_STAT", str(path))
+    return path
+
+
+def test_the_work_figure_subtracts_the_steal_counted_meanwhile(stat: Path) -> None:
     stat_file(stat, 1000)
     assert workclock.steal_seconds() == pytest.approx(1000 / workclock._TICKS_PER_SECOND)
     timer = workclock.WorkTimer()
@@ -40,15 +44,13 @@ def test_the_work_figure_subtracts_the_steal_counted_meanwhile(
 
 
 def test_more_steal_than_cpu_time_is_no_work_and_no_stat_file_is_no_steal(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    stat: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    stat = tmp_path / "stat"
-    monkeypatch.setattr(workclock, "_STAT", str(stat))
     stat_file(stat, 0)
     timer = workclock.WorkTimer()
     stat_file(stat, 10 * round(workclock._TICKS_PER_SECOND))  # another CPU's 10 s
     assert timer.stop()[1] == 0.0
-    monkeypatch.setattr(workclock, "_STAT", str(tmp_path / "missing"))
+    monkeypatch.setattr(workclock, "_STAT", str(stat.with_name("missing")))
     assert workclock.steal_seconds() == 0.0
     timer = workclock.WorkTimer()
     busy(0.01)
