@@ -218,6 +218,11 @@ def test_a_real_run_live_in_a_browser_then_replayed(
             assert _count(bus, ev.DecisionMade) == decided + 1
             _click_button(page, "Resume")
             _until(lambda: dash._live.t > t_paused + 1.0, what="the clock to run again")
+            # Paused again at once: the page's slower steps below (on a busy CI machine
+            # the screenshot alone took long enough for the short run to end) must not
+            # race the run's end before the restart.
+            _click_button(page, "Pause")
+            _until(lambda: control.paused, what="pause before the restart")
             page.get_by_role("tab", name="Inspector").click()
             assert page.locator(".agr-inspector").count() == 1
 
@@ -231,8 +236,6 @@ def test_a_real_run_live_in_a_browser_then_replayed(
 
             # Restart mid-run (paused, so the short run cannot end first): a second
             # folder; the first run's log is intact and says it was stopped.
-            _click_button(page, "Pause")
-            _until(lambda: control.paused, what="pause before the restart")
             assert _count(bus, ev.RunFinished) == 0, "the run ended before the restart"
             assert dash.controls is not None
             _restart(page, lambda: dash.controls is not None and dash.controls.restarts > 0)
