@@ -57,15 +57,15 @@ all of it: pauses of 0.2-0.6 s that land in a tick. Frozen objects are never
 collected; those of a run live until its end anyway. The first freeze comes after one
 full collection, before the first tick: a process that ran other runs before (a sweep's
 worker, a test session) holds their objects again once each ended (``gc.unfreeze``),
-and the first full collection of the new run walked them all, 60-80 ms of CPU in the
-decision node's first tick (sweeps of two jobs, two of 40 runs).
+and the first full collection of the new run walks them all, wherever it comes (three
+million objects take 0.16 s here).
 """
 
 COLLECTOR = "off during a tick"
 """The collector never runs inside a tick of the tree: a collection runs in whichever
 thread's allocation triggers it and walks every young object, the planner thread's
-too (a decision's diagnostics), so one triggered by a leaf's allocation cost that tick
-40-80 ms of CPU on a busy machine. Between ticks it runs as usual; a tick lasts
+too (a decision's diagnostics), so one triggered by a leaf's allocation charges all
+of it to that tick. Between ticks it runs as usual; a tick lasts
 milliseconds, so nothing piles up meanwhile. (Runs stay reproducible: the collector
 frees only unreachable objects, whenever it runs.)
 """
