@@ -97,6 +97,7 @@ def true_world(scene: Scene, worker: SimWorker, hotel_type: str) -> TrueState:
         inventory=frozenset(inventory),
         assembled=frozenset(assembled),
         in_storage=frozenset(p for p in scene.box_parts() if scene.box_in_storage(p)),
+        needed=frozenset({worker.waiting_for}) if worker.waiting_for is not None else frozenset(),
     )
 
 

@@ -229,13 +229,15 @@ class TrueState:
     """The true world, which only a reference planner is shown (before every plan).
 
     ``inventory``: parts on the inventory table; ``assembled``: parts in the hotel;
-    ``in_storage``: parts whose box is still in storage.
+    ``in_storage``: parts whose box is still in storage; ``needed``: parts the worker
+    found missing and waits for (the model's ``needed``; a real worker waits for one).
     """
 
     hotel_type: str
     inventory: frozenset[str]
     assembled: frozenset[str]
     in_storage: frozenset[str]
+    needed: frozenset[str] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -397,6 +399,7 @@ class Problem:
             inventory=self.parts_of(state.available),
             assembled=self.parts_of(state.assembled),
             in_storage=self.parts_of(state.stocked),
+            needed=self.parts_of(state.needed),
         )
 
 

@@ -515,6 +515,12 @@ PYBIND11_MODULE(_native, m) {
           "The same model with other rule switches (a planner's own objective, e.g. bayes-rage's).")
       .def("guided_action", &AgrModel::guided_action, py::arg("state"), py::arg("rng"),
            "The guided rollout policy's action in this sampled world (SearchParams.guided_rollouts).")
+      .def(
+          "omniscient_action", [](const AgrModel& m, const AgrState& world) { return omniscient_action(m, world); },
+          py::arg("world"),
+          "The omniscient robot's action in the true world: the true type's parts neither mounted nor at "
+          "hand (and still in storage), the one the worker waits for (`needed`) first, in part order; "
+          "else PERCEIVE. The reference of the native episodes and of the `omniscient` plugin.")
       .def("dead_end", &AgrModel::dead_end, py::arg("state"),
            "Rule dead_end_rollouts: a part of the true type is nowhere, so the hotel can never be finished.")
       .def("dead_end_return", &checked_tail<&AgrModel::dead_end_return>, py::arg("state"), py::arg("steps"),

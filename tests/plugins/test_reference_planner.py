@@ -38,6 +38,11 @@ def test_a_reference_run_shows_the_truth_and_is_marked(installed: Path, tmp_path
     assert first.hotel_type == "A" and first.assembled == frozenset()
     assert first.inventory == {"red", "purple", "magenta", "orange", "bright_green"}
     assert {"yellow", "dark_green", "black"} <= first.in_storage
+    # The worker's needs come with the truth: only a part of its type that is neither
+    # mounted nor at hand (tests/worlds/test_world_worker.py sees one told).
+    type_a = {"bright_green", "dark_green", "magenta", "purple", "red", "yellow"}
+    for truth in shown:
+        assert truth.needed <= type_a - truth.inventory - truth.assembled
     history = read_events(out / "events.jsonl")
     last_plan = decisions[-1].t
     delivered = {

@@ -113,6 +113,8 @@ def test_waits_for_a_missing_part_and_goes_on_once_it_arrives(scene_of: MakeScen
     assert failed and all(e.part == "yellow" for e in failed)
     assert worker.activity == "waiting" and worker.waiting_for == "yellow"
     assert len(of(worker.events, WaitingStarted)) == len(failed)
+    # A reference planner is told what the worker waits for (the model's `needed`).
+    assert true_world(scene, worker, "A").needed == {"yellow"}
     # A delivery: the yellow part appears on the inventory table.
     delivered_at = clock.now
     spot = scene.inventory_spot("yellow")
@@ -125,6 +127,7 @@ def test_waits_for_a_missing_part_and_goes_on_once_it_arrives(scene_of: MakeScen
     assert delivered_at <= appeared[0].time <= delivered_at + 0.5  # noticed within a poll
     yellow = [e for e in of(worker.events, Assembled) if e.part == "yellow"]
     assert yellow[0].time == pytest.approx(appeared[0].time + CARRY, abs=2 * DT)
+    assert true_world(scene, worker, "A").needed == frozenset()
 
 
 def test_without_a_delivery_the_hotel_never_completes(scene_of: MakeScene) -> None:
