@@ -35,9 +35,11 @@ def test_the_suite_spans_types_missing_patterns_paces_sensors_and_faults() -> No
     assert len({s.world.worker.pace for s in scenarios}) >= 3
     assert len({s.spec.perception.accuracy for s in scenarios}) >= 3
     assert any(s.spec.faults and s.world.faults.pick.grasp_slip > 0 for s in scenarios)
-    for s in scenarios:  # the load-independent planner setting
+    deployed = load_scenario(suite_folder().parent / "archetypal.yaml").spec.planner
+    for s in scenarios:  # the deployed planner, at a load-independent setting
+        assert s.spec.planner.name == deployed.name
+        assert s.spec.planner.simulations == deployed.simulations
         assert s.spec.planner.time_limit == 0 and s.spec.planner.charge is not None
-        assert s.spec.planner.simulations is not None
 
 
 def test_the_suite_worlds_are_the_workshop_but_for_their_one_change() -> None:

@@ -4,7 +4,7 @@ scenario: archetypal-sensor-0.8
 world: workshop
 tree: assist
 # Load-independent planner setting (issue 15): a budget in simulations, a fixed charge.
-planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}
+planner: {name: bayes-rage, simulations: 65536, time_limit: 0, charge: 1.0}
 perception: {plugin: oracle, accuracy: 0.8}
 hotel_type: A
 inventory: [red, purple, magenta, orange, bright_green]

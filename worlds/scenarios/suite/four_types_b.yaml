@@ -3,7 +3,7 @@
 scenario: four_types_b
 world: workshop_4types
 tree: assist
-planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}
+planner: {name: bayes-rage, simulations: 65536, time_limit: 0, charge: 1.0}
 perception: {plugin: oracle}
 hotel_type: B
 inventory: [bright_green, magenta, purple, yellow, black, orange]

@@ -4,7 +4,7 @@
 scenario: four_types_d
 world: workshop_4types
 tree: assist
-planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}
+planner: {name: bayes-rage, simulations: 65536, time_limit: 0, charge: 1.0}
 perception: {plugin: oracle}
 hotel_type: D
 inventory: [red, purple, magenta, bright_green, orange, dark_green]

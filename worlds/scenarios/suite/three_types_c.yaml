@@ -5,7 +5,7 @@
 scenario: three_types_c
 world: workshop_3types
 tree: assist
-planner: {name: rage, simulations: 65536, time_limit: 0, charge: 1.0}
+planner: {name: bayes-rage, simulations: 65536, time_limit: 0, charge: 1.0}
 perception: {plugin: oracle}
 hotel_type: C
 inventory: [purple, magenta, orange, bright_green, red]
