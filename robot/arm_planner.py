@@ -27,7 +27,7 @@ from ompl import geometric as og
 
 from .collision import ArmCollisionChecker, HeldObject, saved_state
 from .model import MobileManipulator
-from .ompl_util import seed_ompl, solved_exactly
+from .ompl_util import solve_seeded
 from .outcome import FailureReason
 
 Config = tuple[float, ...]
@@ -162,12 +162,9 @@ class ArmPlanner:
             a[i] = start[i]
             b[i] = goal[i]
         setup.setStartAndGoalStates(a, b)
-        seed_ompl(seed)
-        status = setup.solve(self.time_budget_s)
-        if not solved_exactly(setup, status):
-            return done(FailureReason.PLANNING_TIMEOUT, (), f"OMPL: {status}")
-        setup.simplifySolution(0.3)
-        path = setup.getSolutionPath()
+        path = solve_seeded(setup, seed, self.time_budget_s, 0.3)
+        if path is None:
+            return done(FailureReason.PLANNING_TIMEOUT, (), f"OMPL: {setup.getLastPlannerStatus()}")
         pts = [tuple(path.getState(k)[i] for i in range(dim)) for k in range(path.getStateCount())]
         pts[0], pts[-1] = start, goal
         pts = self._shortcut(pts, ignore, held)

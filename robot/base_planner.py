@@ -21,7 +21,7 @@ from ompl import geometric as og
 
 from agr.worlds.geometry import Obstacle2D, Pose2D
 
-from .ompl_util import seed_ompl, solved_exactly
+from .ompl_util import solve_seeded
 from .outcome import FailureReason
 
 GRID_CELL = 0.05  # metres, for the reachability check
@@ -204,12 +204,9 @@ class BasePlanner:
         b.setXY(goal.x, goal.y)
         b.setYaw(math.atan2(math.sin(goal.yaw), math.cos(goal.yaw)))
         setup.setStartAndGoalStates(a, b)
-        seed_ompl(seed)
-        status = setup.solve(self.time_budget_s)
-        if not solved_exactly(setup, status):
-            return done(FailureReason.PLANNING_TIMEOUT, (), f"OMPL: {status}")
-        setup.simplifySolution(0.2)
-        path = setup.getSolutionPath()
+        path = solve_seeded(setup, seed, self.time_budget_s, 0.2)
+        if path is None:
+            return done(FailureReason.PLANNING_TIMEOUT, (), f"OMPL: {setup.getLastPlannerStatus()}")
         pts = [start]
         for i in range(1, path.getStateCount() - 1):
             s = path.getState(i)

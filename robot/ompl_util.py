@@ -39,3 +39,15 @@ def solved_exactly(setup: Any, status: Any) -> bool:
     return bool(
         status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION and setup.haveExactSolutionPath()
     )
+
+
+def solve_seeded(setup: Any, seed: int, seconds: float, simplify: float) -> Any | None:
+    """Seed OMPL, solve ``setup`` within ``seconds`` and simplify the path (for up to
+    ``simplify`` seconds): its solution path, or None without an exact solution (the
+    status is then ``setup.getLastPlannerStatus()``)."""
+    seed_ompl(seed)
+    status = setup.solve(seconds)
+    if not solved_exactly(setup, status):
+        return None
+    setup.simplifySolution(simplify)
+    return setup.getSolutionPath()
