@@ -50,6 +50,10 @@ class SceneLike(Protocol):
         """Where on the inventory table the box of ``part_name`` should be put."""
         ...
 
+    def storage_home_pose(self, part_name: str) -> PlacePose:
+        """Where the box of ``part_name`` stands in storage (a box put back goes there)."""
+        ...
+
     def reached_bodies(self, part_name: str) -> list[int]:
         """The bodies of ``part_name`` on the inventory table (loose or in a box), in the
         worker's hands or mounted.

@@ -34,7 +34,7 @@ from .model import (
     MobileManipulator,
 )
 from .ompl_util import quiet_ompl
-from .skills import Bring, LookAt, NavigateTo, PickBox, PlaceBox
+from .skills import Bring, Destination, LookAt, NavigateTo, PickBox, PlaceBox
 
 # Where the hand waits while the base drives: above the front of the deck, hand down
 # (base-frame x and height of the grasp frame, in metres; the first that works wins).
@@ -269,8 +269,8 @@ class Robot:
     def pick_box(self, part: str) -> PickBox:
         return PickBox(self, part)
 
-    def place_box(self, part: str) -> PlaceBox:
-        return PlaceBox(self, part)
+    def place_box(self, part: str, to: Destination = "inventory") -> PlaceBox:
+        return PlaceBox(self, part, to)
 
     def look_at(self, target: tuple[float, float, float]) -> LookAt:
         return LookAt(self, target)

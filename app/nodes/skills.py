@@ -26,6 +26,7 @@ from agr.app import events
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
 from agr.robot.outcome import FailureReason, Outcome
+from agr.robot.skills import Destination
 from agr.worlds.geometry import Obstacle2D, Pose2D
 from agr.worlds.schema import spec
 
@@ -38,7 +39,8 @@ class NavigateParams:
     """Parameters of navigate."""
 
     to: Literal["storage", "inventory", "home", "found_box"] = spec(
-        "storage: in front of the part's box; inventory: at the inventory table; home: start; "
+        "storage: in front of the part's box (of its place, while the hand holds the box); "
+        "inventory: at the inventory table; home: start; "
         "found_box: within reach of where locate_box saw the box (no move if on the deck)"
     )
     part: str = spec("the part whose box is fetched or delivered ({task.part})", default="")
@@ -49,6 +51,18 @@ class PartParams:
     """Parameters of the box skills."""
 
     part: str = spec("the part whose box is meant ({task.part})")
+
+
+@dataclass(frozen=True)
+class PlaceParams:
+    """Parameters of place_box."""
+
+    part: str = spec("the part whose box is put down ({task.part})")
+    to: Destination = spec(
+        "inventory: the part's drop spot on the inventory table (a delivery); storage: the "
+        "box's own place in storage (putting back a box that could not be delivered)",
+        default="inventory",
+    )
 
 
 @dataclass(frozen=True)
@@ -222,7 +236,10 @@ class Navigate(SkillNode):
             if part not in scene.box_parts():
                 self.feedback_message = f"no box of part '{part}'"
                 return None
-            if to == "storage":
+            if to == "storage" and robot.gripper.held_part == part:
+                home = scene.storage_home_pose(part)  # to put the held box back
+                goal = robot.approach_pose((home.x, home.y))
+            elif to == "storage":
                 if not scene.box_in_storage(part):
                     self.feedback_message = f"the box of part '{part}' is not in storage"
                     return None
@@ -265,10 +282,11 @@ class PlaceBox(SkillNode):
 
     def make(self, robot: Any) -> Any:
         part = self.params["part"]
+        skill = robot.place_box(part, self.params["to"])
         if part in robot.scene.box_parts():
-            drop = robot.scene.inventory_drop_pose(part)
+            drop = skill.spot()
             self.emit(events.PlanPath(self.now(), arm_goal=(drop.x, drop.y, drop.z)))
-        return robot.place_box(part)
+        return skill
 
     def warning(self, outcome: Outcome) -> str | None:
         """A box that arrived without its part: the delivery fails, and the log says why."""
@@ -570,9 +588,9 @@ NODES = [
     NodeType(
         "place_box",
         "leaf",
-        "put the held box on the inventory table",
+        "put the held box on the inventory table, or back in storage",
         _builder(PlaceBox),
-        PartParams,
+        PlaceParams,
         writes=("failure",),
         skill=True,
     ),

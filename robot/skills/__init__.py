@@ -9,6 +9,15 @@ from .bring import Bring
 from .look import LookAt
 from .navigate import NavigateTo
 from .pick import PickBox
-from .place import PlaceBox
+from .place import Destination, PlaceBox
 
-__all__ = ["Bring", "LookAt", "NavigateTo", "PickBox", "PlaceBox", "Skill", "run_skill"]
+__all__ = [
+    "Bring",
+    "Destination",
+    "LookAt",
+    "NavigateTo",
+    "PickBox",
+    "PlaceBox",
+    "Skill",
+    "run_skill",
+]

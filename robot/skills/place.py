@@ -1,18 +1,24 @@
-"""``place_box(part)``: put the held box down on its spot on the inventory table.
+"""``place_box(part, to)``: put the held box down on its spot on the inventory table,
+or back on its own place in storage.
 
 The hand carries the box above the spot (OMPL, with the box in the collision checks),
-lowers it until it is a few millimetres above the table top, lets go, and retracts up
-and back to the stowed pose. The skill succeeds only when the box is seen to rest on
-the table at its spot and its part came to the table with it (in the box or beside
-it); a box that arrives without its part (it fell out on the way) fails with
+lowers it until it is a few millimetres above the surface, lets go, and retracts up
+and back to the stowed pose. The skill succeeds only when the box is seen to rest at
+its spot; on the inventory table its part must also have come with it (in the box or
+beside it): a box that arrives without its part (it fell out on the way) fails with
 ``part_missing``, so the delivery is not reported as one the worker can use.
+
+``to="storage"`` puts a box that could not be delivered back where it was fetched
+from, so the hand is free for the next task and the box can be fetched again later.
+A spot the held box would collide with (something lies there) fails with
+``collision`` before the arm moves.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import pybullet as p
 
@@ -25,25 +31,30 @@ from .arm_motion import execute, plan_arm
 from .base import Behaviour, Skill
 
 if TYPE_CHECKING:
-    from ..interface import SceneLike
+    from ..interface import PlacePose, SceneLike
     from ..robot import Robot
 
 ABOVE = 0.12  # metres above the place pose to come from
 RELEASE_GAP = 0.006  # metres between the box bottom and the table at release
 PLACE_TOLERANCE = 0.03  # metres: how far from its spot a placed box may rest
 SETTLE = 0.4  # seconds for the box to come to rest
+Destination = Literal["inventory", "storage"]
+"""Where ``place_box`` puts the box: its drop spot on the inventory table, or its home."""
+
 CARRY_SPEED = 0.8  # of the arm's limits, up out of the carrying pose (the elbow is folded
 # tight there, and a loaded arm overshoots its commanded speeds at full speed)
 
 
 class PlaceBox(Skill):
-    """Place the held box of ``part`` at ``Scene.inventory_drop_pose(part)``."""
+    """Place the held box of ``part`` at ``Scene.inventory_drop_pose(part)`` (``to``
+    inventory) or ``Scene.storage_home_pose(part)`` (``to`` storage)."""
 
     name = "place"
 
-    def __init__(self, robot: Robot, part: str) -> None:
+    def __init__(self, robot: Robot, part: str, to: Destination = "inventory") -> None:
         super().__init__(robot)
         self.part = part
+        self.to = to
         self.arm_trace: list[tuple[float, tuple[float, ...]]] = []
         self.error_m = math.inf
 
@@ -62,10 +73,11 @@ class PlaceBox(Skill):
             return self.fail(FailureReason.GRASP_SLIPPED, "the box is not in the hand")
         body = held.body
         already = frozenset(r.scene.reached_bodies(self.part))
-        drop = r.scene.inventory_drop_pose(self.part)
+        drop = self.spot()
         geometry = box_geometry(m.client, body)
         z_com = drop.z - geometry.bottom_z + RELEASE_GAP
         configs: tuple[Config, Config] | None = None
+        reached = False  # IK found the spot, but the held box would collide there
         # IK from the stowed pose first (the arm's usual way to the table), then from
         # where the arm is (the carrying pose, low over the deck) and the stop-overs
         starts = (r.stow, m.arm_positions(), *r.vias)
@@ -79,15 +91,18 @@ class PlaceBox(Skill):
                 if above is None:
                     continue
                 at = m.inverse_kinematics(*at_pose, above)
-                if (
-                    at is not None
-                    and checker.valid(above, held=held)
-                    and checker.valid(at, held=held)
-                ):
+                if at is None:
+                    continue
+                reached = True
+                if checker.valid(above, held=held) and checker.valid(at, held=held):
                     configs = (above, at)
                     break
+        if configs is None and reached:
+            return self.fail(
+                FailureReason.COLLISION, f"the {self.to} spot is taken: the box would collide there"
+            )
         if configs is None:
-            return self.fail(FailureReason.NO_PATH, "the drop spot is out of the arm's reach")
+            return self.fail(FailureReason.NO_PATH, f"the {self.to} spot is out of the arm's reach")
         above, at = configs
         up_off, way_back = r.carry_exit()
         if up_off:
@@ -139,12 +154,19 @@ class PlaceBox(Skill):
                 f"the box came to rest {self.error_m:.3f} m from its spot, bottom at "
                 f"{bottom:.3f} m for a table at {drop.z:.3f} m",
             )
-        if not brought_part(r.scene, self.part, already):
+        if self.to == "inventory" and not brought_part(r.scene, self.part, already):
             return self.fail(
                 FailureReason.PART_MISSING,
                 f"the box is on its spot, but no {self.part} part came with it to the table",
             )
         return None
+
+    def spot(self) -> PlacePose:
+        """Where the box goes: the centre of its bottom face on the surface, and heading."""
+        scene = self.robot.scene
+        if self.to == "storage":
+            return scene.storage_home_pose(self.part)
+        return scene.inventory_drop_pose(self.part)
 
 
 def brought_part(scene: SceneLike, part: str, already: frozenset[int]) -> bool:

@@ -15,8 +15,11 @@
 #   it fell out on the way): not picked up again (the robot fetches boxes, not loose
 #   parts), so the delivery fails at once and the box is reported lost, the part with it.
 # - a box that cannot be found or picked up again is reported lost: the planner then
-#   takes the part as unavailable. Any other failure reports the part not delivered
-#   (its box is still in storage, so it can be brought later).
+#   takes the part as unavailable.
+# - a box still in the hand when the delivery gave up (its drop spot stayed taken or out
+#   of reach five times) is put back on its place in storage, so the hand is free for
+#   the next task, and the part reported not delivered (it can be brought later).
+# - any other failure reports the part not delivered (its box is still in storage).
 # - canceled comes only from above (a timeout, a reload): nothing to recover.
 tree: bring_part
 params: {part: "name of the part to bring"}
@@ -63,4 +66,11 @@ root:
           children:
             - box_lost: {part: "{part}"}
             - report_outcome: {result: lost}
+      - sequence:
+          name: put the box back
+          children:
+            - holding: {part: "{part}"}
+            - navigate: {to: storage, part: "{part}"}
+            - place_box: {part: "{part}", to: storage}
+            - report_outcome: {result: not_delivered}
       - report_outcome: {result: not_delivered}

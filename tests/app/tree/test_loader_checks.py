@@ -37,8 +37,8 @@ def _error(tmp_path: Path, *edits: tuple[str, str]) -> ConfigError:
 
 
 def test_the_shipped_tree_passes_every_check(tmp_path: Path) -> None:
-    # with the dropped-box recovery and its part_missing guard
-    assert len(load_tree(_edited(tmp_path)).nodes()) == 36
+    # with the dropped-box recovery, its part_missing guard and the put-back of a held box
+    assert len(load_tree(_edited(tmp_path)).nodes()) == 41
 
 
 def test_task_switch_before_agr_decision(tmp_path: Path) -> None:
