@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import pybullet as p
+from tampered_run import TamperedRun
 
 from agr import _native
 from agr.app import events
@@ -49,18 +50,14 @@ class _TakeTheSpot:
         )
 
 
-class _PutBackRun(ScenarioRun):
+class _PutBackRun(TamperedRun):
     """The quick scenario with one drop spot taken, ended when the next box is picked."""
 
-    def _setup(self) -> None:
-        super()._setup()
+    def tamper(self) -> _TakeTheSpot:
         self.taker = _TakeTheSpot(self)
-        self.clock.add(self.taker)
-        self.seen: list[events.Event] = []
-        self.bus.listen(self._keep)
+        return self.taker
 
-    def _keep(self, event: events.Event) -> None:
-        self.seen.append(event)
+    def done(self, event: events.Event) -> bool:
         put_back = (
             isinstance(event, events.SkillFinished)
             and event.skill == "place_box"
@@ -74,14 +71,12 @@ class _PutBackRun(ScenarioRun):
                 scene.box_in_storage(part),
                 self.robot.gripper.held,
             )
-        picked_again = (
+        return (
             isinstance(event, events.SkillFinished)
             and event.skill == "pick_box"
             and event.outcome == "succeeded"
             and any(_is_bring_end(e) for e in self.seen)
         )
-        if picked_again:
-            self.interrupt("the next box is in the hand")
 
 
 def _is_bring_end(event: events.Event) -> bool:

@@ -12,6 +12,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from tampered_run import TamperedRun
+
 from agr import _native
 from agr.app import events
 from agr.app.runner import ScenarioRun
@@ -38,20 +40,15 @@ class _KnockOut:
             self.run.scene.set_body_pose(body, Pose3D(FLOOR_SPOT))
 
 
-class _EmptyBoxRun(ScenarioRun):
+class _EmptyBoxRun(TamperedRun):
     """The quick scenario, knocked out once, ended when the first task has finished."""
 
-    def _setup(self) -> None:
-        super()._setup()
+    def tamper(self) -> _KnockOut:
         self.knock = _KnockOut(self)
-        self.clock.add(self.knock)
-        self.seen: list[events.Event] = []
-        self.bus.listen(self._keep)
+        return self.knock
 
-    def _keep(self, event: events.Event) -> None:
-        self.seen.append(event)
-        if isinstance(event, events.TaskFinished) and self.knock.part is not None:
-            self.interrupt("the delivery under test has ended")
+    def done(self, event: events.Event) -> bool:
+        return isinstance(event, events.TaskFinished) and self.knock.part is not None
 
 
 def _bring_events(run: _EmptyBoxRun) -> list[Any]:
