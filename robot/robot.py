@@ -20,6 +20,7 @@ from .arm_planner import ArmPlanner, Config
 from .base_planner import Bounds2D, FootprintMap
 from .carry import DECK_CENTRE_X
 from .collision import saved_state
+from .destination import Destination
 from .faults import FaultInjector
 from .gripper import Gripper
 from .interface import SceneLike
@@ -34,7 +35,7 @@ from .model import (
     MobileManipulator,
 )
 from .ompl_util import quiet_ompl
-from .skills import Bring, Destination, LookAt, NavigateTo, PickBox, PlaceBox
+from .skills import Bring, LookAt, NavigateTo, PickBox, PlaceBox
 
 # Where the hand waits while the base drives: above the front of the deck, hand down
 # (base-frame x and height of the grasp frame, in metres; the first that works wins).

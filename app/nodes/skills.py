@@ -25,8 +25,8 @@ from py_trees.common import Status
 from agr.app import events
 from agr.app.tree.context import BuildContext
 from agr.app.tree.registry import NodeSpec, NodeType
+from agr.robot.destination import Destination
 from agr.robot.outcome import FailureReason, Outcome
-from agr.robot.skills import Destination
 from agr.worlds.geometry import Obstacle2D, Pose2D
 from agr.worlds.schema import spec
 

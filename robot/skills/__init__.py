@@ -9,11 +9,10 @@ from .bring import Bring
 from .look import LookAt
 from .navigate import NavigateTo
 from .pick import PickBox
-from .place import Destination, PlaceBox
+from .place import PlaceBox
 
 __all__ = [
     "Bring",
-    "Destination",
     "LookAt",
     "NavigateTo",
     "PickBox",

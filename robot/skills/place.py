@@ -18,13 +18,14 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING
 
 import pybullet as p
 
 from ..arm_planner import Config
 from ..carry import grasp_frame_for_box
 from ..collision import saved_state
+from ..destination import Destination
 from ..grasp import box_geometry
 from ..outcome import FailureReason
 from .arm_motion import execute, plan_arm
@@ -38,9 +39,6 @@ ABOVE = 0.12  # metres above the place pose to come from
 RELEASE_GAP = 0.006  # metres between the box bottom and the table at release
 PLACE_TOLERANCE = 0.03  # metres: how far from its spot a placed box may rest
 SETTLE = 0.4  # seconds for the box to come to rest
-Destination = Literal["inventory", "storage"]
-"""Where ``place_box`` puts the box: its drop spot on the inventory table, or its home."""
-
 CARRY_SPEED = 0.8  # of the arm's limits, up out of the carrying pose (the elbow is folded
 # tight there, and a loaded arm overshoots its commanded speeds at full speed)
 
