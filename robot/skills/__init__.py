@@ -11,12 +11,4 @@ from .navigate import NavigateTo
 from .pick import PickBox
 from .place import PlaceBox
 
-__all__ = [
-    "Bring",
-    "LookAt",
-    "NavigateTo",
-    "PickBox",
-    "PlaceBox",
-    "Skill",
-    "run_skill",
-]
+__all__ = ["Bring", "LookAt", "NavigateTo", "PickBox", "PlaceBox", "Skill", "run_skill"]

@@ -75,7 +75,7 @@ class PlaceBox(Skill):
         geometry = box_geometry(m.client, body)
         z_com = drop.z - geometry.bottom_z + RELEASE_GAP
         configs: tuple[Config, Config] | None = None
-        reached = False  # IK found the spot, but the held box would collide there
+        reached = False  # IK reached the spot: a failure there is a collision, not reach
         # IK from the stowed pose first (the arm's usual way to the table), then from
         # where the arm is (the carrying pose, low over the deck) and the stop-overs
         starts = (r.stow, m.arm_positions(), *r.vias)
@@ -97,7 +97,8 @@ class PlaceBox(Skill):
                     break
         if configs is None and reached:
             return self.fail(
-                FailureReason.COLLISION, f"the {self.to} spot is taken: the box would collide there"
+                FailureReason.COLLISION,
+                f"the {self.to} spot is taken: the held box or the arm would collide there",
             )
         if configs is None:
             return self.fail(FailureReason.NO_PATH, f"the {self.to} spot is out of the arm's reach")
