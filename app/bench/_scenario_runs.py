@@ -26,10 +26,13 @@ from agr.app.bench.sweep.worker import ItemContext
 TASK = "agr.app.bench._scenario_runs:run_scenario"
 BUILTIN = "builtin:"
 
-TIMING_FIELDS = frozenset({"wall_seconds", "real_time_factor", "mean_decision_latency"})
+TIMING_FIELDS = frozenset(
+    {"wall_seconds", "real_time_factor", "mean_decision_latency", "max_tick_work_at"}
+)
 """Summary fields that measure the machine (with the watchdog's ``max_…_seconds``, see
-:func:`is_timing`); every other field is fixed by the item when the planner is
-budgeted in simulations with a fixed charge (``sim_seconds`` is simulated time)."""
+:func:`is_timing`; ``max_tick_work_at``, the simulated second of the slowest tick, too:
+which tick is slowest depends on the machine); every other field is fixed by the item
+when the planner is budgeted in simulations with a fixed charge."""
 
 
 def is_timing(key: str) -> bool:
