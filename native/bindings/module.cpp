@@ -712,12 +712,10 @@ PYBIND11_MODULE(_native, m) {
             out["allowed"] = rules.allowed;
             out["held"] = rules.held;
             out["settle"] = settle;
-            out["settle_first"] = rules.settle_first;
             return out;
           },
           "The root's delivery rules now (see doubt): the root actions left open (bit a), the deliveries "
-          "held back by the doubt alone, per held part the look that settles it, and the look taken "
-          "instead of any look the search picks (-1: none).")
+          "held back by the doubt alone, and per held part the look that settles it.")
       .def("support",
            [](const BeliefPlanner& self) {
              py::list out;

@@ -45,7 +45,7 @@ Three more, after judging on the whole suite (README, "Decision quality"):
   (the rewards call a delivery informed once the belief is sure of the type);
   ``"answers"`` (the published estimate) counts INSPECT_TYPE answers only.
 
-And root rules read from the exact posterior (``doubt``, README, "Decision
+And two root rules read from the exact posterior (``doubt``, README, "Decision
 quality"; timed models only, where a look is ~2 s and a delivery ~49 s):
 
 - no delivery whose part is more than ``doubt`` likely to be on the hotel or the table
@@ -55,12 +55,7 @@ quality"; timed models only, where a look is ~2 s and a delivery ~49 s):
 - when a delivery is useful with probability ≥ 1 − ``doubt``, bring one of those and do
   not look: no reading can change what it is worth, while the search's value of a look
   is biased upward (the best of many young observation nodes), and it kept looking for
-  10–15 s while the worker waited for that part;
-- a delivery that only that doubt holds back is settled by the look where the doubt
-  lies (the hotel or the table) when the search picks it, and, if it is more likely
-  useful than not, when the search picks any look: the search's looks differ by less
-  than its noise, and it took looks that could not settle the doubt while the part
-  waited in storage (``BeliefPlanner.root_rules``).
+  10–15 s while the worker waited for that part.
 
 The exact belief holds every world of up to 16 parts and 8 types: an inventory bit
 nothing has read yet stays an unresolved fair coin instead of one copy of the world

@@ -9,11 +9,7 @@ root brings one of those and does not look. Rule (3): a delivery that only rule 
 doubt holds back stays open to the search, and when the search picks it the robot takes
 the look that settles the doubt instead (without it, the search saw every look followed
 by that delivery, chose one that could not settle it, and the next root held the
-delivery back again: 400 steps of looks in ``archetypal-sensor-0.8``, seed 4). Rule (4):
-when the search picks a look while a held delivery is more likely useful than not, the
-robot takes the look that settles it (the search's looks stood within its noise of each
-other, and it took three INSPECT_TYPE before the inventory look that made yellow sure:
-``a-one-shared-missing``, seed 1).
+delivery back again: 400 steps of looks in ``archetypal-sensor-0.8``, seed 4).
 """
 
 from __future__ import annotations
@@ -71,19 +67,15 @@ def test_a_doubtful_delivery_is_settled_by_a_look_first(workshop: Problem) -> No
             on_hand = sum(w for world, w in support if (world[1] | world[2]) & (1 << (bring - 3)))
             assert 0.01 < on_hand < 0.2  # the belief's doubt that the rule reads
             decisions[doubt] = p.plan(SIMULATIONS)
-        # With the rules the search is the same (the delivery stays open: only the doubt
-        # holds it back), but where it brings bright green (rule 3) or looks (rule 4:
-        # bright green is useful with P ≈ 0.96) the robot looks at the hotel, where the
-        # doubt lies; where it brings another part it does what the search says.
+        # With the rule the search is the same (the delivery stays open: only the doubt
+        # holds it back), but where it brings bright green the robot looks at the hotel,
+        # where the doubt lies; elsewhere it does what the search says.
         assert visits(decisions[0.01]) == visits(decisions[0.0])
-        searched = decisions[0.0]["action"]
-        assert isinstance(searched, int)
-        if searched == bring:
+        if decisions[0.0]["action"] == bring:
             brought += 1
-        if searched == bring or searched < _native.FIRST_BRING:
             assert decisions[0.01]["action"] == _native.PERCEIVE
         else:
-            assert decisions[0.01]["action"] == searched
+            assert decisions[0.01]["action"] == decisions[0.0]["action"]
     assert brought > 0  # the search alone does bring it
 
 
@@ -101,78 +93,6 @@ def test_the_settling_look_is_where_the_doubt_lies(workshop: Problem) -> None:
     shared = [workshop.hotel.index(n) for n in ("bright_green", "magenta", "purple", "yellow")]
     assert sorted(rules["settle"]) == sorted(shared)
     assert all(rules["settle"][part] == _native.INSPECT_INVENTORY for part in shared)
-
-
-def yellow_missing_after_one_inventory_look(p: _native.BeliefPlanner, problem: Problem) -> None:
-    """Seed 1 of a-one-shared-missing up to 7.4 s: nothing mounted, every part but yellow
-    on the table, then bright green mounted. One inventory look leaves yellow 0.6 % of
-    being on the table after all (one flipped bit at α = 0.95)."""
-    m = problem.model
-    everything = (1 << len(problem.hotel.parts)) - 1
-    p.update(_native.PERCEIVE, m.encode(0))
-    p.update(_native.INSPECT_INVENTORY, m.encode(everything & ~mask(problem, "yellow")))
-    p.update(_native.PERCEIVE, m.encode(mask(problem, "bright_green")))
-
-
-def test_a_likely_useful_delivery_is_settled_before_any_other_look(workshop: Problem) -> None:
-    yellow = workshop.hotel.index("yellow")
-    searched_looks = set()
-    for seed in range(7, 15):
-        decisions = {}
-        for doubt in (0.0, 0.005):
-            p = planner(workshop, doubt, seed)
-            yellow_missing_after_one_inventory_look(p, workshop)
-            decisions[doubt] = p.plan(SIMULATIONS)
-        rules = p.root_rules()
-        assert rules["settle"][yellow] == _native.INSPECT_INVENTORY  # held: the doubt is the table
-        assert rules["settle_first"] == _native.INSPECT_INVENTORY
-        # The search is the same (held deliveries stay open); whatever look it picks, or
-        # yellow, the robot takes the inventory look, the one that can make yellow sure.
-        assert visits(decisions[0.005]) == visits(decisions[0.0])
-        searched = decisions[0.0]["action"]
-        assert isinstance(searched, int)
-        if searched < _native.FIRST_BRING or searched == _native.FIRST_BRING + yellow:
-            assert decisions[0.005]["action"] == _native.INSPECT_INVENTORY
-            searched_looks.add(searched)
-        else:
-            assert decisions[0.005]["action"] == searched
-    # The search alone does not settle on that look (its looks' values are within noise).
-    assert searched_looks - {_native.INSPECT_INVENTORY}
-    # After the inventory look agrees, yellow is sure (rule 2): brought, no look.
-    p = planner(workshop, 0.005)
-    yellow_missing_after_one_inventory_look(p, workshop)
-    everything = (1 << len(workshop.hotel.parts)) - 1
-    seen = everything & ~mask(workshop, "yellow", "bright_green")
-    p.update(_native.INSPECT_INVENTORY, workshop.model.encode(seen))
-    assert p.plan(SIMULATIONS)["action"] == _native.FIRST_BRING + yellow
-
-
-def test_a_held_delivery_less_likely_useful_than_not_leaves_the_looks_to_the_search(
-    workshop: Problem,
-) -> None:
-    """Everything seen on the table: each delivery is held (useful, or already there, by the
-    doubt of one flipped bit), but none is more likely useful than not, so rule (4) leaves
-    the robot's look to the search."""
-    m = workshop.model
-    everything = (1 << len(workshop.hotel.parts)) - 1
-    looked = 0
-    for seed in range(7, 11):
-        decisions = {}
-        for doubt in (0.0, 0.01):
-            p = planner(workshop, doubt, seed)
-            p.update(_native.PERCEIVE, m.encode(0))
-            p.update(_native.INSPECT_INVENTORY, m.encode(everything))
-            decisions[doubt] = p.plan(SIMULATIONS)
-        rules = p.root_rules()
-        assert rules["settle"]  # rule (3) holds deliveries back
-        assert rules["settle_first"] == -1
-        assert rules["allowed"] >> _native.FIRST_BRING == 0  # rule (1): no delivery open
-        searched = decisions[0.0]["action"]
-        assert isinstance(searched, int)
-        if searched < _native.FIRST_BRING:
-            looked += 1
-            assert decisions[0.01]["action"] == searched
-    assert looked > 0
 
 
 def test_a_delivery_the_type_leaves_in_doubt_is_not_open(workshop: Problem) -> None:

@@ -63,14 +63,6 @@ class BeliefPlanner {
   // the next root held the delivery back again. Traced: archetypal-sensor-0.8,
   // seed 4 — P(yellow mounted) = 0.02 after one misread inventory answer, 400 steps of
   // looks (mostly INSPECT_TYPE) while the worker waited for yellow.
-  // (4) when the search picks a look while a held delivery is more likely useful than
-  // not, the robot takes the look that settles the most likely useful one: the looks
-  // differ in the search's values by less than its noise, and only that look can make
-  // the delivery sure. Traced: a-one-shared-missing, seed 1 — after one inventory look
-  // P(yellow useful) = 0.994, held back by its 0.6 % of still being on the table; the
-  // search's looks stood within 0.1 of each other (7.2–7.6), it took three INSPECT_TYPE
-  // and a PERCEIVE (none can change the doubt), and yellow left at 17.9 s instead of
-  // after the second inventory look at 9.5 s, while the worker waited for it from 25 s.
   // Why the timed model only: untimed, a look costs a step like a delivery, and at
   // α = 0.5 no reading ever settles rule (1).
   void set_doubt(double rho) { doubt_ = rho; }
@@ -103,10 +95,8 @@ class BeliefPlanner {
         search_.set_particles(roots_, rules.allowed | rules.held);
         const int action = search_.plan(simulations, time_limit, diag);
         const int part = AgrModel::bring_part(action);
-        int look = -1;
-        if (part >= 0 && ((rules.held >> action) & 1u)) look = rules.settle[static_cast<size_t>(part)];  // (3)
-        if (part < 0 && rules.settle_first >= 0) look = rules.settle_first;                             // (4)
-        if (look < 0) return action;
+        if (part < 0 || !((rules.held >> action) & 1u)) return action;
+        const int look = rules.settle[static_cast<size_t>(part)];
         if (diag) diag->action = look;
         return look;
       }
@@ -139,14 +129,11 @@ class BeliefPlanner {
   bool fell_back() const { return fell_back_; }
 
   // What the delivery rules (see set_doubt) make of the root, from the exact posterior:
-  // the actions left, the deliveries held back by rule (3), the look that settles each,
-  // and rule (4)'s look (the one that settles the held delivery most likely useful, if
-  // that one is useful with probability ≥ 1/2; else -1).
+  // the actions left, the deliveries held back by rule (3), and the look that settles each.
   struct RootRules {
     uint64_t allowed = 0;
     uint64_t held = 0;
     std::array<int, kMaxParts> settle{};
-    int settle_first = -1;
   };
   RootRules root_rules() const {
     if (!belief_) throw std::logic_error("root rules: the exact belief only");
@@ -169,7 +156,6 @@ class BeliefPlanner {
     const uint64_t legal = m_.legal_actions(belief_->estimates());  // the deliveries: every root alike
     RootRules out;
     uint64_t sure = 0, allowed = 0;
-    double most_useful = -1.0;
     for (int part = 0; part < n; ++part) {
       const auto j = static_cast<size_t>(part);
       const uint64_t a = uint64_t{1} << (kFirstBring + part);
@@ -180,16 +166,11 @@ class BeliefPlanner {
       } else if ((legal & a) && useful[j] + redundant >= 1.0 - doubt_) {  // rule (3)
         out.held |= a;
         out.settle[j] = mounted[j] >= at_hand[j] ? kPerceive : kInspectInventory;
-        if (useful[j] >= kSettleUseful && useful[j] > most_useful) {  // rule (4)
-          most_useful = useful[j];
-          out.settle_first = out.settle[j];
-        }
       }
     }
     if (sure & legal) {
       out.allowed = sure & legal;
       out.held = 0;
-      out.settle_first = -1;
       return out;
     }
     const uint64_t looks = (uint64_t{1} << kPerceive) | (uint64_t{1} << kInspectType) | (uint64_t{1} << kInspectInventory);
@@ -216,8 +197,6 @@ class BeliefPlanner {
   bool posterior_type_ = false;
   double doubt_ = 0.0;
   static constexpr long kMaxRoots = 1L << 18;
-  // Rule (4) settles a held delivery only when it is more likely useful than not.
-  static constexpr double kSettleUseful = 0.5;
   // The exact belief's cap while it plans in real time (the workshop peaks at 8 000–
   // 59 000 worlds), and the mass one update may drop before the planner takes particles.
   static constexpr size_t kRealTimeStates = size_t{1} << 17;
