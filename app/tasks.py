@@ -72,7 +72,8 @@ class TaskOutcome:
 
     ``observation`` is the POMDP observation the task produced (a perception result, or
     1 / 0 / 2 for a delivery that arrived / did not / lost its box for good), or None
-    when the task produced none (a failed look); then the belief is not updated.
+    when the task produced none (a failed look); then the belief ages by the look's
+    time without a reading (``Planner.elapse``), where the planner can.
     ``reason`` says why a task failed.
     """
 

@@ -178,8 +178,9 @@ class Planner(Protocol):
 
     Optional capabilities, found by attribute: ``reference: ClassVar[bool]`` with
     ``set_truth(TrueState)`` (a reference planner that is shown the true world before
-    every plan), and ``stop()`` (asked from another thread to end a late ``plan``).
-    :class:`PlannerBase` provides both.
+    every plan), ``stop()`` (asked from another thread to end a late ``plan``), and
+    ``elapse(action) -> bool`` (a look that observed nothing: age the belief by its
+    time, or say False). :class:`PlannerBase` provides all three.
     """
 
     name: ClassVar[str]
@@ -361,6 +362,25 @@ class PlannerBase(ABC):
             self._ended = True
             return
         self._update(typed_action, typed)
+
+    def elapse(self, action: int) -> bool:
+        """A look that was taken and observed nothing (its camera frame was lost): its
+        time passed, and the worker may have moved. Ages the belief by the look's time
+        where the planner can (True); the default cannot (False), and the belief then
+        stays as it was, a look younger than the world. ValueError for a delivery, which
+        always has an outcome."""
+        self._check_running("elapse")
+        typed = self.problem.action(action)
+        if typed.is_bring:
+            raise ValueError(f"elapse: {typed.name} is a delivery; only a look goes unobserved")
+        aged = self._elapse(typed)
+        if aged:
+            self._steps += 1
+        return aged
+
+    def _elapse(self, action: Action) -> bool:
+        """Age the belief by ``action``'s time with no observation; False if it cannot."""
+        return False
 
     def _typed(self, action: object, observation: object) -> tuple[Action, Observation]:
         problem = self.problem

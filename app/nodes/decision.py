@@ -128,17 +128,34 @@ class DecisionParams:
     )
 
 
+Observed = tuple[Action, Observation | None]
+"""A finished task's action and what it observed: None for a look that observed nothing
+(its frame was lost), whose time still passed (see ``Planner.elapse``)."""
+
+
+def apply_observed(planner: Planner, observed: Observed) -> bool:
+    """Move ``planner``'s belief on by one finished task; False when it was a look that
+    observed nothing and the planner cannot age its belief without a reading."""
+    action, observation = observed
+    if observation is not None:
+        planner.update(action, observation)
+        return True
+    elapse = getattr(planner, "elapse", None)  # optional: plugins without it keep the belief
+    return bool(elapse(action)) if callable(elapse) else False
+
+
 class PlanJob:
     """One decision's work for the planner, off the tick: update the belief with the
-    last task's observation (if any), read its summary, plan. Timed by the node, not by
-    the plugin; each step's failure is kept with its traceback."""
+    last task's observation (if any; a look that observed nothing ages it by the look's
+    time where the planner can), read its summary, plan. Timed by the node, not by the
+    plugin; each step's failure is kept with its traceback."""
 
     def __init__(
         self,
         planner: Planner,
         budget: Budget,
         sim_started: float,
-        observed: tuple[Action, Observation] | None = None,
+        observed: Observed | None = None,
     ) -> None:
         self.planner = planner
         self.budget = budget
@@ -147,6 +164,7 @@ class PlanJob:
         self.wall_started = time.perf_counter()
         self.wall_spent: float | None = None
         self.updated = False
+        self.aged = True  # False: an unobserved look the planner could not age by
         self.update_error: tuple[BaseException, str] | None = None
         self.belief: object = None
         self.belief_error: tuple[BaseException, str] | None = None
@@ -163,7 +181,7 @@ class PlanJob:
         try:
             if self.observed is not None:
                 try:
-                    self.planner.update(*self.observed)
+                    self.aged = apply_observed(self.planner, self.observed)
                 except Exception as exc:  # a third-party plugin may raise anything
                     self.update_error = (exc, traceback.format_exc())
                     return
@@ -264,7 +282,7 @@ class DecisionState:
         self._held_finished: PlanJob | None = None  # see holds_clock
         self.left_behind: list[threading.Thread] = []
         self.disabled: str | None = None
-        self.history: list[tuple[Action, Observation]] = []
+        self.history: list[Observed] = []
         """Every (action, observation) the belief was updated with (for a replay)."""
         self.decisions: list[Decision] = []
         self.fallbacks: list[str] = []
@@ -349,8 +367,8 @@ class DecisionState:
         try:
             fresh = self.factory()
             fresh.reset(self.problem, self.seed, self.particles)
-            for action, observation in self.history:
-                fresh.update(action, observation)
+            for observed in self.history:
+                apply_observed(fresh, observed)
         except Exception as exc:
             self.disabled = f"planner '{self.name}' could not be replaced: {exc!r}"
             self.warn(now, self.disabled, traceback.format_exc())
@@ -363,9 +381,7 @@ class DecisionState:
         )
 
     # --- planning ----------------------------------------------------------------
-    def start_planning(
-        self, now: float, observed: tuple[Action, Observation] | None = None
-    ) -> None:
+    def start_planning(self, now: float, observed: Observed | None = None) -> None:
         """Hand the planner thread its next job: the update with ``observed`` (the last
         task's action and observation), then the plan."""
         if self.disabled is not None:
@@ -474,12 +490,24 @@ class DecisionState:
         or belief summary is returned as (why, traceback) for the fallback."""
         if job.observed is None:
             return None
+        action, observation = job.observed
         if job.update_error is not None:
             exc, detail = job.update_error
-            seen = job.observed[1].describe()
+            seen = f"an unobserved {action.name}" if observation is None else observation.describe()
             return f"planner '{self.name}' failed to update its belief with {seen}: {exc!r}", detail
         if not job.updated:
             return None  # abandoned inside update(): the observation is lost
+        if not job.aged:
+            self.publish(
+                events.LogMessage(
+                    now,
+                    "info",
+                    f"planner '{self.name}' cannot age its belief by an unobserved "
+                    f"{action.name}; the belief is not updated",
+                    source=self.node,
+                )
+            )
+            return None
         self.updates += 1
         self.history.append(job.observed)
         if job.belief_error is not None:
@@ -493,7 +521,7 @@ class DecisionState:
         return None
 
     def _abandon(self, job: PlanJob, now: float) -> Decision:
-        if job.updated:
+        if job.updated and job.aged:
             self.updates += 1
             self.history.append(job.observed)  # type: ignore[arg-type]
         job.abandoned_at = time.perf_counter()
@@ -536,9 +564,10 @@ class DecisionState:
         return Decision.of(safe, simulations=0, seconds=0.0, particles=0, fallback=why)
 
     # --- the belief --------------------------------------------------------------
-    def consume(self, outcome: TaskOutcome, now: float) -> tuple[Action, Observation] | None:
-        """The finished task's action and decoded observation for the belief, or None
-        when the task observed nothing (or something the model cannot have produced)."""
+    def consume(self, outcome: TaskOutcome, now: float) -> Observed | None:
+        """The finished task's action and decoded observation for the belief: None as
+        the observation when a look observed nothing (its time still passed), None
+        altogether when a task gave something the model cannot have produced."""
         task = self.current
         assert task is not None
         self.current = None
@@ -549,11 +578,12 @@ class DecisionState:
                     now,
                     "info",
                     f"{task.label} gave no observation ({outcome.reason}); "
-                    "the belief is not updated",
+                    "the belief ages by its time without a reading",
                     source=self.node,
                 )
             )
-            return None
+            action = self.problem.action(task.action)
+            return None if action.is_bring else (action, None)
         try:
             decoded = self.problem.observation(task.action, observation)
         except (TypeError, ValueError) as exc:

@@ -630,6 +630,15 @@ PYBIND11_MODULE(_native, m) {
           },
           py::arg("action"), py::arg("observation"),
           "Bayes' rule after a non-terminal real step; False if nothing explained it.")
+      .def(
+          "elapse",
+          [](ExactBelief& self, int action) {
+            py::gil_scoped_release release;
+            return self.elapse(action);
+          },
+          py::arg("action"),
+          "A look taken that observed nothing: its time passes (the world's transition, no "
+          "likelihood), the running estimates stay. ValueError for a delivery.")
       .def_property_readonly("p_type", &ExactBelief::p_type)
       .def_property_readonly("p_assembled", &ExactBelief::p_assembled)
       .def_property_readonly("p_empty", &ExactBelief::p_empty)
@@ -691,6 +700,15 @@ PYBIND11_MODULE(_native, m) {
             return self.update(action, observation);
           },
           py::arg("action"), py::arg("observation"))
+      .def(
+          "elapse",
+          [](BeliefPlanner& self, int action) {
+            py::gil_scoped_release release;
+            return self.elapse(action);
+          },
+          py::arg("action"),
+          "A look taken that observed nothing: the exact belief ages by its time (True); "
+          "False with particles, whose belief stays as it was.")
       .def("stop", &BeliefPlanner::stop, "End a plan in progress after its current simulation.")
       .def("set_threads", &BeliefPlanner::set_threads, py::arg("threads"),
            "Search on this many threads from now on (0: every core); a new count clears the trees.")

@@ -595,7 +595,14 @@ void ExactBelief::transition(const HiddenWorld& world, int action, uint64_t obse
   for (const Key& k : keys) out.emplace_back(unpack(k), next.find(k)->second);
 }
 
-bool ExactBelief::update(int action, uint64_t observation) {
+bool ExactBelief::update(int action, uint64_t observation) { return advance(action, observation, true); }
+
+bool ExactBelief::elapse(int action) {
+  if (action < 0 || action >= kFirstBring) throw std::invalid_argument("elapse: only a look can go unobserved");
+  return advance(action, 0, false);
+}
+
+bool ExactBelief::advance(int action, uint64_t observation, bool observed) {
   if (action < 0 || action >= m_.num_actions()) throw std::invalid_argument("action: out of range");
   ++stats_.updates;
   Distribution in;
@@ -606,7 +613,7 @@ bool ExactBelief::update(int action, uint64_t observation) {
   auto run = [&](bool robust) {
     robust_ = robust;
     cut_ = 0.0;
-    Distribution out = propagate(in, action, observation, true);
+    Distribution out = propagate(in, action, observation, observed);
     robust_ = false;
     cut = cut_;
     return out;
@@ -619,18 +626,21 @@ bool ExactBelief::update(int action, uint64_t observation) {
   Distribution next = run(false);
   double total = mass(next) + cut;
   const bool explained = total > 0.0;
-  if (!explained) {
+  if (!explained && observed) {
     ++stats_.unexplained;
     next = run(true);
     total = mass(next) + cut;
   }
-  // The common estimates follow the real observation (as AgrModel::step applies it).
+  // The common estimates follow the real observation (as AgrModel::step applies it);
+  // a look that observed nothing leaves them as they were.
   const int part = AgrModel::bring_part(action);
-  if (action == kPerceive) m_.update_assembled(base_, observation);
-  if (action == kInspectInventory) m_.update_inventory(base_, observation);
-  if (action == kInspectType) m_.update_type(base_, observation);
-  if (part >= 0 && observation == kBringDelivered) m_.deliver(base_, part);
-  if (part >= 0 && observation == kBringLost) base_.stocked &= ~bit(part);  // out of stock
+  if (observed) {
+    if (action == kPerceive) m_.update_assembled(base_, observation);
+    if (action == kInspectInventory) m_.update_inventory(base_, observation);
+    if (action == kInspectType) m_.update_type(base_, observation);
+    if (part >= 0 && observation == kBringDelivered) m_.deliver(base_, part);
+    if (part >= 0 && observation == kBringLost) base_.stocked &= ~bit(part);  // out of stock
+  }
   if (!(total > 0.0)) return false;  // only terminal worlds: keep the last belief
   std::vector<std::pair<Key, double>> entries;
   entries.reserve(next.size());

@@ -75,7 +75,7 @@ from typing import Any, ClassVar, Literal
 
 from agr import _native
 from agr.plugins.api import BeliefSummary, Budget, Decision
-from agr.plugins.pomdp import Problem
+from agr.plugins.pomdp import Action, Problem
 
 from .native import NativePlanner
 
@@ -199,6 +199,10 @@ class BayesRagePlanner(NativePlanner):
 
     def _update(self, action: int, observation: int) -> None:
         self.belief_planner.update(action, observation)
+
+    def _elapse(self, action: Action) -> bool:
+        # The exact belief ages by the look's time; RAGE's particles cannot (False).
+        return self.belief_planner.elapse(action.id)
 
     def _belief(self) -> BeliefSummary:
         return self.problem.summary_from_native(self.belief_planner.belief())

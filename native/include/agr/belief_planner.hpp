@@ -112,16 +112,17 @@ class BeliefPlanner {
     if (!belief_) return search_.update(action, observation);
     const double pruned = belief_->stats().pruned_mass;
     belief_->update(action, observation);
-    if (belief_->stats().pruned_mass - pruned <= kMaxPrunedMass) return true;
-    // The posterior no longer fits the real-time cap: from here on RAGE's particles,
-    // drawn from what the capped belief still holds. Why: on a 16-part world the exact
-    // update at 2^20 states took 40–60 s, and its posterior is wide from the first looks
-    // (244 676 worlds after three looks and an inventory look).
-    if (posterior_type_) belief_->type_estimate_from_posterior();
-    belief_->sample(static_cast<size_t>(std::max(1L, std::min(particles_, kMaxRoots))), rng_, roots_);
-    search_.set_particles(roots_);
-    belief_.reset();
-    fell_back_ = true;
+    if (belief_->stats().pruned_mass - pruned > kMaxPrunedMass) fall_back();
+    return true;
+  }
+
+  // A look that observed nothing (ExactBelief::elapse). False where the planner holds
+  // particles (their filter needs an observation): the belief then stays as it was.
+  bool elapse(int action) {
+    if (!belief_) return false;
+    const double pruned = belief_->stats().pruned_mass;
+    belief_->elapse(action);
+    if (belief_->stats().pruned_mass - pruned > kMaxPrunedMass) fall_back();
     return true;
   }
 
@@ -196,6 +197,18 @@ class BeliefPlanner {
   long particles_ = 1;
   bool posterior_type_ = false;
   double doubt_ = 0.0;
+  // The posterior no longer fits the real-time cap: from here on RAGE's particles,
+  // drawn from what the capped belief still holds. Why: on a 16-part world the exact
+  // update at 2^20 states took 40–60 s, and its posterior is wide from the first looks
+  // (244 676 worlds after three looks and an inventory look).
+  void fall_back() {
+    if (posterior_type_) belief_->type_estimate_from_posterior();
+    belief_->sample(static_cast<size_t>(std::max(1L, std::min(particles_, kMaxRoots))), rng_, roots_);
+    search_.set_particles(roots_);
+    belief_.reset();
+    fell_back_ = true;
+  }
+
   static constexpr long kMaxRoots = 1L << 18;
   // The exact belief's cap while it plans in real time (the workshop peaks at 8 000–
   // 59 000 worlds), and the mass one update may drop before the planner takes particles.

@@ -106,6 +106,15 @@ class ExactBelief {
   // Bayes' rule after the real action and its observation, given that the step was not
   // terminal. Returns false when no state explained the observation.
   bool update(int action, uint64_t observation);
+  // A look that was taken and observed nothing (a camera dropout): its time passed, so
+  // the worker may have moved; the world is pushed through the look's transition with
+  // no likelihood, and the running estimates stay. Skipping the update instead left
+  // the belief a look younger than the world: traced, archetypal-faults, seed 5 — the
+  // first inventory look's frame was lost while the worker mounted purple, the next two
+  // looks saw purple gone from the table, and the belief, which had given the worker
+  // one look's time, made purple 99.99 % missing and brought it (redundant).
+  // Deliveries always have an outcome: invalid_argument.
+  bool elapse(int action);
 
   // Make the common running type estimate read this posterior (AgrModel::set_type_posterior):
   // for a planner whose rewards should judge "informed" by everything observed.
@@ -264,6 +273,7 @@ class ExactBelief {
   // Cut a map back to the max_states_ largest weights, the rest added to cut_.
   void trim(Distribution& d) const;
   // One step of every world of `in` (unnormalised; observation weighed if `weigh`).
+  bool advance(int action, uint64_t observation, bool observed);
   Distribution propagate(const Distribution& in, int action, uint64_t observation, bool weigh) const;
   template <class Emit>
   void worker_decision(const HiddenWorld& h, double p, Emit& emit) const;

@@ -25,6 +25,7 @@ from agr.plugins.api import (
     Planner,
     PluginError,
 )
+from agr.plugins.planners.bayes_rage import BayesRagePlanner
 from agr.plugins.planners.native import RagePlanner
 from agr.plugins.pomdp import Problem, TrueState
 
@@ -186,19 +187,60 @@ def test_a_plan_finishing_after_the_ticks_look_is_taken_at_the_same_time(
     assert other.state.holds_clock(clock.t) and not other.state.holds_clock(clock.t)
 
 
-def test_an_outcome_without_observation_does_not_update_the_belief(
-    small: Problem, clock: Any
-) -> None:
-    node, bus = node_with(RagePlanner(), small, clock)
+class AlwaysPerceives(RagePlanner):
+    """RAGE's particle belief; every decision is PERCEIVE."""
+
+    def _plan(self, budget: Budget) -> Decision:
+        return Decision.of(self.problem.action(_native.PERCEIVE), simulations=1, seconds=0.0)
+
+
+class BayesAlwaysPerceives(BayesRagePlanner):
+    """bayes-rage's exact belief; every decision is PERCEIVE."""
+
+    def _plan(self, budget: Budget) -> Decision:
+        return Decision.of(self.problem.action(_native.PERCEIVE), simulations=1, seconds=0.0)
+
+
+def lose_the_frame(node: AgrDecision, clock: Any) -> None:
+    """The look's camera frame was lost: the task fails without an observation."""
     run_until_decided(node, clock)
     py_trees.blackboard.Blackboard.set(
         "task_outcome", TaskOutcome.failed(current_task(), "black frame")
     )
     tick(node)
-    assert node.state.job is not None and node.state.job.observed is None
+    job = node.state.job
+    assert job is not None and job.observed is not None
+    action, observation = job.observed
+    assert action == _native.PERCEIVE and observation is None
     run_until_decided(node, clock)
-    assert node.state.updates == 0
+
+
+def test_a_look_without_observation_ages_the_exact_belief_by_its_time(
+    workshop: Problem, clock: Any
+) -> None:
+    """The look's time passed and the worker may have moved: the exact belief is pushed
+    through the look's transition with no reading (before, the update was skipped and the
+    belief stayed a look younger than the world: a redundant delivery in
+    archetypal-faults, seed 5)."""
+    node, bus = node_with(BayesAlwaysPerceives(), workshop, clock)
+    prior = node.state.planner.belief()
+    lose_the_frame(node, clock)
+    assert node.state.updates == 1
+    assert node.state.history == [(workshop.action(_native.PERCEIVE), None)]  # replayable
+    aged = node.state.planner.belief()
+    # The worker may have mounted a part during the look; nothing observed says otherwise.
+    assert sum(aged.p_assembled.values()) > sum(prior.p_assembled.values()) + 1e-3
+    assert aged.p_type == pytest.approx(prior.p_type, abs=1e-12)
     assert any("black frame" in str(e.data.get("message")) for e in bus.history)
+
+
+def test_a_planner_that_cannot_age_its_belief_keeps_it(small: Problem, clock: Any) -> None:
+    node, bus = node_with(AlwaysPerceives(), small, clock)
+    lose_the_frame(node, clock)
+    assert node.state.updates == 0 and node.state.history == []
+    messages = [str(e.data.get("message")) for e in bus.history if e.kind == events.LOG]
+    assert any("black frame" in m for m in messages)
+    assert any("cannot age its belief" in m for m in messages)
 
 
 class Failing(RagePlanner):
