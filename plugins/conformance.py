@@ -22,7 +22,7 @@ import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, partial
 from typing import Any
 
 from agr import _native
@@ -350,6 +350,30 @@ def check_belief(factory: PlannerFactory, simulations: int = 64) -> None:
         calls.belief(problem)
 
 
+def check_elapse(factory: PlannerFactory, simulations: int = 64) -> None:
+    """A look that observed nothing (``elapse``, if the planner has it) answers a bool,
+    and the planner goes on: a valid belief, a plan, an update."""
+    if not callable(getattr(_calls(factory).planner, "elapse", None)):
+        return
+    for problem in problems():
+        calls = _calls(factory)
+        calls.reset(problem, 2, simulations)
+        elapse = partial(
+            getattr(calls.planner, "elapse"),  # noqa: B009 - an optional capability
+            problem.action(_native.PERCEIVE),
+        )
+        aged, _ = calls.call("elapse(perceive)", elapse)
+        if not isinstance(aged, bool):
+            raise AssertionError(
+                f"planner '{calls.name}': elapse() must return True (the belief aged by the "
+                f"look's time) or False (it cannot), got {aged!r}"
+            )
+        calls.belief(problem)
+        decision, _ = calls.plan(problem, Budget(simulations=simulations))
+        calls.update(problem, decision.action, 1 if decision.action >= _native.FIRST_BRING else 0)
+        calls.belief(problem)
+
+
 def _name(factory: PlannerFactory) -> str:
     return planner_name(_calls(factory).planner)
 
@@ -362,6 +386,7 @@ CHECKS = (
     check_stop,
     check_lifecycle,
     check_belief,
+    check_elapse,
 )
 
 

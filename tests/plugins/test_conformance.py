@@ -94,6 +94,15 @@ class Deaf(RandomPlanner):
         return super()._plan(budget)
 
 
+class Unsaid(RandomPlanner):
+    """Ages nothing and does not say so."""
+
+    name = "unsaid"
+
+    def elapse(self, action: int) -> object:
+        return None
+
+
 @pytest.mark.parametrize(
     ("check", "planner", "message"),
     [
@@ -104,6 +113,7 @@ class Deaf(RandomPlanner):
         (conformance.check_legal_actions, Greedy, "does not allow there"),
         (conformance.check_legal_actions, Misnamed, "is not the name of action 0"),
         (conformance.check_stop, Deaf, "after stop\\(\\)"),
+        (conformance.check_elapse, Unsaid, "elapse\\(\\) must return True"),
     ],
     ids=lambda v: getattr(v, "__name__", ""),
 )
