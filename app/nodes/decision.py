@@ -578,7 +578,7 @@ class DecisionState:
                     now,
                     "info",
                     f"{task.label} gave no observation ({outcome.reason}); "
-                    "the belief ages by its time without a reading",
+                    "the planner is asked to age its belief by the look's time",
                     source=self.node,
                 )
             )
